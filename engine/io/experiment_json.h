@@ -1,0 +1,36 @@
+#pragma once
+//! JSON adapters of the Experiment (model/scenario.h): the one input format of `platoon run`,
+//! of --config files and of the experiments a sweep expands into.
+//!
+//! Keys are the command's flag names: followers, coordination ("none" | "cacc"), r, tau, tau0, ka,
+//! kv, kp, hw, d, v0, T, h, D0 (a number or a list), samples, seed,
+//! pmf {shape: "normal" (lower, upper, count, mean, sigma) | "uniform" (lower, upper, count) |
+//!      "table" (values, probabilities)},
+//! options {integrator: "paper" | "exact", followers_stop_at_rest, leader_lag}.
+//! Missing keys take the struct's defaults; unknown keys, wrong types and malformed text throw
+//! ValidationError naming the file, the field (a dotted path like `pmf.sigma`), the value and what
+//! is allowed. Range checks are model/validate.h's job, not these adapters'.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/scenario.h"
+
+namespace platoon {
+
+//! Reads an experiment from a JSON object; `where` names its origin (a file name) in errors.
+Experiment experiment_from_json(const nlohmann::json& j, const std::string& where);
+
+//! The canonical JSON of an experiment: every field (the pmf's fields for its shape), keys in a
+//! fixed (sorted) order, D0 always a list, so `experiment_to_json(e).dump()` can be hashed as an id.
+nlohmann::json experiment_to_json(const Experiment& e);
+
+//! experiment_to_json(e).dump(): the text to hash for cache and job ids.
+std::string canonical_experiment_text(const Experiment& e);
+
+//! Parses JSON text and reads the experiment; malformed JSON and bad fields are reported with
+//! `where:line:column` (line and column counted from 1).
+Experiment parse_experiment_text(const std::string& text, const std::string& where);
+
+}  // namespace platoon
