@@ -20,14 +20,15 @@
 
 namespace platoon {
 
-//! The closed-form region for one r and the fixed (ka, hw, tau0); the (kv, kp) plane is per-term gains.
+//! The closed-form region for one r and the fixed (ka, hw, tau0); the (kv, kp) plane is per-term
+//! gains.
 struct StabilityRegion {
-  int r = 1;            //!< predecessors each follower listens to
-  double ka = 0;        //!< per-term acceleration gain
-  double hw_s = 0;      //!< time headway
-  double tau0_s = 0;    //!< upper bound of the uncertain lag tau in (0, tau0]
-  double kta = 0;       //!< r ka
-  double htw = 0;       //!< (r + 1) hw / 2, seconds
+  int r = 1;              //!< predecessors each follower listens to
+  double ka = 0;          //!< per-term acceleration gain
+  double hw_s = 0;        //!< time headway
+  double tau0_s = 0;      //!< upper bound of the uncertain lag tau in (0, tau0]
+  double kta = 0;         //!< r ka
+  double htw = 0;         //!< (r + 1) hw / 2, seconds
   double a1 = 0, b1 = 0;  //!< intercepts (ktv, ktp) of the first line, ktv/a1 + ktp/b1 = 1
   double a2 = 0, b2 = 0;  //!< intercepts (ktv, ktp) of the second line, ktv/a2 + ktp/b2 = 1
   bool nonempty = false;  //!< kta in (0, 1) and htw > 2 tau0 / (1 + kta)

@@ -30,10 +30,10 @@ struct RhGrid {
 
 //! The largest |r H(jw)| found and where.
 struct RhPeak {
-  double max_rh = 0;      //!< max |r H(jw)| over the grid
-  double w_rad_s = 0;     //!< frequency of the maximum
-  double tau_s = 0;       //!< lag of the maximum
-  bool hurwitz = false;   //!< D_H Hurwitz for every tau of the grid (else the norm is meaningless)
+  double max_rh = 0;     //!< max |r H(jw)| over the grid
+  double w_rad_s = 0;    //!< frequency of the maximum
+  double tau_s = 0;      //!< lag of the maximum
+  bool hurwitz = false;  //!< D_H Hurwitz for every tau of the grid (else the norm is meaningless)
 };
 
 //! r H(jw) at one lag tau_s and frequency w_rad_s.
