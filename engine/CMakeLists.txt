@@ -1,0 +1,42 @@
+# Three static libraries, one per layer, so that JSON never reaches the core:
+#   platoon::core  - core/ model/ kernel/ stats/ stability/ (the model and the kernel; no JSON)
+#   platoon::io    - io/ (JSON adapters, CSV, provenance)
+#   platoon::sweep - sweep/ (planner, worker pool, cache, aggregator)
+# and the thin `platoon` command in cli/.
+add_library(platoon_core STATIC)
+add_library(platoon::core ALIAS platoon_core)
+target_include_directories(platoon_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(platoon_core
+  PUBLIC OpenMP::OpenMP_CXX Random123::Random123 fmt::fmt platoon_fp
+  PRIVATE platoon_warnings)
+
+# Build-time version stamp (git commit), regenerated on every build, rewritten only on change.
+set(version_cpp ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp)
+add_custom_target(platoon_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${version_cpp}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+  BYPRODUCTS ${version_cpp}
+  COMMENT "Stamping the git commit")
+target_sources(platoon_core PRIVATE ${version_cpp})
+add_dependencies(platoon_core platoon_version)
+
+foreach(dir core model kernel stats stability)
+  add_subdirectory(${dir})
+endforeach()
+
+add_library(platoon_io STATIC)
+add_library(platoon::io ALIAS platoon_io)
+target_link_libraries(platoon_io PUBLIC platoon::core nlohmann_json::nlohmann_json spdlog::spdlog
+                      PRIVATE platoon_warnings)
+add_subdirectory(io)
+
+add_library(platoon_sweep STATIC)
+add_library(platoon::sweep ALIAS platoon_sweep)
+target_link_libraries(platoon_sweep PUBLIC platoon::io PRIVATE platoon_warnings)
+if(PLATOON_HAVE_MPI)
+  target_link_libraries(platoon_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(platoon_sweep PUBLIC PLATOON_HAVE_MPI=1)
+endif()
+add_subdirectory(sweep)
+
+add_subdirectory(cli)

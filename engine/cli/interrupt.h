@@ -1,0 +1,17 @@
+#pragma once
+//! SIGINT / SIGTERM turn into a cancel flag that running work polls, so a run stops cleanly.
+
+#include <atomic>
+
+namespace platoon::cli {
+
+//! Installs the handlers (idempotent). The first signal sets the flag; a second one exits at once.
+void install_interrupt_handlers();
+//! The flag to hand to RunControl::cancel.
+const std::atomic<bool>& interrupt_flag();
+//! The signal that set the flag, or 0.
+int interrupt_signal();
+//! Exit status for an interrupted run: 128 + signal (130 for SIGINT, 143 for SIGTERM).
+int interrupted_exit_status();
+
+}  // namespace platoon::cli

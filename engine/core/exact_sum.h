@@ -1,0 +1,45 @@
+#pragma once
+//! An order-independent sum of doubles: fixed point with 2^-40 resolution in a 128-bit integer.
+//!
+//! Floating-point addition is not associative, so sums merged in another order (other threads,
+//! batch sizes, MPI ranks or shards) would differ in the last bits. Adding fixed-point integers is
+//! exact, so every split of the samples gives the same bits.
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace platoon {
+
+class ExactSum {
+ public:
+  static constexpr double kScale = 0x1.0p40;  //!< resolution 2^-40 ~ 9.1e-13 per term
+  //! Largest magnitude a single term may have (keeps 2^87 of headroom for sums of many terms).
+  static constexpr double kMaxTerm = 0x1.0p40;
+
+  void add(double x) {
+    if (!(std::abs(x) <= kMaxTerm)) throw std::overflow_error("ExactSum: term out of range or not finite");
+    v_ += to_fixed(x);
+  }
+  void merge(const ExactSum& o) { v_ += o.v_; }
+  double value() const { return static_cast<double>(v_) / kScale; }
+  bool operator==(const ExactSum& o) const { return v_ == o.v_; }
+
+  //! Lossless text form (decimal integer of 2^-40 units), for partial sums written to files.
+  std::string to_string() const;
+  static ExactSum from_string(const std::string& s);
+
+ private:
+  static __int128 to_fixed(double x) {
+    const double scaled = std::nearbyint(std::ldexp(x, 40));
+    // |scaled| <= 2^80 fits: split into high and low 40-bit halves to convert without overflow.
+    const double hi = std::trunc(std::ldexp(scaled, -40));
+    const double lo = scaled - std::ldexp(hi, 40);
+    return (static_cast<__int128>(static_cast<std::int64_t>(hi)) << 40) +
+           static_cast<__int128>(static_cast<std::int64_t>(lo));
+  }
+  __int128 v_ = 0;
+};
+
+}  // namespace platoon

@@ -1,0 +1,5 @@
+#pragma once
+//! PLATOON_INLINE: for the small physics functions the kernel runs across SIMD lanes.
+//! always_inline keeps each per-ISA kernel object from calling an out-of-line copy compiled for
+//! another instruction set (the linker keeps one copy of an inline function, whichever it sees first).
+#define PLATOON_INLINE inline __attribute__((always_inline))

@@ -1,0 +1,50 @@
+#include "core/parallel.h"
+
+#include <exception>
+#include <mutex>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace platoon {
+
+int hardware_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+void parallel_for(std::int64_t n, int threads, const std::function<void(std::int64_t)>& body,
+                  const std::atomic<bool>* cancel) {
+  if (n <= 0) return;
+  const int t = threads > 0 ? threads : hardware_threads();
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  std::atomic<bool> failed{false};
+  auto stop = [&] { return failed.load(std::memory_order_relaxed) || (cancel && cancel->load(std::memory_order_relaxed)); };
+#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (stop()) continue;
+    try {
+      body(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!first_error) first_error = std::current_exception();
+      failed.store(true, std::memory_order_relaxed);
+    }
+  }
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+}  // namespace platoon

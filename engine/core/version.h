@@ -1,0 +1,17 @@
+#pragma once
+//! Identity of this build, recorded in every result.
+
+namespace platoon {
+
+//! The tool's version (CMake project version).
+const char* tool_version();
+//! The git commit the binary was built from, with "-dirty" when the tree had changes; "unknown" outside git.
+const char* git_commit();
+//! The compiler that built the engine, e.g. "GNU 12.2.0".
+const char* compiler_id();
+//! Version of the result documents' layout; bumped whenever a field changes meaning.
+inline constexpr int kSchemaVersion = 1;
+//! Version of the model's numerics: bumped whenever the same scenario would give other numbers.
+inline constexpr int kModelVersion = 1;
+
+}  // namespace platoon

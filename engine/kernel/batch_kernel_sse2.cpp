@@ -1,0 +1,4 @@
+// The batch kernel's step loop for sse2 (compile flags in kernel/CMakeLists.txt).
+#define PLATOON_KERNEL_NS isa_sse2
+#define PLATOON_KERNEL_ENTRY step_loop_sse2
+#include "kernel/batch_steps.inc"

@@ -1,0 +1,101 @@
+// The scalar reference: Algorithm 1's inner loop for one sample, written to be read beside it.
+// Deliberately plain (vectors, if/else, a Jacobi update into fresh arrays); the batch kernel must
+// agree with it bit for bit, which tests/kernel/batch_kernel_test.cpp checks.
+#include "kernel/reference.h"
+
+#include <algorithm>
+
+#include "model/control_law.h"
+#include "model/max_decel.h"
+#include "model/vehicle_dynamics.h"
+
+namespace platoon {
+
+SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0, std::uint64_t seed,
+                               std::uint64_t sample) {
+  const int N = s.followers;
+  const std::int64_t K = s.steps();
+  const StepConstants c = StepConstants::make(s.h_s, s.tau_s);
+  const ModelOptions& o = s.options;
+  const ControlLaw law{s.ka, s.kv, s.kp, s.d_m, s.hw_s};
+
+  // Initial state: x_i = -i (d + hw v0), v_i = v0, a_i = 0; the paper's leader brakes from step 0.
+  std::vector<double> x(N + 1), v(N + 1, s.v0_mps), a(N + 1, 0.0), D(N + 1, D0);
+  for (int i = 0; i <= N; ++i) x[i] = -i * (s.d_m + s.hw_s * s.v0_mps);
+  if (!o.leader_lag) a[0] = s.v0_mps > 0 ? -D0 : 0.0;
+  for (int l = 1; l <= N; ++l) D[l] = max_decel(pmf, seed, sample, l);
+
+  std::vector<int> CS(N + 2, 0);  // CS[0] and CS[N + 1] stay 0: no vehicle there
+  std::vector<double> RV(N + 1, 0.0);
+  std::vector<double> xn(N + 1), vn(N + 1), an(N + 1);
+
+  for (std::int64_t k = 0; k < K; ++k) {
+    for (int j = 0; j <= N; ++j) {
+      if (CS[j] == 1 || CS[j + 1] == 1) {  // frozen by a collision at an earlier step
+        xn[j] = x[j];
+        vn[j] = 0.0;
+        an[j] = 0.0;
+      } else if (j == 0 && !o.leader_lag) {  // the paper's leader: a = -D0 until at rest
+        direct_step(o.integrator, c, x[0], v[0], a[0], xn[0], vn[0]);
+        vn[0] = std::max(0.0, vn[0]);
+        an[0] = vn[0] > 0 ? -D0 : 0.0;
+      } else if (j == 0) {  // leader_lag: the command -D0 through the lag, at rest for good once stopped
+        if (v[0] <= 0) {
+          xn[0] = x[0];
+          vn[0] = 0.0;
+          an[0] = 0.0;
+        } else {
+          lag_step(o.integrator, c, x[0], v[0], a[0], -D0, xn[0], vn[0], an[0]);
+          if (vn[0] <= 0) {
+            vn[0] = 0.0;
+            an[0] = 0.0;
+          }
+        }
+      } else {
+        double ub;
+        if (s.coordination == Coordination::none) {
+          ub = -D[j];  // full braking from step 0, no lag
+        } else {
+          double u = 0.0;
+          for (int q = 1; q <= s.terms_for(j); ++q)
+            u += ControlLaw::term(law.ka, law.kv, law.kp, law.spacing_of(q), law.headway_of(q), x[j],
+                                  v[j], x[j - q], v[j - q], a[j - q]);
+          ub = saturate(u, D[j]);
+        }
+        if (o.followers_stop_at_rest && v[j] <= 0 && ub <= 0) {  // at rest, brakes hold it there
+          xn[j] = x[j];
+          vn[j] = 0.0;
+          an[j] = 0.0;
+          continue;
+        }
+        if (s.coordination == Coordination::none) {
+          direct_step(o.integrator, c, x[j], v[j], ub, xn[j], vn[j]);
+          an[j] = ub;
+        } else {
+          lag_step(o.integrator, c, x[j], v[j], a[j], ub, xn[j], vn[j], an[j]);
+        }
+        if (o.followers_stop_at_rest && vn[j] < 0) {  // would cross zero: stops instead
+          vn[j] = 0.0;
+          an[j] = 0.0;
+        }
+      }
+    }
+    x.swap(xn);
+    v.swap(vn);
+    a.swap(an);
+    // Collisions after the step: follower l reaches its predecessor's position.
+    for (int l = 1; l <= N; ++l) {
+      if (CS[l] == 0 && x[l] >= x[l - 1]) {
+        CS[l] = 1;
+        RV[l] = v[l] - v[l - 1];
+      }
+    }
+  }
+
+  SampleOutcome out;
+  out.collided.assign(CS.begin() + 1, CS.begin() + 1 + N);
+  out.rv_mps.assign(RV.begin() + 1, RV.end());
+  return out;
+}
+
+}  // namespace platoon

@@ -1,0 +1,65 @@
+#include "kernel/simulate.h"
+
+#include <algorithm>
+#include <mutex>
+
+#include "core/parallel.h"
+#include "kernel/batch_kernel.h"
+
+namespace platoon {
+
+std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::int64_t count,
+                                  const RunControl& control) {
+  const Scenario& s = e.scenario;
+  const std::int64_t chunk = std::max<std::int64_t>(1, control.chunk_samples);
+  const int lanes = std::max(1, control.lanes);
+  const std::int64_t chunks = count > 0 ? (count + chunk - 1) / chunk : 0;
+  const std::int64_t points = static_cast<std::int64_t>(e.D0_mps2.size());
+  std::vector<Tally> partial(static_cast<std::size_t>(points * chunks), Tally(s.followers));
+  std::mutex progress_mutex;
+
+  // One pool of (D0, chunk) tasks. Tallies are exact sums, so neither the split nor the order in
+  // which tasks finish can change a bit of the result.
+  parallel_for(
+      points * chunks, control.threads,
+      [&](std::int64_t task) {
+        const std::int64_t point = task / chunks, c = task % chunks;
+        const std::int64_t begin = first + c * chunk;
+        const std::int64_t end = std::min(first + count, begin + chunk);
+        BatchKernel kernel(s, e.D0_mps2[point], e.seed, lanes);
+        Tally& t = partial[task];
+        for (std::int64_t b = begin; b < end; b += lanes) {
+          if (control.cancel && control.cancel->load(std::memory_order_relaxed)) return;
+          const int n = static_cast<int>(std::min<std::int64_t>(lanes, end - b));
+          kernel.run(static_cast<std::uint64_t>(b), n);
+          kernel.add_to(t);
+        }
+        if (control.on_samples_done) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          control.on_samples_done(end - begin);
+        }
+      },
+      control.cancel);
+  if (control.cancel && control.cancel->load()) throw Cancelled();
+
+  std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
+  for (std::int64_t p = 0; p < points; ++p)
+    for (std::int64_t c = 0; c < chunks; ++c) out[p].merge(partial[p * chunks + c]);
+  return out;
+}
+
+std::vector<Tally> simulate(const Experiment& e, const RunControl& control) {
+  return simulate_range(e, 0, e.samples, control);
+}
+
+Tally simulate(const Scenario& s, double D0_mps2, std::uint64_t seed, std::int64_t first,
+               std::int64_t count, const RunControl& control) {
+  Experiment e;
+  e.scenario = s;
+  e.D0_mps2 = {D0_mps2};
+  e.seed = seed;
+  e.samples = first + count;
+  return simulate_range(e, first, count, control).front();
+}
+
+}  // namespace platoon

@@ -1,0 +1,45 @@
+#pragma once
+//! Runs the Monte Carlo: samples split in fixed chunks, chunks spread over threads, tallies merged.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include "model/scenario.h"
+#include "stats/tally.h"
+
+namespace platoon {
+
+//! How to run (never what is computed: results do not depend on any of these).
+struct RunControl {
+  int threads = 0;                  //!< 0 = all cores
+  int lanes = 64;                   //!< samples simulated together in one batch (SIMD lanes)
+  std::int64_t chunk_samples = 1024;  //!< samples per task handed to a thread
+  const std::atomic<bool>* cancel = nullptr;  //!< set it to stop; simulate then throws Cancelled
+  //! Called from worker threads (serialised by simulate) with the samples just finished.
+  std::function<void(std::int64_t)> on_samples_done;
+};
+
+//! Thrown by simulate when RunControl::cancel was set before it finished.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+//! Tally of samples [first, first + count) at one leader deceleration.
+Tally simulate(const Scenario& s, double D0_mps2, std::uint64_t seed, std::int64_t first,
+               std::int64_t count, const RunControl& control = {});
+
+//! Tallies of all D0 values of an experiment (samples 0..n-1 each), in the experiment's D0 order.
+//! D0 values and chunks form one pool of tasks, so all threads stay busy.
+std::vector<Tally> simulate(const Experiment& e, const RunControl& control = {});
+
+//! Tallies of samples [first, first + count) of every D0 value: the unit of work of a shard or rank.
+std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::int64_t count,
+                                  const RunControl& control = {});
+
+//! The instruction set the kernel dispatches to on this CPU: "avx512", "avx2" or "sse2".
+const char* kernel_isa();
+
+}  // namespace platoon

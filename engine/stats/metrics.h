@@ -1,0 +1,35 @@
+#pragma once
+//! The paper's three metrics (Algorithm 1's last line) with their sampling statistics.
+
+#include <cstdint>
+
+#include "stats/tally.h"
+
+namespace platoon {
+
+//! A mean with its standard error and a two-sided interval at the chosen confidence.
+struct Estimate {
+  double mean = 0, se = 0, lo = 0, hi = 0;
+};
+
+struct Metrics {
+  std::int64_t samples = 0;
+  std::int64_t colliding_samples = 0;
+  Estimate p_collision;               //!< P = CN / n, Wilson interval
+  Estimate expected_collisions;       //!< N = sum CS(i) / n, normal interval
+  Estimate severity;                  //!< S = sum severity(i) / n, non-colliding samples as 0
+  Estimate severity_given_collision;  //!< mean severity over colliding samples only
+  double hoeffding_epsilon = 0;       //!< eps with 2 exp(-2 n eps^2) = 1 - confidence, for P
+};
+
+//! Two-sided standard normal quantile for a confidence level, e.g. 1.95996 for 0.95.
+double normal_quantile_two_sided(double confidence);
+//! Wilson score interval of a proportion `successes / n`.
+Estimate wilson(std::int64_t successes, std::int64_t n, double confidence = 0.95);
+//! Metrics of a tally at the given confidence.
+Metrics summarize(const Tally& t, double confidence = 0.95);
+//! Samples Hoeffding's bound (the paper's eq. 12) needs for P{|X_n - X| > eps} <= delta, for a
+//! quantity with values in an interval of the given width (1 for P, N for the collision count).
+std::int64_t hoeffding_samples(double epsilon, double delta, double range = 1.0);
+
+}  // namespace platoon

@@ -1,0 +1,19 @@
+#include "stats/tally.h"
+
+#include <stdexcept>
+
+namespace platoon {
+
+void Tally::merge(const Tally& o) {
+  if (link_collisions.size() != o.link_collisions.size())
+    throw std::invalid_argument("Tally::merge: tallies of platoons of different sizes");
+  samples += o.samples;
+  collided += o.collided;
+  collisions += o.collisions;
+  collisions_sq += o.collisions_sq;
+  severity.merge(o.severity);
+  severity_sq.merge(o.severity_sq);
+  for (std::size_t l = 0; l < link_collisions.size(); ++l) link_collisions[l] += o.link_collisions[l];
+}
+
+}  // namespace platoon

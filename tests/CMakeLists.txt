@@ -1,0 +1,28 @@
+# Tests mirror engine/: tests/<folder>/*_test.cpp become one Catch2 executable per folder, test_<folder>.
+# A folder may hold a CMakeLists.txt of its own to add more (scripts, fixtures); it then calls
+# platoon_test_folder() itself.
+add_library(platoon_test_main STATIC test_main.cpp)
+target_link_libraries(platoon_test_main PUBLIC Catch2::Catch2)
+
+function(platoon_test_folder dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(srcs)
+    add_executable(test_${dir} ${srcs})
+    target_link_libraries(test_${dir} PRIVATE platoon_test_main platoon::sweep platoon_warnings)
+    target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(test_${dir} PRIVATE
+      PLATOON_BINARY="$<TARGET_FILE:platoon>"
+      PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      PLATOON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    add_dependencies(test_${dir} platoon)
+    catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/" PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+foreach(dir core model kernel stats stability io sweep cli regression)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  else()
+    platoon_test_folder(${dir})
+  endif()
+endforeach()
