@@ -11,9 +11,8 @@
 //! ValidationError naming the file, the field (a dotted path like `pmf.sigma`), the value and what
 //! is allowed. Range checks are model/validate.h's job, not these adapters'.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "model/scenario.h"
 
@@ -23,7 +22,8 @@ namespace platoon {
 Experiment experiment_from_json(const nlohmann::json& j, const std::string& where);
 
 //! The canonical JSON of an experiment: every field (the pmf's fields for its shape), keys in a
-//! fixed (sorted) order, D0 always a list, so `experiment_to_json(e).dump()` can be hashed as an id.
+//! fixed (sorted) order, D0 always a list, so `experiment_to_json(e).dump()` can be hashed as an
+//! id.
 nlohmann::json experiment_to_json(const Experiment& e);
 
 //! experiment_to_json(e).dump(): the text to hash for cache and job ids.

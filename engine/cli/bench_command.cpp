@@ -1,0 +1,134 @@
+//! `platoon bench`: vehicle-steps per second (samples x steps x followers / seconds) of the scalar
+//! reference and of the kernel on one thread and on all threads, for r = 0 (no coordination) and
+//! r = 1, 2, 3 at the paper's scenario (d = 6 m, D0 = 7.25 m/s^2); the median of --repeats runs.
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+
+#include "cli/command_registry.h"
+#include "cli/interrupt.h"
+#include "cli/logging.h"
+#include "core/parallel.h"
+#include "core/pmf.h"
+#include "kernel/reference.h"
+#include "kernel/simulate.h"
+#include "model/validate.h"
+
+namespace platoon::cli {
+
+namespace {
+
+struct BenchFlags {
+  std::int64_t samples = 4096;
+  std::int64_t reference_samples = 256;
+  int repeats = 3;
+  int threads = 0;
+  std::uint64_t seed = 1;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+//! Median over repeats of vehicle-steps per second of `body`, which simulates `samples` samples.
+template <class F>
+double rate(const Scenario& s, std::int64_t samples, int repeats, F&& body) {
+  const double work = static_cast<double>(samples) * static_cast<double>(s.steps()) * s.followers;
+  std::vector<double> rates;
+  for (int k = 0; k < repeats; ++k) {
+    if (interrupt_flag().load()) throw Cancelled();
+    const auto t0 = std::chrono::steady_clock::now();
+    body();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rates.push_back(work / std::max(sec, 1e-9));
+  }
+  return median(rates);
+}
+
+int bench(const BenchFlags& f) {
+  const auto bad = [](const std::string& flag, auto value, const std::string& allowed) {
+    throw FieldError(flag, "command line",
+                     fmt::format("--{} = {} is not allowed: {}", flag, value, allowed));
+  };
+  if (f.samples < 1 || f.samples > (std::int64_t{1} << 30))
+    bad("samples", f.samples, "samples must be in 1..2^30");
+  if (f.reference_samples < 1 || f.reference_samples > (std::int64_t{1} << 30))
+    bad("reference-samples", f.reference_samples, "reference-samples must be in 1..2^30");
+  if (f.repeats < 1 || f.repeats > 1000) bad("repeats", f.repeats, "repeats must be in 1..1000");
+  if (f.threads < 0 || f.threads > 4096)
+    bad("threads", f.threads, "threads must be in 1..4096 (0: all cores)");
+  const int all = f.threads > 0 ? f.threads : hardware_threads();
+  const double D0 = 7.25;
+
+  std::cout << fmt::format(
+      "# platoon bench: kernel ISA {}, {} threads (all), d = 6 m, D0 = {} m/s^2, "
+      "kernel {} samples, reference {} samples, median of {} repeats\n",
+      kernel_isa(), all, D0, f.samples, f.reference_samples, f.repeats);
+  std::cout << fmt::format(
+      "# rates in vehicle-steps per second (samples x steps x followers / s)\n");
+  std::cout << fmt::format("{:>2}  {:>12}  {:>12}  {:>12}  {:>14}  {:>12}\n", "r", "reference",
+                           "kernel 1T", fmt::format("kernel {}T", all), "kernel/ref 1T",
+                           "all/1 thread");
+  for (int r = 0; r <= 3; ++r) {
+    Scenario s;
+    s.d_m = 6.0;
+    s.coordination = r == 0 ? Coordination::none : Coordination::cacc;
+    s.r = std::max(r, 1);
+    Experiment e;
+    e.scenario = s;
+    e.D0_mps2 = {D0};
+    e.samples = f.samples;
+    e.seed = f.seed;
+    validate(e, "bench");
+    const Pmf pmf(s.decel);
+
+    volatile double sink = 0;
+    const double ref = rate(s, f.reference_samples, f.repeats, [&] {
+      double acc = 0;
+      for (std::int64_t i = 0; i < f.reference_samples; ++i)
+        acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(i)).rv_sum();
+      sink = sink + acc;
+    });
+    RunControl one;
+    one.threads = 1;
+    one.cancel = &interrupt_flag();
+    RunControl many = one;
+    many.threads = all;
+    // Enough tasks for every thread to stay busy (the split never changes the result).
+    many.chunk_samples = std::max<std::int64_t>(64, (f.samples / (8 * all)) / 64 * 64);
+    const double k1 =
+        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, one)[0].severity.value(); });
+    const double kn =
+        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, many)[0].severity.value(); });
+    std::cout << fmt::format("{:>2}  {:>12.3e}  {:>12.3e}  {:>12.3e}  {:>13.1f}x  {:>11.2f}x\n", r,
+                             ref, k1, kn, k1 / ref, kn / k1)
+              << std::flush;
+  }
+  std::cout << "# r = 0: no coordination (Table I baseline); r = 1: CACC; r >= 2: CACC+\n";
+  return 0;
+}
+
+RegisterCommand reg{
+    "bench", 90, [](CLI::App& app) -> std::function<int()> {
+      auto* cmd =
+          app.add_subcommand("bench", "vehicle-steps per second of the reference and the kernel");
+      auto f = std::make_shared<BenchFlags>();
+      cmd->add_option("--samples", f->samples, "kernel samples per measurement (4096)");
+      cmd->add_option("--reference-samples", f->reference_samples,
+                      "scalar reference samples per measurement (256)");
+      cmd->add_option("--repeats", f->repeats, "measurements per rate; the median is shown (3)");
+      cmd->add_option("--threads", f->threads, "threads of the 'all' column (default: all cores)");
+      cmd->add_option("--seed", f->seed, "seed of the generator (1)");
+      return [f] { return bench(*f); };
+    }};
+
+}  // namespace
+
+}  // namespace platoon::cli

@@ -1,0 +1,114 @@
+#include "cli/progress.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "cli/logging.h"
+
+namespace platoon::cli {
+
+Progress::Progress(std::string label, std::int64_t total, std::string unit)
+    : Progress(std::move(label), total, std::move(unit), isatty(STDERR_FILENO) == 1) {}
+
+Progress::Progress(std::string label, std::int64_t total, std::string unit, bool interactive,
+                   std::chrono::milliseconds log_interval)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      interactive_(interactive),
+      log_interval_(log_interval),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+Progress::~Progress() {
+  try {
+    finish();
+  } catch (...) {
+  }
+}
+
+std::int64_t Progress::done() const {
+  std::lock_guard lock(mutex_);
+  return done_;
+}
+
+std::string Progress::short_count(double x) {
+  const char* suffix[] = {"", "k", "M", "G", "T", "P"};
+  int k = 0;
+  while (std::abs(x) >= 1000 && k < 5) x /= 1000, ++k;
+  if (k == 0) return fmt::format("{:.0f}", x);
+  const int decimals = x < 10 ? 2 : x < 100 ? 1 : 0;
+  return fmt::format("{:.{}f}{}", x, decimals, suffix[k]);
+}
+
+std::string Progress::short_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const auto s = static_cast<std::int64_t>(std::llround(seconds));
+  if (s < 60) return fmt::format("{}s", s);
+  if (s < 3600) return fmt::format("{}m{:02}s", s / 60, s % 60);
+  return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
+}
+
+std::string Progress::render(std::int64_t done, double elapsed_s, bool with_bar) const {
+  const double frac =
+      total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
+  const double rate = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
+  const double left_s = rate > 0 ? static_cast<double>(total_ - done) / rate : NAN;
+  std::string bar;
+  if (with_bar) {
+    constexpr int width = 28;
+    const int full = static_cast<int>(frac * width);
+    bar = "[" + std::string(full, '#') + std::string(width - full, '.') + "] ";
+  }
+  return fmt::format("{}: {}{:5.1f}%  {}/{} {}  {}/s  {} left", label_, bar, 100 * frac,
+                     short_count(static_cast<double>(done)),
+                     short_count(static_cast<double>(total_)), unit_, short_count(rate),
+                     done >= total_ ? "0s" : short_duration(left_s));
+}
+
+void Progress::draw_locked(bool final_line) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (interactive_) {
+    if (final_line) {
+      if (drawn_) std::fputs("\r\033[K", stderr);  // leave the terminal clean for the table
+    } else {
+      std::fprintf(stderr, "\r\033[K%s", render(done_, elapsed, true).c_str());
+      drawn_ = true;
+    }
+    std::fflush(stderr);
+  } else if (auto log = spdlog::get(kLoggerName)) {
+    if (final_line)
+      log->info("{}: {} of {} {} done in {} ({}/s)", label_,
+                short_count(static_cast<double>(done_)), short_count(static_cast<double>(total_)),
+                unit_, short_duration(elapsed),
+                short_count(elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0));
+    else
+      log->info("{}", render(done_, elapsed, false));
+  }
+}
+
+void Progress::add(std::int64_t items) {
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
+  done_ += items;
+  const auto now = std::chrono::steady_clock::now();
+  const auto interval = interactive_ ? std::chrono::milliseconds(100) : log_interval_;
+  if (now - last_draw_ >= interval) {
+    last_draw_ = now;
+    draw_locked(false);
+  }
+}
+
+void Progress::finish() {
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  draw_locked(true);
+}
+
+}  // namespace platoon::cli

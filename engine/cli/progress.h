@@ -1,0 +1,52 @@
+#pragma once
+//! Progress of a long run on stderr: a bar (items done, rate, time left) redrawn in place when
+//! stderr is a terminal, a plain log line every few seconds otherwise. Thread-safe: add() may be
+//! called from worker threads (RunControl::on_samples_done). Generic: samples of a run, jobs of a
+//! sweep.
+
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace platoon::cli {
+
+class Progress {
+ public:
+  //! `label` prefixes every line ("run", "sweep"); `unit` names the items ("samples", "jobs").
+  //! `interactive` defaults to isatty(stderr).
+  Progress(std::string label, std::int64_t total, std::string unit = "samples");
+  Progress(std::string label, std::int64_t total, std::string unit, bool interactive,
+           std::chrono::milliseconds log_interval = std::chrono::seconds(5));
+  ~Progress();  //!< calls finish()
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  //! Records `items` more done; redraws at most every 100 ms (terminal) or `log_interval` (log).
+  void add(std::int64_t items);
+  //! Clears the bar (terminal) or logs the final line (log); idempotent.
+  void finish();
+  std::int64_t done() const;
+
+  //! "1.2k", "3.4M": short counts for the bar.
+  static std::string short_count(double x);
+  //! "42s", "3m05s", "2h10m".
+  static std::string short_duration(double seconds);
+  //! The line shown for a state (public for tests): label, bar or percent, counts, rate, time left.
+  std::string render(std::int64_t done, double elapsed_s, bool with_bar) const;
+
+ private:
+  void draw_locked(bool final_line);
+
+  std::string label_, unit_;
+  std::int64_t total_;
+  bool interactive_;
+  std::chrono::milliseconds log_interval_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+  std::int64_t done_ = 0;
+  bool finished_ = false;
+  bool drawn_ = false;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace platoon::cli

@@ -1,0 +1,21 @@
+#pragma once
+//! JSON adapters of the deceleration distribution (core/pmf.h's PmfSpec):
+//! {"shape": "normal", "lower", "upper", "count", "mean", "sigma"} | {"shape": "uniform", "lower",
+//! "upper", "count"} | {"shape": "table", "values", "probabilities"}. Missing keys keep the
+//! defaults.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/pmf.h"
+
+namespace platoon {
+
+//! Reads a pmf over `base` (whose values missing keys keep); `path` prefixes field names ("pmf").
+//! A key the shape does not use (e.g. "sigma" with "table") is an error.
+PmfSpec pmf_from_json(const nlohmann::json& j, const std::string& where,
+                      const std::string& path = "pmf", const PmfSpec& base = {});
+//! The canonical JSON of a pmf: its shape and exactly the fields that shape uses.
+nlohmann::json pmf_to_json(const PmfSpec& p);
+
+}  // namespace platoon

@@ -1,0 +1,45 @@
+#pragma once
+//! Always-on checks of an experiment before any work starts (issue 4): errors throw, legal but
+//! unwise values become warnings. Gains outside the string-stability region are stability/'s job.
+
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+#include "model/validation_error.h"
+
+namespace platoon {
+
+//! A ValidationError about one field: what() is "<where>: <detail>", and the parts stay readable so
+//! a caller can re-point the message (add a line number, say which flag gave the value).
+class FieldError : public ValidationError {
+ public:
+  FieldError(std::string field, std::string where, std::string detail)
+      : ValidationError(where + ": " + detail),
+        field_(std::move(field)),
+        where_(std::move(where)),
+        detail_(std::move(detail)) {}
+  //! The dotted path of the field, e.g. "pmf.sigma" or "D0[2]".
+  const std::string& field() const { return field_; }
+  const std::string& where() const { return where_; }
+  //! The message without its origin, e.g. "tau = -1 is not allowed: tau must be > 0 (s)".
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string field_, where_, detail_;
+};
+
+//! Largest n: the generator's sample counter and the tallies' integer sums stay exact below it.
+inline constexpr std::int64_t kMaxSamples = std::int64_t{1} << 40;
+//! Largest number of steps K = T/h a run may take.
+inline constexpr double kMaxSteps = 1e9;
+//! Largest platoon.
+inline constexpr int kMaxFollowers = 100000;
+
+//! Throws FieldError for the first rule the experiment breaks; `where` names its origin.
+void validate(const Experiment& e, const std::string& where);
+
+//! Legal but unwise choices, one readable sentence each (empty when there is nothing to say).
+std::vector<std::string> warnings(const Experiment& e);
+
+}  // namespace platoon
