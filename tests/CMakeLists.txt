@@ -4,17 +4,32 @@
 add_library(platoon_test_main STATIC test_main.cpp)
 target_link_libraries(platoon_test_main PUBLIC Catch2::Catch2)
 
+# Each folder links the lowest layer it tests: the core tests must build without JSON.
+set(platoon_test_lib_core platoon::core)
+set(platoon_test_lib_model platoon::core)
+set(platoon_test_lib_kernel platoon::core)
+set(platoon_test_lib_stats platoon::core)
+set(platoon_test_lib_stability platoon::core)
+set(platoon_test_lib_io platoon::io)
+set(platoon_test_lib_regression platoon::io)
+
 function(platoon_test_folder dir)
+  set(lib ${platoon_test_lib_${dir}})
+  if(NOT lib)
+    set(lib platoon::sweep)
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
   if(srcs)
     add_executable(test_${dir} ${srcs})
-    target_link_libraries(test_${dir} PRIVATE platoon_test_main platoon::sweep platoon_warnings)
+    target_link_libraries(test_${dir} PRIVATE platoon_test_main ${lib} platoon_warnings)
     target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(test_${dir} PRIVATE
       PLATOON_BINARY="$<TARGET_FILE:platoon>"
       PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       PLATOON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-    add_dependencies(test_${dir} platoon)
+    if(lib STREQUAL "platoon::sweep")
+      add_dependencies(test_${dir} platoon)  # these tests run the real binary
+    endif()
     catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/" PROPERTIES TIMEOUT 600)
   endif()
 endfunction()

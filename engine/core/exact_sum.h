@@ -12,6 +12,9 @@
 
 namespace platoon {
 
+__extension__ typedef __int128 Int128;            //!< GCC/Clang's 128-bit integer
+__extension__ typedef unsigned __int128 UInt128;
+
 class ExactSum {
  public:
   static constexpr double kScale = 0x1.0p40;  //!< resolution 2^-40 ~ 9.1e-13 per term
@@ -31,15 +34,15 @@ class ExactSum {
   static ExactSum from_string(const std::string& s);
 
  private:
-  static __int128 to_fixed(double x) {
+  static Int128 to_fixed(double x) {
     const double scaled = std::nearbyint(std::ldexp(x, 40));
     // |scaled| <= 2^80 fits: split into high and low 40-bit halves to convert without overflow.
     const double hi = std::trunc(std::ldexp(scaled, -40));
     const double lo = scaled - std::ldexp(hi, 40);
-    return (static_cast<__int128>(static_cast<std::int64_t>(hi)) << 40) +
-           static_cast<__int128>(static_cast<std::int64_t>(lo));
+    return (static_cast<Int128>(static_cast<std::int64_t>(hi)) << 40) +
+           static_cast<Int128>(static_cast<std::int64_t>(lo));
   }
-  __int128 v_ = 0;
+  Int128 v_ = 0;
 };
 
 }  // namespace platoon

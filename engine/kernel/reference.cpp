@@ -4,6 +4,7 @@
 #include "kernel/reference.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "model/control_law.h"
 #include "model/max_decel.h"
@@ -13,6 +14,13 @@ namespace platoon {
 
 SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0, std::uint64_t seed,
                                std::uint64_t sample) {
+  std::vector<double> D(s.followers);
+  for (int l = 1; l <= s.followers; ++l) D[l - 1] = max_decel(pmf, seed, sample, l);
+  return reference_platoon(s, D0, D);
+}
+
+SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<double>& D_followers,
+                                const StepObserver& observer) {
   const int N = s.followers;
   const std::int64_t K = s.steps();
   const StepConstants c = StepConstants::make(s.h_s, s.tau_s);
@@ -20,10 +28,12 @@ SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0, std
   const ControlLaw law{s.ka, s.kv, s.kp, s.d_m, s.hw_s};
 
   // Initial state: x_i = -i (d + hw v0), v_i = v0, a_i = 0; the paper's leader brakes from step 0.
+  if (static_cast<int>(D_followers.size()) != N)
+    throw std::invalid_argument("reference_platoon: one maximum deceleration per follower");
   std::vector<double> x(N + 1), v(N + 1, s.v0_mps), a(N + 1, 0.0), D(N + 1, D0);
   for (int i = 0; i <= N; ++i) x[i] = -i * (s.d_m + s.hw_s * s.v0_mps);
   if (!o.leader_lag) a[0] = s.v0_mps > 0 ? -D0 : 0.0;
-  for (int l = 1; l <= N; ++l) D[l] = max_decel(pmf, seed, sample, l);
+  for (int l = 1; l <= N; ++l) D[l] = D_followers[l - 1];
 
   std::vector<int> CS(N + 2, 0);  // CS[0] and CS[N + 1] stay 0: no vehicle there
   std::vector<double> RV(N + 1, 0.0);
@@ -90,6 +100,7 @@ SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0, std
         RV[l] = v[l] - v[l - 1];
       }
     }
+    if (observer) observer(k + 1, x, v, a);
   }
 
   SampleOutcome out;

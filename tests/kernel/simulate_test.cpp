@@ -1,0 +1,71 @@
+// Results do not depend on how the work is split: threads, batch size, chunk size, sample ranges.
+#include <catch2/catch.hpp>
+
+#include "kernel/reference.h"
+#include "kernel/simulate.h"
+
+using namespace platoon;
+
+namespace {
+
+Experiment small_experiment() {
+  Experiment e;
+  e.scenario.d_m = 2;
+  e.scenario.r = 2;
+  e.scenario.T_s = 20;
+  e.D0_mps2 = {6.25, 9.75};
+  e.samples = 700;
+  e.seed = 2024;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("tallies are bit-identical for any thread count, batch size and chunk size", "[simulate]") {
+  const Experiment e = small_experiment();
+  RunControl base;
+  base.threads = 1;
+  const std::vector<Tally> expected = simulate(e, base);
+  REQUIRE(expected[1].collided > 0);
+  for (int threads : {1, 2, 3})
+    for (int lanes : {1, 8, 64, 100})
+      for (std::int64_t chunk : {64, 333, 5000}) {
+        RunControl c;
+        c.threads = threads;
+        c.lanes = lanes;
+        c.chunk_samples = chunk;
+        INFO("threads " << threads << " lanes " << lanes << " chunk " << chunk);
+        REQUIRE(simulate(e, c) == expected);
+      }
+}
+
+TEST_CASE("sample ranges merge into the whole: the unit of shards and ranks", "[simulate]") {
+  const Experiment e = small_experiment();
+  const std::vector<Tally> whole = simulate(e);
+  std::vector<Tally> parts = simulate_range(e, 0, 123);
+  const std::vector<Tally> rest = simulate_range(e, 123, e.samples - 123);
+  for (std::size_t p = 0; p < parts.size(); ++p) parts[p].merge(rest[p]);
+  CHECK(parts == whole);
+}
+
+TEST_CASE("the kernel's tally equals one built from reference samples", "[simulate]") {
+  const Experiment e = small_experiment();
+  const Pmf pmf(e.scenario.decel);
+  const std::vector<Tally> got = simulate(e);
+  for (std::size_t p = 0; p < e.D0_mps2.size(); ++p) {
+    Tally t(e.scenario.followers);
+    for (std::int64_t i = 0; i < e.samples; ++i) {
+      const SampleOutcome o = reference_sample(e.scenario, pmf, e.D0_mps2[p], e.seed, static_cast<std::uint64_t>(i));
+      for (std::size_t l = 0; l < o.collided.size(); ++l) t.link_collisions[l] += o.collided[l];
+      t.add_sample(o.collisions(), o.severity());
+    }
+    CHECK(t == got[p]);
+  }
+}
+
+TEST_CASE("a set cancel flag makes simulate throw Cancelled", "[simulate]") {
+  std::atomic<bool> cancel{true};
+  RunControl c;
+  c.cancel = &cancel;
+  CHECK_THROWS_AS(simulate(small_experiment(), c), Cancelled);
+}
