@@ -1,0 +1,152 @@
+#include "sweep/aggregator.h"
+
+#include <fmt/format.h>
+
+#include "core/version.h"
+#include "io/atomic_file.h"
+#include "io/json_text.h"
+#include "io/provenance.h"
+#include "sweep/sweep_log.h"
+
+namespace platoon {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> sweep_table_columns() {
+  std::vector<std::string> c = {"job_id", "job_index"};
+  for (auto& name : experiment_table_columns()) c.push_back(name);
+  for (const char* name : {"gains_in_stability_region", "stability_lhs1", "stability_lhs2"})
+    c.push_back(name);
+  return c;
+}
+
+CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records) {
+  CsvTable table(sweep_table_columns());
+  for (const auto& rec : records) {
+    const SweepJob& job = plan.jobs.at(rec.index);
+    const CsvTable part = experiment_table(job.experiment, rec.tallies);
+    const JobStability& st = rec.stability;
+    for (const auto& cells : part.rows()) {
+      std::vector<std::string> row = {job.id, std::to_string(job.index)};
+      row.insert(row.end(), cells.begin(), cells.end());
+      row.push_back(st.applicable ? (st.inside ? "true" : "false") : "");
+      row.push_back(st.applicable ? CsvTable::number(st.lhs1) : "");
+      row.push_back(st.applicable ? CsvTable::number(st.lhs2) : "");
+      table.add_row(std::move(row));
+    }
+  }
+  return table;
+}
+
+namespace {
+
+//! A CSV cell back as JSON: numbers as numbers, true/false as booleans, "" and NA as null.
+nlohmann::json cell_json(const std::string& cell) {
+  if (cell.empty() || cell == "NA") return nullptr;
+  if (cell == "true") return true;
+  if (cell == "false") return false;
+  char* end = nullptr;
+  const double x = std::strtod(cell.c_str(), &end);
+  if (end && *end == '\0' && end != cell.c_str()) {
+    if (cell.find_first_of(".eE") == std::string::npos) {
+      try {
+        return std::stoll(cell);
+      } catch (...) {
+      }
+    }
+    return x;
+  }
+  return cell;
+}
+
+nlohmann::json table_json(const CsvTable& t, const std::string& file) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : t.rows()) {
+    nlohmann::json row = nlohmann::json::array();
+    for (const auto& c : r) row.push_back(cell_json(c));
+    rows.push_back(std::move(row));
+  }
+  return {{"file", file}, {"columns", t.columns()}, {"rows", rows}};
+}
+
+}  // namespace
+
+AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<JobRecord>& records,
+                                    const ResultLayout& layout, const AggregateOptions& options) {
+  AggregateResult out;
+  const fs::path dir = layout.sweep_dir();
+  const CsvTable table = sweep_table(plan, records);
+  out.table_csv = dir / "table.csv";
+  write_file_atomically(out.table_csv.string(), table.to_string());
+
+  nlohmann::json tables = {{"table", table_json(table, "table.csv")}};
+  if (plan.spec.wants("table1_comparison")) {
+    std::optional<fs::path> ref = options.reference_file;
+    if (!ref) ref = find_reference_file(options.sweep_file, "paper_table1.json");
+    std::string why;
+    if (!ref) {
+      sweep_log().warn(
+          "table1_comparison: reference/paper_table1.json not found (set PLATOON_REFERENCE_DIR); "
+          "the comparison with the paper is skipped");
+    } else if (!fs::is_regular_file(*ref)) {
+      sweep_log().warn("table1_comparison: {} not found; the comparison with the paper is skipped",
+                       ref->string());
+    } else {
+      const nlohmann::json reference =
+          parse_json_text(read_text_file(ref->string()), ref->string());
+      out.table1 = compare_table1(plan, records, reference, ref->string(), &why);
+      if (!out.table1) {
+        sweep_log().warn("table1_comparison skipped: {}", why);
+      } else {
+        const CsvTable ct = comparison_table(*out.table1);
+        write_file_atomically((dir / "comparison.csv").string(), ct.to_string());
+        write_file_atomically((dir / "comparison.md").string(), comparison_markdown(*out.table1));
+        nlohmann::json cj = comparison_to_json(*out.table1);
+        cj["file"] = "comparison.csv";
+        tables["table1_comparison"] = cj;
+        const auto& t1 = *out.table1;
+        if (t1.all_pass())
+          sweep_log().info("table1_comparison: all {} values within {} combined se of the paper's",
+                           t1.entries.size(), kTable1Tolerance);
+        else
+          sweep_log().warn(
+              "table1_comparison: {} of {} values within {} combined se of the paper's (see {})",
+              t1.passed(), t1.entries.size(), kTable1Tolerance, (dir / "comparison.md").string());
+      }
+    }
+  }
+
+  nlohmann::json jobs = nlohmann::json::array();
+  for (const auto& rec : records) {
+    const SweepJob& job = plan.jobs.at(rec.index);
+    jobs.push_back({{"index", job.index},
+                    {"id", job.id},
+                    {"label", job.label()},
+                    {"varying", job.varying},
+                    {"file", fmt::format("jobs/{}.json", job.id)},
+                    {"reused", rec.reused},
+                    {"experiment", job.canonical},
+                    {"semantics", semantics_name(job.experiment.scenario.options)},
+                    {"stability", job_stability_to_json(rec.stability, job.experiment)},
+                    {"provenance", rec.provenance}});
+  }
+  RunInfo info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), 0);
+  finish_run(info);
+  const nlohmann::json summary = {{"schema_version", kSchemaVersion},
+                                  {"model_version", kModelVersion},
+                                  {"provenance", provenance_to_json(info)},
+                                  {"sweep_file", options.sweep_file.string()},
+                                  {"name", plan.spec.name},
+                                  {"description", plan.spec.description},
+                                  {"outputs", plan.spec.outputs},
+                                  {"varying_fields", plan.spec.varying_fields()},
+                                  {"sweep", plan.spec.source},
+                                  {"complete", records.size() == plan.jobs.size()},
+                                  {"jobs", jobs},
+                                  {"tables", tables}};
+  out.summary_json = dir / "summary.json";
+  write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
+  return out;
+}
+
+}  // namespace platoon

@@ -1,0 +1,43 @@
+#pragma once
+//! The planner: a sweep expanded into jobs, each one experiment over the sweep's D0 list, with a
+//! stable id (job_id.h). The job list is the unit a runner, a shard or an MPI rank divides.
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+#include "sweep/sweep_spec.h"
+
+namespace platoon {
+
+struct SweepJob {
+  std::size_t index = 0;  //!< position in the plan (the product's order, first axis slowest)
+  std::string id;         //!< job_id(experiment)
+  Experiment experiment;
+  nlohmann::json canonical;  //!< experiment_to_json(experiment)
+  nlohmann::json
+      varying;  //!< {field: value} of the axes and groups (D0 excluded), canonical values
+  //! "r=2 d=4" (the varying fields), or "base" for a sweep without axes.
+  std::string label() const;
+};
+
+struct SweepPlan {
+  SweepSpec spec;
+  std::vector<SweepJob> jobs;
+  //! Samples of all jobs together (samples x D0 values, summed).
+  std::int64_t total_samples() const;
+};
+
+//! Expands the sweep; every job's experiment is read and validated (errors name the axis or group
+//! that set the bad value and the file); two jobs with the same id are a ValidationError.
+SweepPlan plan_sweep(const SweepSpec& spec);
+
+//! The jobs of shard i of K (0 <= i < K): those with index % K == i.
+std::vector<std::size_t> shard_jobs(const SweepPlan& plan, int shard_index, int shard_count);
+
+//! One line per job for --dry-run: index, id, the varying fields and D0 count.
+std::string describe_plan(const SweepPlan& plan);
+
+}  // namespace platoon
