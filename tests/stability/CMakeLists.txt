@@ -1,0 +1,18 @@
+# Two executables, because the region and |rH| tests must build against platoon::core alone (no
+# JSON), while the sweep and CLI tests need platoon::sweep and the `platoon` binary.
+function(platoon_stability_test name lib)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE platoon_test_main ${lib} platoon_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    PLATOON_BINARY="$<TARGET_FILE:platoon>"
+    PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLATOON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  catch_discover_tests(${name} TEST_PREFIX "stability/" PROPERTIES TIMEOUT 600)
+endfunction()
+
+platoon_stability_test(test_stability platoon::core
+  string_stability_region_test.cpp transfer_function_test.cpp)
+platoon_stability_test(test_stability_sweep platoon::sweep stability_sweep_test.cpp)
+add_dependencies(test_stability_sweep platoon)  # the CLI test runs the real binary
