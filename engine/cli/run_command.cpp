@@ -75,8 +75,7 @@ int choice(const std::string& flag, const std::string& value,
 
 //! An integer flag that may be written 20000, 2e4 or 1e6.
 std::int64_t parse_count(const std::string& flag, const std::string& text, std::int64_t lo,
-                         std::int64_t hi) {
-  const std::string allowed = fmt::format("an integer in {}..{}", lo, hi);
+                         std::int64_t hi, const std::string& allowed) {
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(text.c_str(), &end, 10);
@@ -239,7 +238,9 @@ Experiment build_experiment(const RunFlags& f, std::string& where, std::string& 
   set("h", s.h_s, f.h);
   set("D0", e.D0_mps2, f.D0);
   if (f.given("samples")) {
-    e.samples = parse_count("samples", f.samples, 1, kMaxSamples);
+    e.samples =
+        parse_count("samples", f.samples, 1, kMaxSamples,
+                    fmt::format("samples (n) must be an integer in 1..2^40 ({})", kMaxSamples));
     origins["samples"] = "command line (--samples)";
   }
   if (f.given("seed")) {
