@@ -1,0 +1,124 @@
+//! `platoon merge DIR... --into results/<sweep> --sweep sweeps/<sweep>.json`: gathers the job
+//! files written by shards (`platoon sweep FILE --shard i/K`, e.g. the tasks of a job array) into
+//! one sweep folder and writes the same table.csv, summary.json, comparisons and figures as a
+//! single run of the sweep (docs/CLUSTER.md).
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "cli/interrupt.h"
+#include "cli/logging.h"
+#include "io/json_text.h"
+#include "kernel/simulate.h"
+#include "model/validation_error.h"
+#include "sweep/aggregator.h"
+#include "sweep/figure_script.h"
+#include "sweep/shard_merge.h"
+#include "sweep/sweep_plan.h"
+#include "sweep/sweep_spec.h"
+
+namespace platoon::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPython = "/usr/bin/python3";
+constexpr std::size_t kMissingListed = 10;
+
+struct MergeFlags {
+  std::vector<std::string> dirs;
+  std::string into;
+  std::string sweep_file;
+  bool no_figures = false;
+};
+
+int draw_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
+  auto log = spdlog::get(kLoggerName);
+  const auto script = find_source_file(sweep_file, "scripts/plot_figures.py");
+  if (!script || !fs::exists(kPython)) {
+    log->warn("scripts/plot_figures.py or {} not found: no figures drawn", kPython);
+    return 0;
+  }
+  const int rc = run_figure_script(kPython, *script, sweep_dir);
+  if (interrupt_flag().load()) throw Cancelled();
+  if (rc != 0) {
+    log->error("{} {} {} failed with exit status {}", kPython, script->string(), sweep_dir.string(),
+               rc);
+    return 1;
+  }
+  log->info("figures in {}", (sweep_dir / "figures").string());
+  return 0;
+}
+
+int run(const MergeFlags& f) {
+  auto log = spdlog::get(kLoggerName);
+  const nlohmann::json j = parse_json_text(read_text_file(f.sweep_file), f.sweep_file);
+  if (sweep_kind(j, f.sweep_file) == "stability")
+    throw FieldError("sweep", f.sweep_file,
+                     fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
+  const SweepPlan plan = plan_sweep(load_sweep_file(f.sweep_file));
+  for (const auto& d : f.dirs)
+    if (!fs::is_directory(d))
+      throw FieldError("dirs", "command line", fmt::format("{} is not a folder", d));
+  ResultLayout layout;
+  try {
+    layout = layout_for_sweep_dir(f.into);
+  } catch (const std::invalid_argument& e) {
+    throw FieldError("into", "command line", e.what());
+  }
+  std::vector<fs::path> dirs(f.dirs.begin(), f.dirs.end());
+  const ShardMergeResult m = merge_shard_outputs(plan, dirs, layout);
+  if (!m.missing.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < m.missing.size() && k < kMissingListed; ++k) {
+      const SweepJob& job = plan.jobs[m.missing[k]];
+      list += fmt::format("\n  job {} ({}, {})", job.index, job.label(), job.id);
+    }
+    if (m.missing.size() > kMissingListed)
+      list += fmt::format("\n  ... and {} more", m.missing.size() - kMissingListed);
+    log->error(
+        "{} of {} job(s) of sweep {} have no trustworthy result in the folders given or in {}:{}\n"
+        "run their shards again (or `platoon sweep {} --results {}`, which computes only those)",
+        m.missing.size(), plan.jobs.size(), plan.spec.name, layout.sweep_dir().string(), list,
+        f.sweep_file, layout.results_dir.string());
+    return 1;
+  }
+  log->info("merge {}: {} job(s), {} copied from {} folder(s), {} already in {}", plan.spec.name,
+            plan.jobs.size(), m.copied, dirs.size(), m.already_there, layout.sweep_dir().string());
+  if (layout.sweep != plan.spec.name)
+    log->warn("--into {} is not named after the sweep ({}): `platoon sweep` would write results/{}",
+              f.into, plan.spec.name, plan.spec.name);
+  AggregateOptions agg;
+  agg.sweep_file = f.sweep_file;
+  const AggregateResult out = write_sweep_outputs(plan, m.records, layout, agg);
+  log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
+  return f.no_figures ? 0 : draw_figures(f.sweep_file, layout.sweep_dir());
+}
+
+RegisterCommand reg{
+    "merge", 25, [](CLI::App& app) -> std::function<int()> {
+      auto* cmd = app.add_subcommand(
+          "merge", "gather the job files of shards (sweep --shard i/K) into one table and summary");
+      auto f = std::make_shared<MergeFlags>();
+      cmd->add_option(
+             "dirs", f->dirs,
+             "shard outputs: results folders (with <sweep>/jobs/), sweep folders or jobs folders")
+          ->required();
+      cmd->add_option("--into", f->into, "the sweep folder to write, e.g. results/<sweep>")
+          ->required();
+      cmd->add_option("--sweep", f->sweep_file,
+                      "the sweep file the shards ran (sweeps/<sweep>.json)")
+          ->required();
+      cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
+      return [f] { return run(*f); };
+    }};
+
+}  // namespace
+
+}  // namespace platoon::cli
