@@ -5,7 +5,9 @@
 //! freezing are masks (0/1 doubles) selected per lane, the controller, integrator and options are
 //! template parameters fixed once per batch, and the step loop allocates nothing and calls nothing
 //! virtual. The step loop is compiled once per instruction set (batch_kernel_<isa>.cpp) and chosen
-//! at run time. Results are bit-identical to kernel/reference.h on every ISA (-ffp-contract=off).
+//! at run time. Every ISA gives the same bits (-ffp-contract=off). Against kernel/reference.h, the
+//! collision flags are identical and impact speeds agree to ~1e-14: the kernel runs the paper's RK4
+//! in its closed form (model/vehicle_dynamics.h), the reference the literal k1..k4.
 
 #include <cstdint>
 #include <vector>

@@ -1,9 +1,9 @@
 // The step loop of the batch kernel, included by batch_kernel_<isa>.cpp once per instruction set.
 // The includer defines PLATOON_KERNEL_NS (a namespace private to that ISA) and PLATOON_KERNEL_ENTRY.
 // Each lane loop is one iteration per sample with no lane-dependent branches: collisions, freezing
-// and stopping are selects, and the controller / integrator / options are template parameters.
+// and stopping are selects; the controller, the number of predecessor terms, the integrator and the
+// options are template parameters, fixed before the loops start.
 #include <cstdint>
-#include <limits>
 
 #include "kernel/batch_kernel.h"
 #include "model/control_law.h"
@@ -17,114 +17,166 @@ template <Integrator I>
 PLATOON_INLINE void lagged(const StepConstants& c, double x, double v, double a, double ub, double& xn,
                            double& vn, double& an) {
   if constexpr (I == Integrator::paper)
-    lag_step_paper(c, x, v, a, ub, xn, vn, an);
+    lag_step_paper_closed_form(c, x, v, a, ub, xn, vn, an);
   else
     lag_step_exact(c, x, v, a, ub, xn, vn, an);
 }
 
-template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
-void step_loop(const KernelConfig& k, BatchState& s) {
+//! After vehicle i moved, follower i + 1 (moved already) may hit it: the pair (i + 1, i) at k + 1.
+//! A first hit sets CS and RV; RV was 0 until then, so adding is setting.
+#define PLATOON_CHECK_PAIR(j, x_new, v_new)                              \
+  do {                                                                  \
+    const bool hit = (cs_behind == 0.0) & (xb[j] >= (x_new));           \
+    csb[j] = cs_behind + (hit ? 1.0 : 0.0);                             \
+    rvb[j] = rvb[j] + (hit ? vb[j] - (v_new) : 0.0);                    \
+  } while (0)
+
+//! Moves follower i one step. M > 0: the law has M predecessor terms (unrolled); M = -1: the
+//! command was summed into s.u beforehand (any number of terms); coordination none: M = 0.
+template <Coordination C, Integrator I, bool Stop, int M>
+void follower_row(const KernelConfig& k, BatchState& s, int i) {
   const int L = s.lanes;
-  const int N = k.followers;
   const StepConstants c = k.step;
-  const double ka = k.ka, kv = k.kv, kp = k.kp, D0 = k.D0_mps2;
+  const double ka = k.ka, kv = k.kv, kp = k.kp;
+  double* __restrict xi = s.row(s.x, i);
+  double* __restrict vi = s.row(s.v, i);
+  double* __restrict ai = s.row(s.a, i);
+  const double* __restrict Di = s.row(s.D, i);
+  const double* __restrict csi = s.row(s.cs, i);
+  double* __restrict csb = s.row(s.cs, i + 1);  // the pair behind, which also freezes i
+  double* __restrict rvb = s.row(s.rv, i + 1);
+  const double* __restrict xb = s.row(s.x, i + 1);
+  const double* __restrict vb = s.row(s.v, i + 1);
   double* __restrict u = s.u.data();
 
-  for (std::int64_t step = 0; step < k.steps; ++step) {
-    // Followers back to front: vehicle i reads its predecessors' step-k state, which is still in
-    // place because they are updated after it (a Jacobi update without a copy). Right after
-    // vehicle i moves, the pair (i + 1, i) is checked: both are then at step k + 1.
-    for (int i = N; i >= 0; --i) {
-      double* __restrict xi = s.row(s.x, i);
-      double* __restrict vi = s.row(s.v, i);
-      double* __restrict ai = s.row(s.a, i);
-      const double* __restrict Di = s.row(s.D, i);
-      const double* __restrict csi = s.row(s.cs, i);
-      double* __restrict csb = s.row(s.cs, i + 1);  // pair (i + 1, i), also freezes i
-      double* __restrict rvb = s.row(s.rv, i + 1);
-      const double* __restrict xb = s.row(s.x, i + 1);
-      const double* __restrict vb = s.row(s.v, i + 1);
-
-      if (i > 0 && C == Coordination::cacc) {
-        const int m = k.r < i ? k.r : i;
-        for (int q = 1; q <= m; ++q) {
-          const double* __restrict xp = s.row(s.x, i - q);
-          const double* __restrict vp = s.row(s.v, i - q);
-          const double* __restrict ap = s.row(s.a, i - q);
-          const double dq = k.spacing_m[q], qhw = k.headway_s[q];
-          if (q == 1) {
+  constexpr int P = M > 0 ? M : 1;
+  const double* xp[P];
+  const double* vp[P];
+  const double* ap[P];
+  double dq[P], qhw[P];
+  if constexpr (M > 0) {
+    for (int q = 0; q < M; ++q) {
+      xp[q] = s.row(s.x, i - q - 1);
+      vp[q] = s.row(s.v, i - q - 1);
+      ap[q] = s.row(s.a, i - q - 1);
+      dq[q] = k.spacing_m[q + 1];
+      qhw[q] = k.headway_s[q + 1];
+    }
+  } else if constexpr (M < 0) {
+    const int m = k.r < i ? k.r : i;
+    for (int q = 1; q <= m; ++q) {
+      const double* __restrict xq = s.row(s.x, i - q);
+      const double* __restrict vq = s.row(s.v, i - q);
+      const double* __restrict aq = s.row(s.a, i - q);
+      const double d_q = k.spacing_m[q], hw_q = k.headway_s[q];
+      if (q == 1) {
 #pragma omp simd
-            for (int j = 0; j < L; ++j)
-              u[j] = 0.0 + ControlLaw::term(ka, kv, kp, dq, qhw, xi[j], vi[j], xp[j], vp[j], ap[j]);
-          } else {
-#pragma omp simd
-            for (int j = 0; j < L; ++j)
-              u[j] += ControlLaw::term(ka, kv, kp, dq, qhw, xi[j], vi[j], xp[j], vp[j], ap[j]);
-          }
-        }
-      }
-
-      if (i > 0) {
-#pragma omp simd
-        for (int j = 0; j < L; ++j) {
-          const double x = xi[j], v = vi[j], cs_behind = csb[j];
-          const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
-          double ub, xn, vn, an;
-          if constexpr (C == Coordination::none) {
-            ub = -Di[j];
-            direct_step(I, c, x, v, ub, xn, vn);
-            an = ub;
-          } else {
-            ub = saturate(u[j], Di[j]);
-            lagged<I>(c, x, v, ai[j], ub, xn, vn, an);
-          }
-          if constexpr (Stop) {
-            const bool at_rest = (v <= 0) & (ub <= 0);
-            const bool stops = at_rest | (vn < 0);
-            xn = at_rest ? x : xn;
-            vn = stops ? 0.0 : vn;
-            an = stops ? 0.0 : an;
-          }
-          const double x_new = frozen ? x : xn;
-          const double v_new = frozen ? 0.0 : vn;
-          xi[j] = x_new;
-          vi[j] = v_new;
-          ai[j] = frozen ? 0.0 : an;
-          // A first hit of follower i + 1 on vehicle i; its RV was 0 until now, so adding is setting.
-          const bool hit = (cs_behind == 0.0) & (xb[j] >= x_new);
-          csb[j] = cs_behind + (hit ? 1.0 : 0.0);
-          rvb[j] = rvb[j] + (hit ? vb[j] - v_new : 0.0);
-        }
+        for (int j = 0; j < L; ++j) u[j] = 0.0 + ControlLaw::term(ka, kv, kp, d_q, hw_q, xi[j], vi[j], xq[j], vq[j], aq[j]);
       } else {
 #pragma omp simd
-        for (int j = 0; j < L; ++j) {
-          const double x = xi[j], v = vi[j], cs_behind = csb[j];
-          const bool frozen = cs_behind != 0.0;
-          double xn, vn, an;
-          if constexpr (!LeaderLag) {
-            direct_step(I, c, x, v, ai[j], xn, vn);
-            vn = 0.0 < vn ? vn : 0.0;
-            an = vn > 0 ? -D0 : 0.0;
-          } else {
-            lagged<I>(c, x, v, ai[j], -D0, xn, vn, an);
-            const bool at_rest = v <= 0;
-            const bool stops = at_rest | (vn <= 0);
-            xn = at_rest ? x : xn;
-            vn = stops ? 0.0 : vn;
-            an = stops ? 0.0 : an;
-          }
-          const double x_new = frozen ? x : xn;
-          const double v_new = frozen ? 0.0 : vn;
-          xi[j] = x_new;
-          vi[j] = v_new;
-          ai[j] = frozen ? 0.0 : an;
-          // A first hit of follower i + 1 on vehicle i; its RV was 0 until now, so adding is setting.
-          const bool hit = (cs_behind == 0.0) & (xb[j] >= x_new);
-          csb[j] = cs_behind + (hit ? 1.0 : 0.0);
-          rvb[j] = rvb[j] + (hit ? vb[j] - v_new : 0.0);
+        for (int j = 0; j < L; ++j) u[j] += ControlLaw::term(ka, kv, kp, d_q, hw_q, xi[j], vi[j], xq[j], vq[j], aq[j]);
+      }
+    }
+  }
+
+#pragma omp simd
+  for (int j = 0; j < L; ++j) {
+    const double x = xi[j], v = vi[j], cs_behind = csb[j];
+    const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
+    double ub, xn, vn, an;
+    if constexpr (C == Coordination::none) {
+      ub = -Di[j];  // full braking, no lag
+      direct_step(I, c, x, v, ub, xn, vn);
+      an = ub;
+    } else {
+      double command;
+      if constexpr (M > 0) {
+        command = 0.0;  // the same sum, in the same order, as the reference
+        for (int q = 0; q < M; ++q)
+          command += ControlLaw::term(ka, kv, kp, dq[q], qhw[q], x, v, xp[q][j], vp[q][j], ap[q][j]);
+      } else {
+        command = u[j];
+      }
+      ub = saturate(command, Di[j]);
+      lagged<I>(c, x, v, ai[j], ub, xn, vn, an);
+    }
+    if constexpr (Stop) {  // followers_stop_at_rest
+      const bool at_rest = (v <= 0) & (ub <= 0);
+      const bool stops = at_rest | (vn < 0);
+      xn = at_rest ? x : xn;
+      vn = stops ? 0.0 : vn;
+      an = stops ? 0.0 : an;
+    }
+    const double x_new = frozen ? x : xn;
+    const double v_new = frozen ? 0.0 : vn;
+    xi[j] = x_new;
+    vi[j] = v_new;
+    ai[j] = frozen ? 0.0 : an;
+    PLATOON_CHECK_PAIR(j, x_new, v_new);
+  }
+}
+
+//! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag.
+template <Integrator I, bool LeaderLag>
+void leader_row(const KernelConfig& k, BatchState& s) {
+  const int L = s.lanes;
+  const StepConstants c = k.step;
+  const double D0 = k.D0_mps2;
+  double* __restrict xi = s.row(s.x, 0);
+  double* __restrict vi = s.row(s.v, 0);
+  double* __restrict ai = s.row(s.a, 0);
+  double* __restrict csb = s.row(s.cs, 1);
+  double* __restrict rvb = s.row(s.rv, 1);
+  const double* __restrict xb = s.row(s.x, 1);
+  const double* __restrict vb = s.row(s.v, 1);
+#pragma omp simd
+  for (int j = 0; j < L; ++j) {
+    const double x = xi[j], v = vi[j], cs_behind = csb[j];
+    const bool frozen = cs_behind != 0.0;
+    double xn, vn, an;
+    if constexpr (!LeaderLag) {
+      direct_step(I, c, x, v, ai[j], xn, vn);
+      vn = 0.0 < vn ? vn : 0.0;  // max(0, v + a h)
+      an = vn > 0 ? -D0 : 0.0;
+    } else {
+      lagged<I>(c, x, v, ai[j], -D0, xn, vn, an);
+      const bool at_rest = v <= 0;
+      const bool stops = at_rest | (vn <= 0);
+      xn = at_rest ? x : xn;
+      vn = stops ? 0.0 : vn;
+      an = stops ? 0.0 : an;
+    }
+    const double x_new = frozen ? x : xn;
+    const double v_new = frozen ? 0.0 : vn;
+    xi[j] = x_new;
+    vi[j] = v_new;
+    ai[j] = frozen ? 0.0 : an;
+    PLATOON_CHECK_PAIR(j, x_new, v_new);
+  }
+}
+
+#undef PLATOON_CHECK_PAIR
+
+template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
+void step_loop(const KernelConfig& k, BatchState& s) {
+  const int N = k.followers;
+  for (std::int64_t step = 0; step < k.steps; ++step) {
+    // Back to front: follower i reads its predecessors' step-k state, still in place because they
+    // move after it (a Jacobi update without a copy); right after i moves, the pair (i + 1, i) is
+    // checked, both vehicles then being at step k + 1.
+    for (int i = N; i >= 1; --i) {
+      if constexpr (C == Coordination::none) {
+        follower_row<C, I, Stop, 0>(k, s, i);
+      } else {
+        switch (k.r < i ? k.r : i) {
+          case 1: follower_row<C, I, Stop, 1>(k, s, i); break;
+          case 2: follower_row<C, I, Stop, 2>(k, s, i); break;
+          case 3: follower_row<C, I, Stop, 3>(k, s, i); break;
+          default: follower_row<C, I, Stop, -1>(k, s, i); break;
         }
       }
     }
+    leader_row<I, LeaderLag>(k, s);
   }
 }
 

@@ -2,7 +2,7 @@
 //! One emergency-braking experiment's parameters: a plain struct whose defaults are the paper's.
 //!
 //! Symbols follow the paper (Section IV) and MODEL.md; units are in the member names. JSON lives in
-//! io/scenario_json.h, validation in model/validate.h: this header knows neither.
+//! io/experiment_json.h, validation in model/validate.h: this header knows neither.
 
 #include <cstdint>
 #include <string>

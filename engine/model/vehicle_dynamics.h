@@ -19,6 +19,7 @@ namespace platoon {
 struct StepConstants {
   double h = 0, half_h = 0, sixth_h = 0, half_h2 = 0;
   double inv_tau = 0;
+  double rk4_gain = 0;  //!< z - z^2/2 + z^3/6 - z^4/24, z = h/tau: the paper's RK4 in closed form
   double decay = 0;     //!< e^{-h/tau}
   double v_gain = 0;    //!< tau (1 - e^{-h/tau})
   double x_gain = 0;    //!< tau (h - tau (1 - e^{-h/tau}))
@@ -30,6 +31,8 @@ struct StepConstants {
     c.sixth_h = h_s / 6.0;
     c.half_h2 = 0.5 * h_s * h_s;
     c.inv_tau = 1.0 / tau_s;
+    const double z = h_s / tau_s;
+    c.rk4_gain = z * (1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0)));
     const double one_minus_decay = -std::expm1(-h_s / tau_s);
     c.decay = 1.0 - one_minus_decay;
     c.v_gain = tau_s * one_minus_decay;
@@ -48,6 +51,17 @@ PLATOON_INLINE void lag_step_paper(const StepConstants& c, double x, double v, d
   x_new = x + v * c.h;
   v_new = v + a * c.h;
   a_new = a + c.sixth_h * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+//! The same step as lag_step_paper in closed form: RK4 on the linear lag with ub held is
+//! a' = a + (ub - a)(z - z^2/2 + z^3/6 - z^4/24). Equal in exact arithmetic, a few ulps apart in
+//! floating point, and four operations instead of twenty: what the batch kernel runs. The
+//! reference keeps the literal k1..k4, and the tests hold the two together.
+PLATOON_INLINE void lag_step_paper_closed_form(const StepConstants& c, double x, double v, double a,
+                                               double ub, double& x_new, double& v_new, double& a_new) {
+  x_new = x + v * c.h;
+  v_new = v + a * c.h;
+  a_new = a + (ub - a) * c.rk4_gain;
 }
 
 //! The exact (zero-order-hold) step of a lagged vehicle under a held command ub.

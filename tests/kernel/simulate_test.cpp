@@ -1,4 +1,6 @@
 // Results do not depend on how the work is split: threads, batch size, chunk size, sample ranges.
+#include <cmath>
+
 #include <catch2/catch.hpp>
 
 #include "kernel/reference.h"
@@ -59,7 +61,14 @@ TEST_CASE("the kernel's tally equals one built from reference samples", "[simula
       for (std::size_t l = 0; l < o.collided.size(); ++l) t.link_collisions[l] += o.collided[l];
       t.add_sample(o.collisions(), o.severity());
     }
-    CHECK(t == got[p]);
+    // Counts exactly; severities to rounding (the kernel runs the paper's RK4 in closed form).
+    CHECK(t.samples == got[p].samples);
+    CHECK(t.collided == got[p].collided);
+    CHECK(t.collisions == got[p].collisions);
+    CHECK(t.collisions_sq == got[p].collisions_sq);
+    CHECK(t.link_collisions == got[p].link_collisions);
+    CHECK(std::abs(t.severity.value() - got[p].severity.value()) <= 1e-9 * static_cast<double>(e.samples));
+    CHECK(std::abs(t.severity_sq.value() - got[p].severity_sq.value()) <= 1e-7 * static_cast<double>(e.samples));
   }
 }
 
