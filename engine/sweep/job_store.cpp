@@ -73,6 +73,11 @@ std::optional<JobRecord> read_job_file(const fs::path& file, const SweepJob& job
   }
   if (experiment_to_json(r.experiment) != job.canonical)
     return fail("holds another experiment than the job's");
+  for (std::size_t k = 0; k < r.tallies.size(); ++k)
+    if (r.tallies[k].samples != job.experiment.samples)
+      return fail(fmt::format("has {} samples at D0 = {} where the job has {}",
+                              r.tallies[k].samples, job.experiment.D0_mps2[k],
+                              job.experiment.samples));
   JobRecord rec;
   rec.index = job.index;
   rec.tallies = std::move(r.tallies);
