@@ -14,15 +14,16 @@ set(platoon_test_lib_io platoon::io)
 set(platoon_test_lib_regression platoon::io)
 
 function(platoon_test_folder dir)
+  # Paths from the project root: a folder's own CMakeLists.txt calls this from tests/<dir>/.
   set(lib ${platoon_test_lib_${dir}})
   if(NOT lib)
     set(lib platoon::sweep)
   endif()
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${dir}/*_test.cpp)
   if(srcs)
     add_executable(test_${dir} ${srcs})
     target_link_libraries(test_${dir} PRIVATE platoon_test_main ${lib} platoon_warnings)
-    target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(test_${dir} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(test_${dir} PRIVATE
       PLATOON_BINARY="$<TARGET_FILE:platoon>"
       PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -34,7 +35,7 @@ function(platoon_test_folder dir)
   endif()
 endfunction()
 
-foreach(dir core model kernel stats stability io sweep cli regression)
+foreach(dir core model kernel stats stability io sweep cli regression faults mpi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   else()
