@@ -1,0 +1,34 @@
+#!/bin/bash
+# One MPI job: the sweep's jobs and their sample chunks handed out by rank 0 to every rank, each
+# rank computing on all the cores Slurm gives it (OpenMP). Results on a shared file system; an
+# interrupted (or timed-out) run keeps every finished job: submit it again, with any node count,
+# and it computes only what is left.
+#
+#   sbatch scripts/slurm/mpi_sweep.sh                         # sweeps/paper_fig5-13.json
+#   SWEEP=sweeps/my_map.json sbatch --nodes=8 scripts/slurm/mpi_sweep.sh
+#
+#SBATCH --job-name=platoon-mpi
+#SBATCH --nodes=4
+#SBATCH --ntasks-per-node=1
+#SBATCH --cpus-per-task=32
+#SBATCH --time=02:00:00
+#SBATCH --output=platoon-mpi-%j.log
+set -euo pipefail
+
+SWEEP=${SWEEP:-sweeps/paper_fig5-13.json}
+RESULTS=${RESULTS:-$PWD/results}
+PLATOON=${PLATOON:-$PWD/build/platoon}
+
+# One rank per node (or per socket: --ntasks-per-node=2 and half the cpus), OpenMP inside it.
+export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
+export OMP_PLACES=cores OMP_PROC_BIND=close
+# Samples per chunk (of every D0): about a second of one core for the paper's jobs by default;
+# raise it for very cheap samples or thousands of ranks, lower it for few, huge jobs.
+# export PLATOON_CHUNK_SAMPLES=2000
+
+# srun starts the ranks (PMIx or PMI-2, whichever the site's MPI uses); with a module-provided
+# Open MPI, `mpirun --map-by ppr:1:node:pe=$OMP_NUM_THREADS` does the same.
+srun --cpus-per-task="$OMP_NUM_THREADS" "$PLATOON" sweep "$SWEEP" --results "$RESULTS" --no-figures
+
+# The figures need matplotlib, often missing on compute nodes: draw them where it is installed.
+#   make figures SWEEP=$(basename "$SWEEP" .json)

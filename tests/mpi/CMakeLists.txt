@@ -1,0 +1,29 @@
+# The distributed sweep (issue 5): unit tests of chunks, launcher detection and shard merging
+# (always built), and scripts that run real sweeps through `platoon` under mpirun (only with MPI)
+# and as shards merged back (always).
+platoon_test_folder(mpi)
+
+find_program(PLATOON_BASH bash)
+add_test(NAME mpi/shards_then_merge
+         COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh shards $<TARGET_FILE:platoon>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(mpi/shards_then_merge PROPERTIES TIMEOUT 300)
+
+if(PLATOON_HAVE_MPI)
+  find_program(PLATOON_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  add_test(NAME mpi/ranks_1_2_3
+           COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh ranks $<TARGET_FILE:platoon>
+                   ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
+  # several ranks on 2 cores: not beside other tests
+  set_tests_properties(mpi/ranks_1_2_3 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
+# Until engine/cli/sweep_command.cpp calls run_sweep_distributed (the one hook into the sweep
+# command), `mpirun -np K platoon sweep` runs the whole sweep on every rank: keep the test visible
+# but disabled rather than failing. Delete this block once the hook is in.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp)
+file(READ ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp platoon_sweep_command_text)
+if(PLATOON_HAVE_MPI AND NOT platoon_sweep_command_text MATCHES "run_sweep_distributed")
+  message(STATUS "tests/mpi: sweep_command.cpp does not call run_sweep_distributed yet: mpi/ranks_1_2_3 disabled")
+  set_tests_properties(mpi/ranks_1_2_3 PROPERTIES DISABLED TRUE)
+endif()

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Runs tests/mpi/mpi_tiny.json through the real `platoon` and checks that every way of spreading it
+# writes the same table.csv, byte for byte, as one plain process:
+#   ranks:  mpirun with 1, 2 and 3 ranks; a rerun computes nothing (cache); a sweep half done by a
+#           shard is finished by 3 ranks (resume with another K)
+#   shards: --shard i/3 into three folders, then `platoon merge`; a missing shard is an error
+# Usage: mpi_sweep_test.sh ranks|shards PLATOON SOURCE_DIR [MPIRUN]
+set -euo pipefail
+
+mode=$1
+platoon=$2
+src=$3
+mpirun=${4:-mpirun}
+sweep=$src/tests/mpi/mpi_tiny.json
+name=mpi_tiny
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/platoon_mpi_test.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+# 4 chunks per job, so a job is split across ranks; one thread per process (2 shared cores).
+export PLATOON_CHUNK_SAMPLES=64 OMP_NUM_THREADS=1
+# Open MPI in containers: no ptrace-based single copy, no warnings about it.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+sweep_plain() { # results_dir [args...]
+  local out=$1
+  shift
+  "$platoon" --log-level error sweep "$sweep" --results "$out" --no-figures "$@"
+}
+
+sweep_mpi() { # ranks results_dir [args...] (log on stderr kept in $work/log)
+  local k=$1 out=$2
+  shift 2
+  "$mpirun" --allow-run-as-root --oversubscribe --bind-to none -np "$k" \
+    "$platoon" sweep "$sweep" --results "$out" --no-figures "$@" 2>"$work/log" ||
+    {
+      cat "$work/log" >&2
+      fail "mpirun -np $k exited with $?"
+    }
+}
+
+same_table() { # results_dir label
+  cmp -s "$work/plain/$name/table.csv" "$1/$name/table.csv" ||
+    {
+      diff "$work/plain/$name/table.csv" "$1/$name/table.csv" | head -20 >&2
+      fail "$2: table.csv differs from the single-process run"
+    }
+  echo "ok: $2"
+}
+
+sweep_plain "$work/plain"
+[[ $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] || fail "expected 4 jobs x 2 D0 rows"
+
+case $mode in
+ranks)
+  for k in 1 2 3; do
+    sweep_mpi "$k" "$work/np$k"
+    same_table "$work/np$k" "mpirun -np $k"
+  done
+  grep -q "over 3 MPI ranks" "$work/log" || fail "-np 3 did not run distributed: $(cat "$work/log")"
+  # a second run finds every job in the cache
+  sweep_mpi 2 "$work/np2"
+  grep -q "nothing to compute" "$work/log" || fail "rerun under MPI recomputed jobs: $(cat "$work/log")"
+  same_table "$work/np2" "mpirun -np 2, rerun from the cache"
+  # resume with another K: half the jobs done by one process, the rest by 3 ranks
+  sweep_plain "$work/resume" --shard 0/2
+  sweep_mpi 3 "$work/resume"
+  grep -q "2 to run, 2 already done" "$work/log" || fail "resume did not reuse the finished jobs: $(cat "$work/log")"
+  same_table "$work/resume" "resumed by mpirun -np 3"
+  ;;
+shards)
+  for i in 0 1 2; do sweep_plain "$work/shard$i" --shard "$i/3"; done
+  "$platoon" --log-level error merge "$work/shard0" "$work/shard1/$name" "$work/shard2/$name/jobs" \
+    --into "$work/merged/$name" --sweep "$sweep" --no-figures
+  same_table "$work/merged" "3 shards merged"
+  if "$platoon" --log-level off merge "$work/shard0" "$work/shard1" --into "$work/partial/$name" \
+    --sweep "$sweep" --no-figures; then
+    fail "merge without shard 2 succeeded"
+  fi
+  [[ ! -e $work/partial/$name/table.csv ]] || fail "merge without shard 2 wrote a table"
+  echo "ok: merge without a shard fails"
+  ;;
+*) fail "unknown mode $mode" ;;
+esac
