@@ -91,8 +91,8 @@ void follower_row(const KernelConfig& k, BatchState& s, int i) {
     } else {
       double command;
       if constexpr (M > 0) {
-        command = 0.0;  // the same sum, in the same order, as the reference
-        for (int q = 0; q < M; ++q)
+        command = ControlLaw::term(ka, kv, kp, dq[0], qhw[0], x, v, xp[0][j], vp[0][j], ap[0][j]);
+        for (int q = 1; q < M; ++q)  // the same terms in the same order as the reference
           command += ControlLaw::term(ka, kv, kp, dq[q], qhw[q], x, v, xp[q][j], vp[q][j], ap[q][j]);
       } else {
         command = u[j];

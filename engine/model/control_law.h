@@ -27,6 +27,10 @@ struct ControlLaw {
 };
 
 //! Actuator saturation at the vehicle's capability D (eq. 6): clamp(u, -D, +D).
-PLATOON_INLINE double saturate(double u, double D) { return u < -D ? -D : (u > D ? D : u); }
+//! Written as max then min so that it compiles to two instructions (maxpd, minpd) across lanes.
+PLATOON_INLINE double saturate(double u, double D) {
+  const double above_floor = u > -D ? u : -D;
+  return above_floor < D ? above_floor : D;
+}
 
 }  // namespace platoon
