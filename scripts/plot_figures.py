@@ -124,8 +124,8 @@ def other_varying(summary, job_id, skip):
 def draw_series(ax, series, key, label, index):
     mean, lo, hi = series.metric(key)
     xs = series.xs()
-    err_lo = [m - l if (m is not None and l is not None) else 0 for m, l in zip(mean, lo)]
-    err_hi = [h - m if (m is not None and h is not None) else 0 for m, h in zip(mean, hi)]
+    err_lo = [max(0.0, m - l) if (m is not None and l is not None) else 0 for m, l in zip(mean, lo)]
+    err_hi = [max(0.0, h - m) if (m is not None and h is not None) else 0 for m, h in zip(mean, hi)]
     ax.errorbar(xs, mean, yerr=[err_lo, err_hi], marker=MARKERS[index % len(MARKERS)], markersize=4,
                 capsize=3, linewidth=1.2, label=label)
 
@@ -228,7 +228,7 @@ def table1(jobs, sweep_dir, out_dir, formats, written):
                           fmtz(z["N"]), fmt4(paper["S"]), "%.4f ± %.3f" % (sv, sse), fmtz(z["S"])])
         else:
             cells.append(["%.2f" % D0, "%.4f" % p, "%.4f ± %.3f" % (n, nse), "%.4f ± %.3f" % (sv, sse)])
-    fig, ax = plt.subplots(figsize=(1.25 * len(header) + 0.5, 0.32 * len(cells) + 1.2))
+    fig, ax = plt.subplots(figsize=(1.25 * len(header) + 0.5, 0.26 * len(cells) + 0.9))
     ax.axis("off")
     tab = ax.table(cellText=cells, colLabels=header, loc="center", cellLoc="center")
     tab.auto_set_font_size(False)

@@ -92,7 +92,7 @@ void interrupted_run_matches(int sig, int expected_status) {
 }  // namespace
 
 TEST_CASE(
-    "SIGINT mid-sweep exits 130 with finished jobs kept; the resumed sweep gives the same table",
+    "SIGINT mid-sweep exits 130 with finished jobs kept and the resumed sweep gives the same table",
     "[sweep][signal]") {
   interrupted_run_matches(SIGINT, 130);
 }
@@ -105,7 +105,7 @@ TEST_CASE("SIGKILL mid-sweep loses at most the job in flight", "[sweep][signal]"
   interrupted_run_matches(SIGKILL, 128 + SIGKILL);
 }
 
-TEST_CASE("--dry-run lists jobs and writes nothing", "[sweep][command]") {
+TEST_CASE("dry-run of the command lists jobs and writes nothing", "[sweep][command]") {
   TempDir dir("dry");
   const fs::path log = dir.path() / "log.txt";
   REQUIRE(run_platoon({"sweep", kSource + "/sweeps/paper_fig5-13.json", "--dry-run", "--results",
@@ -130,7 +130,7 @@ TEST_CASE("a bad sweep file exits 2 and writes nothing", "[sweep][command]") {
   CHECK(run_platoon({"sweep", sweep.string(), "--shard", "3/3"}, log) == 2);
 }
 
-TEST_CASE("the smoke sweep writes its table, summary and figures; a rerun computes nothing",
+TEST_CASE("the smoke sweep writes its table, summary and figures and a rerun computes nothing",
           "[sweep][figures]") {
   TempDir dir("smoke");
   const fs::path results = dir.path() / "results";

@@ -1,0 +1,19 @@
+# The reproduction in a container: Debian 12, the same install script and make targets as CI.
+#   docker build -t platoon .
+#   docker run --rm -v "$PWD/results:/results" -v "$PWD/../shared/reference:/work/shared/reference:ro" platoon
+# runs `make sweep SWEEP=paper_table1` and leaves results/paper_table1/ (table, summary, Table I
+# comparison, figures) in the mounted folder. Another sweep: append `make sweep SWEEP=paper_fig5-13`.
+# Without the reference mount the Table I comparison is skipped with a warning.
+FROM debian:12
+
+ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
+WORKDIR /work/main
+COPY scripts/install_deps.sh scripts/install_deps.sh
+RUN bash scripts/install_deps.sh && rm -rf /var/lib/apt/lists/*
+
+COPY . .
+RUN make build BUILD=build \
+    && rm -rf results && mkdir -p /results && ln -s /results results
+
+VOLUME ["/results"]
+CMD ["make", "sweep", "SWEEP=paper_table1"]

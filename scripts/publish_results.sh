@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Copies the small outputs of finished sweeps (table, comparison, summary, PNG figures) from
+# results/<sweep>/ to results/published/<sweep>/, the committed reproduction the README points to.
+# Usage: scripts/publish_results.sh SWEEP... (default: paper_table1 paper_fig5-13 paper_fig14-15)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+sweeps=("$@")
+[ ${#sweeps[@]} -gt 0 ] || sweeps=(paper_table1 paper_fig5-13 paper_fig14-15)
+for s in "${sweeps[@]}"; do
+  src="results/$s"
+  dst="results/published/$s"
+  if [ ! -f "$src/table.csv" ]; then
+    echo "publish_results.sh: $src/table.csv not found: run 'make sweep SWEEP=$s' first" >&2
+    exit 2
+  fi
+  rm -rf "$dst"
+  mkdir -p "$dst/figures"
+  cp "$src/table.csv" "$dst/"
+  for f in comparison.md comparison.csv; do
+    [ -f "$src/$f" ] && cp "$src/$f" "$dst/"
+  done
+  cp "$src"/figures/*.png "$dst/figures/" 2>/dev/null || true
+  echo "published $dst" >&2
+done
