@@ -21,6 +21,8 @@
 #include "model/validate.h"
 #include "sweep/aggregator.h"
 #include "sweep/figure_script.h"
+#include "sweep/mpi_launch.h"
+#include "sweep/mpi_sweep.h"
 #include "sweep/stability_sweep.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
@@ -145,11 +147,13 @@ int run(const SweepFlags& f) {
   if (!f.shard.empty()) shard = parse_shard(f.shard);
 
   const nlohmann::json j = parse_json_text(read_text_file(f.file), f.file);
-  if (sweep_kind(j, f.file) == "stability") return run_stability_kind(f, j);
+  if (sweep_kind(j, f.file) == "stability")
+    return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j);
 
   const SweepSpec spec = load_sweep_file(f.file);
   const SweepPlan plan = plan_sweep(spec);
   if (f.dry_run) {
+    if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
     return 0;
   }
@@ -167,7 +171,10 @@ int run(const SweepFlags& f) {
   options.cancel = &interrupt_flag();
   options.progress = &progress;
   if (shard) options.only = shard_jobs(plan, shard->first, shard->second);
-  const SweepRunSummary run = run_sweep(plan, options);
+  // Under mpirun the ranks share the work; only rank 0 gets the summary and writes the outputs.
+  const std::optional<SweepRunSummary> distributed = run_sweep_distributed(plan, options);
+  if (!distributed) return 0;
+  const SweepRunSummary& run = *distributed;
   const ResultLayout layout{f.results, spec.name};
   if (run.computed > 0)
     log->info("sweep {}: {} job(s) computed ({} samples, {:.1f} s), {} reused", spec.name,
