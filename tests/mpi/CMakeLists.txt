@@ -14,8 +14,11 @@ if(PLATOON_HAVE_MPI)
   add_test(NAME mpi/ranks_1_2_3
            COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh ranks $<TARGET_FILE:platoon>
                    ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
+  add_test(NAME mpi/interrupt_and_resume
+           COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh interrupt $<TARGET_FILE:platoon>
+                   ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
   # several ranks on 2 cores: not beside other tests
-  set_tests_properties(mpi/ranks_1_2_3 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # Until engine/cli/sweep_command.cpp calls run_sweep_distributed (the one hook into the sweep
@@ -24,6 +27,6 @@ endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp)
 file(READ ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp platoon_sweep_command_text)
 if(PLATOON_HAVE_MPI AND NOT platoon_sweep_command_text MATCHES "run_sweep_distributed")
-  message(STATUS "tests/mpi: sweep_command.cpp does not call run_sweep_distributed yet: mpi/ranks_1_2_3 disabled")
-  set_tests_properties(mpi/ranks_1_2_3 PROPERTIES DISABLED TRUE)
+  message(STATUS "tests/mpi: sweep_command.cpp does not call run_sweep_distributed yet: MPI tests disabled")
+  set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume PROPERTIES DISABLED TRUE)
 endif()

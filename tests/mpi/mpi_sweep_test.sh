@@ -4,7 +4,8 @@
 #   ranks:  mpirun with 1, 2 and 3 ranks; a rerun computes nothing (cache); a sweep half done by a
 #           shard is finished by 3 ranks (resume with another K)
 #   shards: --shard i/3 into three folders, then `platoon merge`; a missing shard is an error
-# Usage: mpi_sweep_test.sh ranks|shards PLATOON SOURCE_DIR [MPIRUN]
+#   interrupt: SIGTERM to mpirun -np 2 once a job is stored, then resumed by mpirun -np 3
+# Usage: mpi_sweep_test.sh ranks|shards|interrupt PLATOON SOURCE_DIR [MPIRUN]
 set -euo pipefail
 
 mode=$1
@@ -53,8 +54,14 @@ same_table() { # results_dir label
   echo "ok: $2"
 }
 
+if [[ $mode == interrupt ]]; then
+  sweep=$src/tests/mpi/mpi_interrupt.json
+  name=mpi_interrupt
+  export PLATOON_CHUNK_SAMPLES=500
+fi
+
 sweep_plain "$work/plain"
-[[ $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] || fail "expected 4 jobs x 2 D0 rows"
+[[ $mode == interrupt || $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] || fail "expected 4 jobs x 2 D0 rows"
 
 case $mode in
 ranks)
@@ -84,6 +91,27 @@ shards)
   fi
   [[ ! -e $work/partial/$name/table.csv ]] || fail "merge without shard 2 wrote a table"
   echo "ok: merge without a shard fails"
+  ;;
+interrupt)
+  jobs=$work/cut/$name/jobs
+  "$mpirun" --allow-run-as-root --oversubscribe --bind-to none -np 2 \
+    "$platoon" sweep "$sweep" --results "$work/cut" --no-figures 2>"$work/cut.log" &
+  pid=$!
+  for _ in $(seq 600); do # up to 60 s for the first job
+    if compgen -G "$jobs/*.json" >/dev/null; then break; fi
+    sleep 0.1
+  done
+  kill -TERM "$pid"
+  if wait "$pid"; then fail "mpirun finished before the signal: make the sweep longer"; fi
+  [[ ${KEEP_LOG:-} ]] && cp "$work/cut.log" "$KEEP_LOG"
+  done_jobs=$(find "$jobs" -name '*.json' | wc -l)
+  ((done_jobs >= 1 && done_jobs < 6)) || fail "expected some but not all of 6 jobs stored, found $done_jobs"
+  if find "$jobs" "$work/cut/.cache/jobs" -name '.*' | grep -q .; then fail "temporary files left behind"; fi
+  echo "ok: interrupted with $done_jobs of 6 jobs stored"
+  sweep_mpi 3 "$work/cut"
+  grep -q "$((6 - done_jobs)) to run, $done_jobs already done" "$work/log" ||
+    fail "the resumed run did not reuse the stored jobs: $(cat "$work/log")"
+  same_table "$work/cut" "resumed by mpirun -np 3"
   ;;
 *) fail "unknown mode $mode" ;;
 esac
