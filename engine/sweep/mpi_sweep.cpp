@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sweep/mpi_launch.h"
+#include "sweep/sweep_log.h"
 
 #ifdef PLATOON_HAVE_MPI
 
