@@ -15,11 +15,12 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
   const int lanes = std::max(1, control.lanes);
   const std::int64_t chunks = count > 0 ? (count + chunk - 1) / chunk : 0;
   const std::int64_t points = static_cast<std::int64_t>(e.D0_mps2.size());
-  std::vector<Tally> partial(static_cast<std::size_t>(points * chunks), Tally(s.followers));
-  std::mutex progress_mutex;
+  std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
+  std::mutex merge_mutex;
 
-  // One pool of (D0, chunk) tasks. Tallies are exact sums, so neither the split nor the order in
-  // which tasks finish can change a bit of the result.
+  // One pool of (D0, chunk) tasks. Each task tallies its chunk, then adds it to its D0's total:
+  // tallies are exact sums, so neither the split nor the order in which tasks finish changes a
+  // bit, and memory stays one tally per thread and per D0 whatever n is.
   parallel_for(
       points * chunks, control.threads,
       [&](std::int64_t task) {
@@ -27,24 +28,19 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
         const std::int64_t begin = first + c * chunk;
         const std::int64_t end = std::min(first + count, begin + chunk);
         BatchKernel kernel(s, e.D0_mps2[point], e.seed, lanes);
-        Tally& t = partial[task];
+        Tally t(s.followers);
         for (std::int64_t b = begin; b < end; b += lanes) {
           if (control.cancel && control.cancel->load(std::memory_order_relaxed)) return;
           const int n = static_cast<int>(std::min<std::int64_t>(lanes, end - b));
           kernel.run(static_cast<std::uint64_t>(b), n);
           kernel.add_to(t);
         }
-        if (control.on_samples_done) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          control.on_samples_done(end - begin);
-        }
+        std::lock_guard<std::mutex> lock(merge_mutex);
+        out[point].merge(t);
+        if (control.on_samples_done) control.on_samples_done(end - begin);
       },
       control.cancel);
   if (control.cancel && control.cancel->load()) throw Cancelled();
-
-  std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
-  for (std::int64_t p = 0; p < points; ++p)
-    for (std::int64_t c = 0; c < chunks; ++c) out[p].merge(partial[p * chunks + c]);
   return out;
 }
 
