@@ -1,9 +1,9 @@
 # The reproduction in a container: Debian 12, the same install script and make targets as CI.
 #   docker build -t platoon .
-#   docker run --rm -v "$PWD/results:/results" -v "$PWD/../shared/reference:/work/shared/reference:ro" platoon
+#   docker run --rm -v "$PWD/results:/results" platoon
 # runs `make sweep SWEEP=paper_table1` and leaves results/paper_table1/ (table, summary, Table I
 # comparison, figures) in the mounted folder. Another sweep: append `make sweep SWEEP=paper_fig5-13`.
-# Without the reference mount the Table I comparison is skipped with a warning.
+# The Table I comparison reads sweeps/reference/paper_table1.json (a copy of ../shared/reference).
 FROM debian:12
 
 ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8

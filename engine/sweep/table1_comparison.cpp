@@ -33,6 +33,8 @@ std::optional<fs::path> find_reference_file(const fs::path& sweep_file,
     candidates.push_back(abs.parent_path().parent_path().parent_path() / "shared" / "reference" /
                          file_name);
   candidates.push_back(fs::path("..") / "shared" / "reference" / file_name);
+  // The copy committed beside the sweep files, so a clone or an image without ../shared still compares.
+  if (!ec) candidates.push_back(abs.parent_path() / "reference" / file_name);
   for (const auto& c : candidates)
     if (fs::is_regular_file(c, ec)) return c;
   return std::nullopt;

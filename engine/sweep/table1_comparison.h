@@ -39,7 +39,8 @@ struct Table1Comparison {
 };
 
 //! Where the reference lies: $PLATOON_REFERENCE_DIR, else <repo>/../shared/reference with <repo>
-//! the sweep file's folder's parent, else ../shared/reference from the working folder.
+//! the sweep file's folder's parent, else ../shared/reference from the working folder, else the
+//! copy committed in sweeps/reference/.
 std::optional<std::filesystem::path> find_reference_file(const std::filesystem::path& sweep_file,
                                                          const std::string& file_name);
 
