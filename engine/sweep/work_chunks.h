@@ -19,8 +19,9 @@
 
 namespace platoon {
 
-//! Samples per chunk when nobody asks otherwise: about a second of one core for the paper's
-//! 10-vehicle, 50 s jobs, tens of them per paper sweep.
+//! Samples per chunk when nobody asks otherwise: about 0.3 s of one core for the paper's
+//! 10-vehicle, 50 s jobs over 11 D0 values (4 chunks per job of n = 2000), so a paper sweep has
+//! tens of chunks and the messages cost nothing against the computing.
 inline constexpr std::int64_t kDefaultChunkSamples = 500;
 
 //! The chunk size to use: `requested` when >= 1, else $PLATOON_CHUNK_SAMPLES when set, else

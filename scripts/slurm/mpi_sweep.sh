@@ -22,7 +22,7 @@ PLATOON=${PLATOON:-$PWD/build/platoon}
 # One rank per node (or per socket: --ntasks-per-node=2 and half the cpus), OpenMP inside it.
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 export OMP_PLACES=cores OMP_PROC_BIND=close
-# Samples per chunk (of every D0): about a second of one core for the paper's jobs by default;
+# Samples per chunk (of every D0): 500 by default, about 0.3 s of one core for the paper's jobs;
 # raise it for very cheap samples or thousands of ranks, lower it for few, huge jobs.
 # export PLATOON_CHUNK_SAMPLES=2000
 
