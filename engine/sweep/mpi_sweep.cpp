@@ -73,8 +73,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 enum Tag : int { kTagHello = 1, kTagResult = 2, kTagError = 3, kTagWork = 4, kTagStop = 5 };
-//! How long a waiting rank sleeps between polls: short against a chunk (a fraction of a second), long
-//! enough that a waiting rank uses no measurable CPU.
+//! How long a waiting rank sleeps between polls: short against a chunk (a fraction of a second),
+//! long enough that a waiting rank uses no measurable CPU.
 constexpr auto kPollInterval = std::chrono::microseconds(200);
 
 double seconds_since(Clock::time_point t0) {
