@@ -20,13 +20,3 @@ if(PLATOON_HAVE_MPI)
   # several ranks on 2 cores: not beside other tests
   set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
-
-# Until engine/cli/sweep_command.cpp calls run_sweep_distributed (the one hook into the sweep
-# command), `mpirun -np K platoon sweep` runs the whole sweep on every rank: keep the test visible
-# but disabled rather than failing. Delete this block once the hook is in.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp)
-file(READ ${PROJECT_SOURCE_DIR}/engine/cli/sweep_command.cpp platoon_sweep_command_text)
-if(PLATOON_HAVE_MPI AND NOT platoon_sweep_command_text MATCHES "run_sweep_distributed")
-  message(STATUS "tests/mpi: sweep_command.cpp does not call run_sweep_distributed yet: MPI tests disabled")
-  set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume PROPERTIES DISABLED TRUE)
-endif()
