@@ -60,8 +60,18 @@ SweepPlan plan_sweep(const SweepSpec& spec) {
   nlohmann::json base = spec.base;
   if (spec.D0_mps2) base["D0"] = *spec.D0_mps2;
 
+  // The product is checked before expanding anything (and without overflow): see kMaxSweepJobs.
   std::size_t count = 1;
-  for (const auto& a : spec.axes) count *= a.values.size();
+  for (const auto& a : spec.axes) {
+    if (a.values.size() > kMaxSweepJobs / count) {
+      std::string sizes;
+      for (const auto& b : spec.axes) sizes += fmt::format("{}{} ({} values)", sizes.empty() ? "" : " x ", b.origin, b.values.size());
+      throw ValidationError(fmt::format(
+          "{}: the sweep expands into more than {} jobs: {}; split it into several sweeps or use fewer values",
+          spec.where, kMaxSweepJobs, sizes));
+    }
+    count *= a.values.size();
+  }
   std::vector<std::size_t> point(spec.axes.size(), 0);
   std::map<std::string, std::size_t> seen;
   for (std::size_t n = 0; n < count; ++n) {
