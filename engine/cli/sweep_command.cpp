@@ -170,7 +170,13 @@ int run(const SweepFlags& f) {
   options.threads = f.threads_opt->count() > 0 ? f.threads : 0;
   options.cancel = &interrupt_flag();
   options.progress = &progress;
-  if (shard) options.only = shard_jobs(plan, shard->first, shard->second);
+  if (shard) {
+    options.only = shard_jobs(plan, shard->first, shard->second);
+    if (options.only.empty()) {  // an empty `only` would mean every job
+      log->info("shard {}/{}: no jobs (the sweep has {})", shard->first, shard->second, plan.jobs.size());
+      return 0;
+    }
+  }
   // Under mpirun the ranks share the work; only rank 0 gets the summary and writes the outputs.
   const std::optional<SweepRunSummary> distributed = run_sweep_distributed(plan, options);
   if (!distributed) return 0;
