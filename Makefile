@@ -4,13 +4,15 @@ JOBS ?= $(shell nproc)
 SWEEP ?= paper_table1
 PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?=
+# OpenMPI is installed by default so that the MPI tests run too; DEPS_FLAGS= skips it.
+DEPS_FLAGS ?= --with-mpi
 
 .PHONY: all deps configure build test sweep figures bench clean
 
 all: build
 
 deps:
-	@bash scripts/install_deps.sh
+	@bash scripts/install_deps.sh $(DEPS_FLAGS)
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
