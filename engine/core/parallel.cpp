@@ -1,5 +1,6 @@
 #include "core/parallel.h"
 
+#include <algorithm>
 #include <exception>
 #include <mutex>
 
@@ -28,7 +29,10 @@ int thread_index() {
 void parallel_for(std::int64_t n, int threads, const std::function<void(std::int64_t)>& body,
                   const std::atomic<bool>* cancel) {
   if (n <= 0) return;
-  const int t = threads > 0 ? threads : hardware_threads();
+  // No more threads than indices (issue 4): a sweep of 10,000 one-sample jobs forked a 2-thread
+  // team per job and ran several times slower than with one thread on a busy 2-core machine.
+  const int t =
+      static_cast<int>(std::min<std::int64_t>(threads > 0 ? threads : hardware_threads(), n));
   std::exception_ptr first_error;
   std::mutex error_mutex;
   std::atomic<bool> failed{false};
