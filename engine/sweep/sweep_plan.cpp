@@ -65,10 +65,13 @@ SweepPlan plan_sweep(const SweepSpec& spec) {
   for (const auto& a : spec.axes) {
     if (a.values.size() > kMaxSweepJobs / count) {
       std::string sizes;
-      for (const auto& b : spec.axes) sizes += fmt::format("{}{} ({} values)", sizes.empty() ? "" : " x ", b.origin, b.values.size());
-      throw ValidationError(fmt::format(
-          "{}: the sweep expands into more than {} jobs: {}; split it into several sweeps or use fewer values",
-          spec.where, kMaxSweepJobs, sizes));
+      for (const auto& b : spec.axes)
+        sizes +=
+            fmt::format("{}{} ({} values)", sizes.empty() ? "" : " x ", b.origin, b.values.size());
+      throw ValidationError(
+          fmt::format("{}: the sweep expands into more than {} jobs: {}; split it into several "
+                      "sweeps or use fewer values",
+                      spec.where, kMaxSweepJobs, sizes));
     }
     count *= a.values.size();
   }
