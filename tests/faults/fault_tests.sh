@@ -106,8 +106,12 @@ kill9_resume)
   { wait "$pid"; } 2>/dev/null  # no "Killed" line from the shell
   rc=$?
   [ "$rc" -eq 137 ] || fail "exit status $rc after SIGKILL, expected 137"
-  kept=$(count_jobs res/faults/jobs)
-  note "killed with $kept of $JOBS_TOTAL jobs written"
+  # A job is finished once it is in the cache; the kill may land before it is published into
+  # jobs/, so the cache is what a resume reuses.
+  kept=$(count_jobs res/.cache/jobs)
+  published=$(count_jobs res/faults/jobs)
+  note "killed with $kept of $JOBS_TOTAL jobs written ($published published)"
+  [ "$published" -le "$kept" ] || fail "$published jobs published but only $kept in the cache"
   [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the sweep finished before the kill: make it longer"
   [ ! -f res/faults/table.csv ] || fail "a table was written by the killed run"
   # What the kill left may include temporary files; every finished job file must be whole.
@@ -126,6 +130,8 @@ sigint | sigterm)
   signal_mid_sweep faults.json res "$sig" "$rc_expected"
   kept=$(count_jobs res/faults/jobs)
   [ "$kept" -ge 1 ] || fail "no finished job kept"
+  # A signal never stops a job between its cache write and its publication.
+  [ "$(count_jobs res/.cache/jobs)" -eq "$kept" ] || fail "the cache and jobs/ disagree after the signal"
   [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the sweep finished before the signal: make it longer"
   check_job_files_valid res/faults/jobs
   [ ! -f res/faults/table.csv ] || fail "an interrupted sweep wrote a table"
