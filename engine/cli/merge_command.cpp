@@ -12,6 +12,7 @@
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
+#include "cli/sweep_figures.h"
 #include "cli/logging.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
@@ -28,7 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPython = "/usr/bin/python3";
 constexpr std::size_t kMissingListed = 10;
 
 struct MergeFlags {
@@ -37,24 +37,6 @@ struct MergeFlags {
   std::string sweep_file;
   bool no_figures = false;
 };
-
-int draw_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
-  auto log = spdlog::get(kLoggerName);
-  const auto script = find_source_file(sweep_file, "scripts/plot_figures.py");
-  if (!script || !fs::exists(kPython)) {
-    log->warn("scripts/plot_figures.py or {} not found: no figures drawn", kPython);
-    return 0;
-  }
-  const int rc = run_figure_script(kPython, *script, sweep_dir);
-  if (interrupt_flag().load()) throw Cancelled();
-  if (rc != 0) {
-    log->error("{} {} {} failed with exit status {}", kPython, script->string(), sweep_dir.string(),
-               rc);
-    return 1;
-  }
-  log->info("figures in {}", (sweep_dir / "figures").string());
-  return 0;
-}
 
 int run(const MergeFlags& f) {
   auto log = spdlog::get(kLoggerName);
@@ -98,7 +80,7 @@ int run(const MergeFlags& f) {
   agg.sweep_file = f.sweep_file;
   const AggregateResult out = write_sweep_outputs(plan, m.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
-  return f.no_figures ? 0 : draw_figures(f.sweep_file, layout.sweep_dir());
+  return f.no_figures ? 0 : draw_sweep_figures(f.sweep_file, layout.sweep_dir());
 }
 
 RegisterCommand reg{

@@ -13,6 +13,7 @@
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
+#include "cli/sweep_figures.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
 #include "io/atomic_file.h"
@@ -35,7 +36,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kMaxThreads = 4096;
-constexpr const char* kPython = "/usr/bin/python3";
 
 struct SweepFlags {
   std::string file;
@@ -94,35 +94,13 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {i, k};
 }
 
-int run_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
-  auto log = spdlog::get(kLoggerName);
-  const auto script = find_source_file(sweep_file, "scripts/plot_figures.py");
-  if (!script) {
-    log->warn("scripts/plot_figures.py not found (set PLATOON_SOURCE_DIR): no figures drawn");
-    return 0;
-  }
-  if (!fs::exists(kPython)) {
-    log->warn("{} not found: no figures drawn (install python3-matplotlib)", kPython);
-    return 0;
-  }
-  const int rc = run_figure_script(kPython, *script, sweep_dir);
-  if (interrupt_flag().load()) throw Cancelled();
-  if (rc != 0) {
-    log->error("{} {} {} failed with exit status {}", kPython, script->string(), sweep_dir.string(),
-               rc);
-    return 1;
-  }
-  log->info("figures in {}", (sweep_dir / "figures").string());
-  return 0;
-}
-
 int run_stability_kind(const SweepFlags& f, const nlohmann::json& j) {
   std::string name = fs::path(f.file).stem().string();
   if (j.is_object() && j.contains("name") && j["name"].is_string())
     name = j["name"].get<std::string>();
   StabilitySweepOptions options;
   options.plot = !f.no_figures;
-  options.python = kPython;
+  options.python = kFigurePython;
   if (f.dry_run) {
     std::cout << fmt::format(
         "stability sweep {}: closed-form regions and their numerical check, no jobs\n", name);
@@ -198,7 +176,7 @@ int run(const SweepFlags& f) {
   const AggregateResult out = write_sweep_outputs(plan, run.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
   int rc = 0;
-  if (!f.no_figures) rc = run_figures(f.file, layout.sweep_dir());
+  if (!f.no_figures) rc = draw_sweep_figures(f.file, layout.sweep_dir());
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return rc;

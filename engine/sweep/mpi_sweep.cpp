@@ -127,25 +127,6 @@ std::int64_t job_samples(const SweepJob& job) {
   return job.experiment.samples * static_cast<std::int64_t>(job.experiment.D0_mps2.size());
 }
 
-//! The warnings run_sweep logs (experiment warnings, gains outside the region), once, by rank 0.
-void log_sweep_warnings(const SweepPlan& plan, const std::vector<std::size_t>& selected) {
-  std::map<std::string, std::size_t> counts;
-  std::vector<std::string> order;
-  for (const std::size_t i : selected)
-    for (const auto& w : warnings(plan.jobs[i].experiment))
-      if (counts[w]++ == 0) order.push_back(w);
-  for (const auto& w : order) sweep_log().warn("{} ({} job(s))", w, counts[w]);
-  for (const std::size_t i : selected) {
-    const SweepJob& job = plan.jobs[i];
-    const JobStability st = job_stability(job.experiment);
-    if (st.applicable && !st.inside)
-      sweep_log().warn(
-          "job {} ({}, {}): gains lie outside the string-stability region for r = {}; running "
-          "anyway",
-          job.index, job.label(), job.id, job.experiment.scenario.r);
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Workers (ranks 1..K-1)
 

@@ -56,6 +56,11 @@ void log_stability(const SweepPlan& plan, const std::vector<std::size_t>& select
 
 }  // namespace
 
+void log_sweep_warnings(const SweepPlan& plan, const std::vector<std::size_t>& selected) {
+  log_experiment_warnings(plan, selected);
+  log_stability(plan, selected);
+}
+
 std::vector<Tally> run_job_range(const SweepJob& job, std::int64_t first, std::int64_t count,
                                  const RunControl& control) {
   return simulate_range(job.experiment, first, count, control);
@@ -70,8 +75,7 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
   }
   const ResultLayout layout{options.results_dir, plan.spec.name};
   layout.prepare();
-  log_experiment_warnings(plan, selected);
-  log_stability(plan, selected);
+  log_sweep_warnings(plan, selected);
 
   // Look up every selected job first, so progress knows the work left.
   SweepRunSummary summary;

@@ -49,6 +49,10 @@ struct SweepRunSummary {
   double wall_s = 0;
 };
 
+//! Logs, once, the legal-but-unwise choices of the selected jobs (validate.h's warnings, counted)
+//! and every job whose gains lie outside the string-stability region for its r.
+void log_sweep_warnings(const SweepPlan& plan, const std::vector<std::size_t>& selected);
+
 //! Tallies of samples [first, first + count) of every D0 of a job.
 std::vector<Tally> run_job_range(const SweepJob& job, std::int64_t first, std::int64_t count,
                                  const RunControl& control);

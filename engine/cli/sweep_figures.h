@@ -1,0 +1,16 @@
+#pragma once
+//! Drawing a sweep's figures with scripts/plot_figures.py, for `platoon sweep` and `platoon merge`.
+
+#include <filesystem>
+
+namespace platoon::cli {
+
+//! The interpreter with Debian's matplotlib (never the python3 first on PATH).
+inline constexpr const char* kFigurePython = "/usr/bin/python3";
+
+//! Runs the figure script on results/<sweep>/ (found from the sweep file's repository); 0 when
+//! done or skipped with a warning (no script, no interpreter), 1 when the script failed; throws
+//! Cancelled when interrupted meanwhile.
+int draw_sweep_figures(const std::filesystem::path& sweep_file, const std::filesystem::path& sweep_dir);
+
+}  // namespace platoon::cli
