@@ -5,11 +5,11 @@ set -euo pipefail
 
 packages=(build-essential cmake make git pkg-config
           nlohmann-json3-dev libspdlog-dev libfmt-dev catch2 libcli11-dev librandom123-dev
-          libbenchmark-dev python3-matplotlib)
+          libbenchmark-dev python3-matplotlib time)
 for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
-    --with-fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
+    --with-fuzz) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;  # clang's OpenMP for the engine
     *) echo "install_deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
