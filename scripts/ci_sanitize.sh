@@ -27,9 +27,9 @@ export ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:strict_string_checks=
 export UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="log_path=$reports/lsan"
 
-# -O2 with line tables (enough for the reports' stack traces, cheaper to build than full -g) and
+# -O1 with line tables (enough for the reports' stack traces, cheaper to build than full -g) and
 # without NDEBUG, so the debug asserts are checked too.
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" \
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
       -DPLATOON_SANITIZE=address,undefined -DPLATOON_MPI=OFF >/dev/null
 cmake --build "$BUILD" -j"$JOBS"
 built=$(date +%s)
