@@ -49,18 +49,23 @@ void follower_row(const KernelConfig& k, BatchState& s, int i) {
   const double* __restrict vb = s.row(s.v, i + 1);
   double* __restrict u = s.u.data();
 
+  // With M terms the law regroups as
+  //   u = ka sum a_p + kv sum v_p + kp (sum x_p - M x) - (M kv + kp sum q hw) v - kp sum d q,
+  // the same sum in another order (a few ulps from the reference's term-by-term sum), 9 operations
+  // for M = 1 instead of 10 and 13 for M = 2 instead of 20.
   constexpr int P = M > 0 ? M : 1;
   const double* xp[P];
   const double* vp[P];
   const double* ap[P];
-  double dq[P], qhw[P];
+  double v_gain = 0, offset = 0;
   if constexpr (M > 0) {
+    v_gain = M * kv;
     for (int q = 0; q < M; ++q) {
       xp[q] = s.row(s.x, i - q - 1);
       vp[q] = s.row(s.v, i - q - 1);
       ap[q] = s.row(s.a, i - q - 1);
-      dq[q] = k.spacing_m[q + 1];
-      qhw[q] = k.headway_s[q + 1];
+      v_gain += kp * k.headway_s[q + 1];
+      offset += kp * k.spacing_m[q + 1];
     }
   } else if constexpr (M < 0) {
     const int m = k.r < i ? k.r : i;
@@ -91,9 +96,13 @@ void follower_row(const KernelConfig& k, BatchState& s, int i) {
     } else {
       double command;
       if constexpr (M > 0) {
-        command = ControlLaw::term(ka, kv, kp, dq[0], qhw[0], x, v, xp[0][j], vp[0][j], ap[0][j]);
-        for (int q = 1; q < M; ++q)  // the same terms in the same order as the reference
-          command += ControlLaw::term(ka, kv, kp, dq[q], qhw[q], x, v, xp[q][j], vp[q][j], ap[q][j]);
+        double sum_a = ap[0][j], sum_v = vp[0][j], sum_x = xp[0][j];
+        for (int q = 1; q < M; ++q) {
+          sum_a += ap[q][j];
+          sum_v += vp[q][j];
+          sum_x += xp[q][j];
+        }
+        command = ka * sum_a + kv * sum_v + kp * (sum_x - M * x) - v_gain * v - offset;
       } else {
         command = u[j];
       }
