@@ -12,6 +12,6 @@ const char* compiler_id();
 //! Version of the result documents' layout; bumped whenever a field changes meaning.
 inline constexpr int kSchemaVersion = 1;
 //! Version of the model's numerics: bumped whenever the same scenario would give other numbers.
-inline constexpr int kModelVersion = 1;
+inline constexpr int kModelVersion = 2;
 
 }  // namespace platoon
