@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_registry.h"
+#include "io/stability_json.h"
 #include "core/version.h"
 #include "model/validation_error.h"
 #include "stability/string_stability_region.h"
@@ -50,8 +51,6 @@ int run_stability(const StabilityArgs& a) {
   const bool numeric_pass = pk.hurwitz && pk.max_rh <= 1.0 + 1e-9;
 
   if (a.json) {
-    nlohmann::json poly = nlohmann::json::array();
-    for (const auto& v : region_polygon(s)) poly.push_back({v[0], v[1]});
     const nlohmann::json j = {{"tool_version", tool_version()},
                               {"git_commit", git_commit()},
                               {"input",
@@ -61,15 +60,7 @@ int run_stability(const StabilityArgs& a) {
                                 {"kp", a.kp},
                                 {"hw", a.hw_s},
                                 {"tau0", a.tau0_s}}},
-                              {"region",
-                               {{"kta", s.kta},
-                                {"htw_s", s.htw},
-                                {"a1", s.a1},
-                                {"b1", s.b1},
-                                {"a2", s.a2},
-                                {"b2", s.b2},
-                                {"nonempty", s.nonempty},
-                                {"polygon", poly}}},
+                              {"region", region_to_json(s)},
                               {"lhs1", m.lhs1},
                               {"lhs2", m.lhs2},
                               {"inside_region", in},

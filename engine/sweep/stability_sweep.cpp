@@ -17,6 +17,7 @@
 
 #include "core/version.h"
 #include "io/atomic_file.h"
+#include "io/stability_json.h"
 #include "io/provenance.h"
 #include "model/validation_error.h"
 #include "stability/string_stability_region.h"
@@ -320,22 +321,14 @@ void run_stability_sweep(const json& sweep, const std::string& sweep_file, const
     n_sufficiency_fail += suff_fail;
     n_exact_disagree += exact_disagree;
 
-    json vertices = json::array();
-    for (const auto& v : poly) vertices.push_back({v[0], v[1]});
-    per_r.push_back({{"r", r},
-                     {"kta", s.kta},
-                     {"htw_s", s.htw},
-                     {"a1", s.a1},
-                     {"b1", s.b1},
-                     {"a2", s.a2},
-                     {"b2", s.b2},
-                     {"nonempty", s.nonempty},
-                     {"polygon", vertices},
-                     {"paper_point", paper},
-                     {"checks", pts.size()},
-                     {"region_disagreements", disagree},
-                     {"sufficiency_failures", suff_fail},
-                     {"exact_disagreements", exact_disagree}});
+    json entry = region_to_json(s);
+    entry.update({{"r", r},
+                  {"paper_point", paper},
+                  {"checks", pts.size()},
+                  {"region_disagreements", disagree},
+                  {"sufficiency_failures", suff_fail},
+                  {"exact_disagreements", exact_disagree}});
+    per_r.push_back(std::move(entry));
 
     spdlog::info(
         "stability r={}: region {} (kta={:.3g}, htw={:.3g} s); point ({}, {}) {}: "
