@@ -14,25 +14,14 @@
 #include "io/experiment_json.h"
 #include "io/json_text.h"
 #include "io/result_json.h"
+#include "support/temp_dir.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;
 
 namespace {
 
-//! A fresh temporary folder, removed with the object.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "platoon-cli-XXXXXX").string();
-    REQUIRE(mkdtemp(t.data()) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using TempDir = platoon::test::TempDir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);

@@ -15,24 +15,14 @@
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
+#include "support/temp_dir.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "platoon-faults-XXXXXX").string();
-    REQUIRE(mkdtemp(t.data()) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using TempDir = platoon::test::TempDir;
 
 //! Throws from a worker thread once `after` progress reports arrived (of the third job onwards).
 struct ThrowingProgress : SweepProgress {

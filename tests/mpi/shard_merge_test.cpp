@@ -13,6 +13,7 @@
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
+#include "support/temp_dir.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;
@@ -46,11 +47,7 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("platoon_merge_" + std::to_string(::getpid()));
-  TempDir() { fs::remove_all(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using TempDir = platoon::test::TempDir;
 
 }  // namespace
 

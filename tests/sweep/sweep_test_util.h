@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/temp_dir.h"
+
 extern char** environ;
 
 namespace sweep_test {
@@ -25,22 +27,11 @@ namespace fs = std::filesystem;
 //! A fresh folder under the system's temporary folder, removed at the end of the scope.
 class TempDir {
  public:
-  explicit TempDir(const std::string& tag) {
-    static int counter = 0;
-    path_ =
-        fs::temp_directory_path() / ("platoon-sweep-test-" + tag + "-" +
-                                     std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
+  explicit TempDir(const std::string& tag) : dir_("sweep-test-" + tag) {}
+  const fs::path& path() const { return dir_.path; }
 
  private:
-  fs::path path_;
+  platoon::test::TempDir dir_;
 };
 
 inline std::string read_file(const fs::path& p) {
