@@ -21,9 +21,14 @@ class ExactSum {
   //! Largest magnitude a single term may have (keeps 2^87 of headroom for sums of many terms).
   static constexpr double kMaxTerm = 0x1.0p40;
 
-  void add(double x) {
+  void add(double x) { v_ += fixed(x); }
+  //! Adds a term already in 2^-40 units (as fixed() returns it).
+  void add_fixed(Int128 units) { v_ += units; }
+  //! x in 2^-40 units, rounded to nearest (ties to even); throws std::overflow_error when
+  //! |x| > kMaxTerm or x is not finite.
+  static Int128 fixed(double x) {
     if (!(std::abs(x) <= kMaxTerm)) throw std::overflow_error("ExactSum: term out of range or not finite");
-    v_ += to_fixed(x);
+    return to_fixed(x);
   }
   void merge(const ExactSum& o) { v_ += o.v_; }
   double value() const { return static_cast<double>(v_) / kScale; }

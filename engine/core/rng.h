@@ -1,10 +1,21 @@
 #pragma once
-//! Counter-based random numbers: every value is a pure function of (seed, sample, vehicle, stream).
+//! Counter-based random numbers: every value is a pure function of (seed, sample, vehicle, stream,
+//! index), so a sample's platoon does not depend on threads, batch size, schedule or process count,
+//! and every grid point of a sweep sees the same platoons (common random numbers).
 //!
-//! Random123's Philox4x32-10 with key = seed and counter = (sample lo, sample hi, vehicle, stream),
-//! so a sample's platoon does not depend on threads, batch size, schedule or process count, and
-//! every grid point of a sweep sees the same platoons (common random numbers).
+//! Generator: Random123's Philox4x32-10, key = the 64-bit seed. The counter layout (four 32-bit
+//! words) is the one place that decides which draw is which; it keeps the values of the draws
+//! made before the layout had an index (D_i: stream 0, index 0), so published tables do not move:
+//!
+//!   word 0: sample bits 0..31
+//!   word 1: sample bits 32..39 (bits 0..7)  | index bits 24..47 (bits 8..31)
+//!   word 2: vehicle (the follower, or the receiving follower of a link)
+//!   word 3: stream (bits 0..7)              | index bits 0..23  (bits 8..31)
+//!
+//! so samples < 2^40 (validate.h's kMaxSamples), 2^32 vehicles, 256 streams and a 48-bit index
+//! (a step, a message, or a message and a link offset: see each stream below).
 
+#include <array>
 #include <cstdint>
 
 #include <Random123/philox.h>
@@ -13,22 +24,52 @@ namespace platoon {
 
 //! Named streams: one per kind of random quantity, so that adding one never shifts another.
 enum class Stream : std::uint32_t {
-  max_decel = 0,  //!< follower i's maximum deceleration D_i
+  max_decel = 0,    //!< D_i of follower i (index 0)
+  lag = 1,          //!< tau_i of follower i when drawn (index 0)
+  connected = 2,    //!< whether follower i is connected, at a penetration rate (index 0)
+  radar_noise = 3,  //!< follower i's radar noise at step k (index k)
+  loss = 4,         //!< link (i - q -> i), message m: vehicle i, index (q << 31) | m
 };
 
-//! A uniform double in [0, 1) from (seed, sample, vehicle, stream), 53 random bits.
-inline double uniform01(std::uint64_t seed, std::uint64_t sample, std::uint32_t vehicle,
-                        Stream stream) {
+//! Largest index the layout holds (48 bits).
+inline constexpr std::uint64_t kMaxRngIndex = (std::uint64_t{1} << 48) - 1;
+//! Bits of the loss stream's index that hold the message number (the link offset q sits above).
+inline constexpr int kLossMessageBits = 31;
+
+//! The Philox counter of one draw (see the layout above).
+inline std::array<std::uint32_t, 4> rng_counter(std::uint64_t sample, std::uint32_t vehicle,
+                                                Stream stream, std::uint64_t index = 0) {
+  return {static_cast<std::uint32_t>(sample),
+          static_cast<std::uint32_t>((sample >> 32) & 0xffu) |
+              static_cast<std::uint32_t>(((index >> 24) & 0xffffffu) << 8),
+          vehicle,
+          static_cast<std::uint32_t>(stream) | static_cast<std::uint32_t>((index & 0xffffffu) << 8)};
+}
+
+//! The four 32-bit words of one Philox4x32-10 draw.
+inline std::array<std::uint32_t, 4> random_words(std::uint64_t seed, std::uint64_t sample,
+                                                 std::uint32_t vehicle, Stream stream,
+                                                 std::uint64_t index = 0) {
   using Philox = r123::Philox4x32;
   Philox gen;
   const Philox::key_type key = {
       {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-  const Philox::ctr_type ctr = {{static_cast<std::uint32_t>(sample),
-                                 static_cast<std::uint32_t>(sample >> 32), vehicle,
-                                 static_cast<std::uint32_t>(stream)}};
+  const auto c = rng_counter(sample, vehicle, stream, index);
+  const Philox::ctr_type ctr = {{c[0], c[1], c[2], c[3]}};
   const Philox::ctr_type out = gen(ctr, key);
-  const std::uint64_t bits = (static_cast<std::uint64_t>(out[0]) << 21) ^ (out[1] >> 11);
+  return {out[0], out[1], out[2], out[3]};
+}
+
+//! A uniform double in [0, 1) with 53 random bits from words 0 and 1 of a draw.
+inline double uniform01_of(const std::array<std::uint32_t, 4>& w) {
+  const std::uint64_t bits = (static_cast<std::uint64_t>(w[0]) << 21) ^ (w[1] >> 11);
   return static_cast<double>(bits & ((std::uint64_t{1} << 53) - 1)) * 0x1.0p-53;
+}
+
+//! A uniform double in [0, 1) from (seed, sample, vehicle, stream, index), 53 random bits.
+inline double uniform01(std::uint64_t seed, std::uint64_t sample, std::uint32_t vehicle,
+                        Stream stream, std::uint64_t index = 0) {
+  return uniform01_of(random_words(seed, sample, vehicle, stream, index));
 }
 
 }  // namespace platoon

@@ -10,7 +10,7 @@ const char* git_commit();
 //! The compiler that built the engine, e.g. "GNU 12.2.0".
 const char* compiler_id();
 //! Version of the result documents' layout; bumped whenever a field changes meaning.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 //! Version of the model's numerics: bumped whenever the same scenario would give other numbers.
 inline constexpr int kModelVersion = 2;
 

@@ -79,6 +79,39 @@ std::string canonical_experiment_text(const Experiment& e) {
   return experiment_to_json(e).dump();
 }
 
+namespace {
+
+//! The members of `j` that differ from `defaults` (recursing into objects both have).
+nlohmann::json without_defaults(const nlohmann::json& j, const nlohmann::json& defaults) {
+  nlohmann::json out = nlohmann::json::object();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const auto d = defaults.find(it.key());
+    if (d == defaults.end()) {
+      out[it.key()] = *it;
+    } else if (it->is_object() && d->is_object()) {
+      nlohmann::json sub = without_defaults(*it, *d);
+      if (!sub.empty()) out[it.key()] = std::move(sub);
+    } else if (*it != *d) {
+      out[it.key()] = *it;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json experiment_identity_json(const Experiment& e) {
+  static const nlohmann::json defaults = experiment_to_json(Experiment{});
+  return without_defaults(experiment_to_json(e), defaults);
+}
+
+nlohmann::json unit_identity_json(const Experiment& e) {
+  nlohmann::json j = experiment_identity_json(e);
+  j.erase("samples");
+  j.erase("D0");
+  return j;
+}
+
 Experiment parse_experiment_text(const std::string& text, const std::string& where) {
   const nlohmann::json j = parse_json_text(text, where);
   try {

@@ -26,8 +26,19 @@ Experiment experiment_from_json(const nlohmann::json& j, const std::string& wher
 //! id.
 nlohmann::json experiment_to_json(const Experiment& e);
 
-//! experiment_to_json(e).dump(): the text to hash for cache and job ids.
+//! experiment_to_json(e).dump(): the whole experiment as text (what results echo).
 std::string canonical_experiment_text(const Experiment& e);
+
+//! The experiment's identity: experiment_to_json(e) without every key whose value equals the
+//! default experiment's (recursively in nested objects; an object left empty is dropped). It is
+//! itself an input that reads back to the same experiment, so two experiments have the same
+//! identity only if they are the same; and a field added later with a default leaves the identity
+//! of every existing experiment unchanged (the job ids of the paper's sweeps are pinned by a test).
+nlohmann::json experiment_identity_json(const Experiment& e);
+
+//! What a cache unit is keyed by: experiment_identity_json(e) without "samples" and "D0", so that
+//! raising n or adding a D0 reuses every sample already computed.
+nlohmann::json unit_identity_json(const Experiment& e);
 
 //! Parses JSON text and reads the experiment; malformed JSON and bad fields are reported with
 //! `where:line:column` (line and column counted from 1).

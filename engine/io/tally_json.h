@@ -10,8 +10,13 @@
 namespace platoon {
 
 //! {"samples", "collided", "collisions", "collisions_sq", "severity", "severity_sq",
-//! "link_collisions"}.
+//! "link_collisions", "collision_time_s", "impact_speed_mps"} (the last two histograms).
 nlohmann::json tally_to_json(const Tally& t);
+//! {"width", "origin", "count", "min", "max", "bins": [[bin, count], ...]}, bins ascending.
+nlohmann::json histogram_to_json(const Histogram& h);
+//! Reads a histogram back (FieldError under `path` on anything inconsistent).
+Histogram histogram_from_json(const nlohmann::json& j, const std::string& where,
+                              const std::string& path);
 //! Reads a tally back; throws ValidationError naming `where` and the field on anything missing,
 //! mistyped or inconsistent (a damaged cache file must never pass as a result).
 Tally tally_from_json(const nlohmann::json& j, const std::string& where);

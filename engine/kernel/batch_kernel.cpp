@@ -1,6 +1,7 @@
 #include "kernel/batch_kernel.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -99,7 +100,7 @@ void BatchState::resize(int n_followers, int n_lanes) {
   followers = n_followers;
   lanes = n_lanes;
   const std::size_t size = static_cast<std::size_t>(n_followers + 2) * n_lanes;
-  for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv}) m->assign(size, 0.0);
+  for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv, &ct}) m->assign(size, 0.0);
   u.assign(n_lanes, 0.0);
 }
 
@@ -113,7 +114,7 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
   state_.resize(s.followers, lanes);
 }
 
-void BatchKernel::run(std::uint64_t first, int count) {
+bool BatchKernel::run(std::uint64_t first, int count) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
   BatchState& st = state_;
@@ -138,21 +139,34 @@ void BatchKernel::run(std::uint64_t first, int count) {
   }
   std::fill(st.cs.begin(), st.cs.end(), 0.0);
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
+  std::fill(st.ct.begin(), st.ct.end(), 0.0);
+  st.cancelled = false;
   best_isa().loop(cfg_, st);
+  return !st.cancelled;
 }
 
-void BatchKernel::add_to(Tally& t) const {
+void BatchKernel::add_to(Tally& t, std::vector<SampleRecord>* records) const {
   const int N = cfg_.followers;
+  const double h = cfg_.step.h;
   for (int j = 0; j < count_; ++j) {
     int collisions = 0;
     double rv_sum = 0.0;
     for (int l = 1; l <= N; ++l) {
-      const double hit = state_.row(state_.cs, l)[j];
-      collisions += hit != 0.0;
-      t.link_collisions[l - 1] += hit != 0.0;
-      rv_sum += state_.row(state_.rv, l)[j];
+      const double rv = state_.row(state_.rv, l)[j];
+      if (state_.row(state_.cs, l)[j] != 0.0) {
+        ++collisions;
+        t.add_collision(l, state_.row(state_.ct, l)[j] * h, rv);
+      }
+      rv_sum += rv;
     }
-    t.add_sample(collisions, collisions > 0 ? rv_sum / collisions : 0.0);
+    const double severity = collisions > 0 ? rv_sum / collisions : 0.0;
+    const Int128 units = ExactSum::fixed(severity);
+    t.add_sample_units(collisions, units, severity);
+    if (records) {
+      if (units > INT64_MAX || units < INT64_MIN)
+        throw std::overflow_error("BatchKernel: a severity too large for a sample record");
+      records->push_back({collisions, static_cast<std::int64_t>(units)});
+    }
   }
 }
 
@@ -161,6 +175,7 @@ SampleOutcome BatchKernel::outcome(int lane) const {
   for (int l = 1; l <= cfg_.followers; ++l) {
     o.collided.push_back(state_.row(state_.cs, l)[lane] != 0.0);
     o.rv_mps.push_back(state_.row(state_.rv, l)[lane]);
+    o.collision_step.push_back(static_cast<std::int64_t>(state_.row(state_.ct, l)[lane]));
   }
   return o;
 }

@@ -23,18 +23,19 @@ PLATOON_INLINE void lagged(const StepConstants& c, double x, double v, double a,
 }
 
 //! After vehicle i moved, follower i + 1 (moved already) may hit it: the pair (i + 1, i) at k + 1.
-//! A first hit sets CS and RV; RV was 0 until then, so adding is setting.
+//! A first hit sets CS, RV and the step count CT; RV and CT were 0 until then, so adding is setting.
 #define PLATOON_CHECK_PAIR(j, x_new, v_new)                              \
   do {                                                                  \
     const bool hit = (cs_behind == 0.0) & (xb[j] >= (x_new));           \
     csb[j] = cs_behind + (hit ? 1.0 : 0.0);                             \
     rvb[j] = rvb[j] + (hit ? vb[j] - (v_new) : 0.0);                    \
+    ctb[j] = ctb[j] + (hit ? step1 : 0.0);                              \
   } while (0)
 
 //! Moves follower i one step. M > 0: the law has M predecessor terms (unrolled); M = -1: the
 //! command was summed into s.u beforehand (any number of terms); coordination none: M = 0.
 template <Coordination C, Integrator I, bool Stop, int M>
-void follower_row(const KernelConfig& k, BatchState& s, int i) {
+void follower_row(const KernelConfig& k, BatchState& s, int i, double step1) {
   const int L = s.lanes;
   const StepConstants c = k.step;
   const double ka = k.ka, kv = k.kv, kp = k.kp;
@@ -45,6 +46,7 @@ void follower_row(const KernelConfig& k, BatchState& s, int i) {
   const double* __restrict csi = s.row(s.cs, i);
   double* __restrict csb = s.row(s.cs, i + 1);  // the pair behind, which also freezes i
   double* __restrict rvb = s.row(s.rv, i + 1);
+  double* __restrict ctb = s.row(s.ct, i + 1);
   const double* __restrict xb = s.row(s.x, i + 1);
   const double* __restrict vb = s.row(s.v, i + 1);
   double* __restrict u = s.u.data();
@@ -127,7 +129,7 @@ void follower_row(const KernelConfig& k, BatchState& s, int i) {
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag.
 template <Integrator I, bool LeaderLag>
-void leader_row(const KernelConfig& k, BatchState& s) {
+void leader_row(const KernelConfig& k, BatchState& s, double step1) {
   const int L = s.lanes;
   const StepConstants c = k.step;
   const double D0 = k.D0_mps2;
@@ -136,6 +138,7 @@ void leader_row(const KernelConfig& k, BatchState& s) {
   double* __restrict ai = s.row(s.a, 0);
   double* __restrict csb = s.row(s.cs, 1);
   double* __restrict rvb = s.row(s.rv, 1);
+  double* __restrict ctb = s.row(s.ct, 1);
   const double* __restrict xb = s.row(s.x, 1);
   const double* __restrict vb = s.row(s.v, 1);
 #pragma omp simd
@@ -170,22 +173,28 @@ template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
 void step_loop(const KernelConfig& k, BatchState& s) {
   const int N = k.followers;
   for (std::int64_t step = 0; step < k.steps; ++step) {
+    // Cancellation is seen every kCancelCheckSteps steps, so even very long samples stop promptly.
+    if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed)) {
+      s.cancelled = true;
+      return;
+    }
+    const double step1 = static_cast<double>(step + 1);  // the step count after this step
     // Back to front: follower i reads its predecessors' step-k state, still in place because they
     // move after it (a Jacobi update without a copy); right after i moves, the pair (i + 1, i) is
     // checked, both vehicles then being at step k + 1.
     for (int i = N; i >= 1; --i) {
       if constexpr (C == Coordination::none) {
-        follower_row<C, I, Stop, 0>(k, s, i);
+        follower_row<C, I, Stop, 0>(k, s, i, step1);
       } else {
         switch (k.r < i ? k.r : i) {
-          case 1: follower_row<C, I, Stop, 1>(k, s, i); break;
-          case 2: follower_row<C, I, Stop, 2>(k, s, i); break;
-          case 3: follower_row<C, I, Stop, 3>(k, s, i); break;
-          default: follower_row<C, I, Stop, -1>(k, s, i); break;
+          case 1: follower_row<C, I, Stop, 1>(k, s, i, step1); break;
+          case 2: follower_row<C, I, Stop, 2>(k, s, i, step1); break;
+          case 3: follower_row<C, I, Stop, 3>(k, s, i, step1); break;
+          default: follower_row<C, I, Stop, -1>(k, s, i, step1); break;
         }
       }
     }
-    leader_row<I, LeaderLag>(k, s);
+    leader_row<I, LeaderLag>(k, s, step1);
   }
 }
 

@@ -37,6 +37,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
 
   std::vector<int> CS(N + 2, 0);  // CS[0] and CS[N + 1] stay 0: no vehicle there
   std::vector<double> RV(N + 1, 0.0);
+  std::vector<std::int64_t> CT(N + 1, 0);
   std::vector<double> xn(N + 1), vn(N + 1), an(N + 1);
 
   for (std::int64_t k = 0; k < K; ++k) {
@@ -98,6 +99,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
       if (CS[l] == 0 && x[l] >= x[l - 1]) {
         CS[l] = 1;
         RV[l] = v[l] - v[l - 1];
+        CT[l] = k + 1;
       }
     }
     if (observer) observer(k + 1, x, v, a);
@@ -106,6 +108,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
   SampleOutcome out;
   out.collided.assign(CS.begin() + 1, CS.begin() + 1 + N);
   out.rv_mps.assign(RV.begin() + 1, RV.end());
+  out.collision_step.assign(CT.begin() + 1, CT.end());
   return out;
 }
 

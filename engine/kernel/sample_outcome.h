@@ -1,6 +1,7 @@
 #pragma once
 //! What one Monte Carlo sample (one platoon) ends with: per-link collision flags and impact speeds.
 
+#include <cstdint>
 #include <vector>
 
 namespace platoon {
@@ -8,6 +9,8 @@ namespace platoon {
 struct SampleOutcome {
   std::vector<int> collided;    //!< [l - 1] = CS_l: follower l hit vehicle l - 1
   std::vector<double> rv_mps;   //!< [l - 1] = RV_l = v_l - v_{l-1} at impact, 0 without one
+  //! [l - 1] = the step count k + 1 after whose step k the hit was seen (time (k + 1) h), 0 if none
+  std::vector<std::int64_t> collision_step;
 
   int collisions() const {
     int c = 0;

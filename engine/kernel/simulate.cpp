@@ -8,11 +8,27 @@
 
 namespace platoon {
 
+BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                            std::int64_t first, std::int64_t count, const RunControl& control,
+                            bool keep_samples) {
+  const int lanes = std::max(1, control.lanes);
+  BatchKernel kernel(s, D0_mps2, seed, lanes);
+  kernel.set_cancel(control.cancel);
+  BlockOutcome out{Tally(s.followers), {}};
+  if (keep_samples) out.samples.reserve(static_cast<std::size_t>(std::max<std::int64_t>(count, 0)));
+  for (std::int64_t b = first; b < first + count; b += lanes) {
+    if (control.cancel && control.cancel->load(std::memory_order_relaxed)) throw Cancelled();
+    const int n = static_cast<int>(std::min<std::int64_t>(lanes, first + count - b));
+    if (!kernel.run(static_cast<std::uint64_t>(b), n)) throw Cancelled();
+    kernel.add_to(out.tally, keep_samples ? &out.samples : nullptr);
+  }
+  return out;
+}
+
 std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::int64_t count,
                                   const RunControl& control) {
   const Scenario& s = e.scenario;
   const std::int64_t chunk = std::max<std::int64_t>(1, control.chunk_samples);
-  const int lanes = std::max(1, control.lanes);
   const std::int64_t chunks = count > 0 ? (count + chunk - 1) / chunk : 0;
   const std::int64_t points = static_cast<std::int64_t>(e.D0_mps2.size());
   std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
@@ -27,13 +43,11 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
         const std::int64_t point = task / chunks, c = task % chunks;
         const std::int64_t begin = first + c * chunk;
         const std::int64_t end = std::min(first + count, begin + chunk);
-        BatchKernel kernel(s, e.D0_mps2[point], e.seed, lanes);
-        Tally t(s.followers);
-        for (std::int64_t b = begin; b < end; b += lanes) {
-          if (control.cancel && control.cancel->load(std::memory_order_relaxed)) return;
-          const int n = static_cast<int>(std::min<std::int64_t>(lanes, end - b));
-          kernel.run(static_cast<std::uint64_t>(b), n);
-          kernel.add_to(t);
+        Tally t;
+        try {
+          t = simulate_block(s, e.D0_mps2[point], e.seed, begin, end - begin, control, false).tally;
+        } catch (const Cancelled&) {
+          return;  // seen after the loop
         }
         std::lock_guard<std::mutex> lock(merge_mutex);
         out[point].merge(t);

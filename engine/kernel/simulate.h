@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/scenario.h"
+#include "stats/sample_record.h"
 #include "stats/tally.h"
 
 namespace platoon {
@@ -26,6 +27,19 @@ struct RunControl {
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("cancelled") {}
 };
+
+//! What a range of samples at one D0 ends with: the tally and, in sample order, one record per sample.
+struct BlockOutcome {
+  Tally tally;
+  std::vector<SampleRecord> samples;  //!< empty unless asked for
+};
+
+//! Samples [first, first + count) at one leader deceleration on the calling thread (the caller
+//! spreads blocks over threads), `control.lanes` at a time; with keep_samples, one record per
+//! sample. Throws Cancelled when control.cancel is set, even in the middle of a long sample.
+BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                            std::int64_t first, std::int64_t count, const RunControl& control,
+                            bool keep_samples);
 
 //! Tally of samples [first, first + count) at one leader deceleration.
 Tally simulate(const Scenario& s, double D0_mps2, std::uint64_t seed, std::int64_t first,

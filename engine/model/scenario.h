@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "core/pmf.h"
+#include "model/comms.h"
+#include "model/sensors.h"
+#include "model/vehicles.h"
 
 namespace platoon {
 
@@ -23,6 +26,10 @@ struct ModelOptions {
   bool followers_stop_at_rest = false;  //!< brakes never drive a follower backwards
   bool leader_lag = false;              //!< the leader's command -D0 passes through the lag tau
 };
+
+//! The arithmetic of the kernel: double (the default, bit-identical to the scalar reference) or
+//! single (float lanes, validated statistically against double; see kernel/).
+enum class Precision { double_precision, single_precision };
 
 //! The platoon, its controller and the numerics: everything but D0, the samples and the seed.
 struct Scenario {
@@ -41,11 +48,22 @@ struct Scenario {
   double h_s = 0.01;    //!< time step
   PmfSpec decel;        //!< distribution of the followers' maximum decelerations D_i
   ModelOptions options;
+  CommsSpec comms;       //!< the V2V channel (ideal by default)
+  SensorSpec sensors;    //!< the radar's noise (none by default)
+  VehicleSpec vehicles;  //!< per-vehicle lag and connectivity (tau and all connected by default)
+  Precision precision = Precision::double_precision;
 
   //! K = T/h, rounded to the nearest integer (validation insists T/h is whole).
   std::int64_t steps() const;
   //! Predecessors follower i uses: min(r, i), or 0 without coordination.
   int terms_for(int i) const { return coordination == Coordination::none ? 0 : (r < i ? r : i); }
+  //! Steps between beacons (beacon / h, at least 1) and of latency (latency / h).
+  std::int64_t beacon_steps() const;
+  std::int64_t latency_steps() const;
+  //! True when every follower knows its predecessors' true state at every step: messages every
+  //! step, no latency, no loss, no noise, every follower connected. The kernel then runs its fast
+  //! path, which gives the paper's numbers bit for bit. (The lag model does not matter here.)
+  bool ideal_information() const;
 };
 
 //! The paper's 11 leader decelerations, 4.75 .. 9.75 in steps of 0.5 m/s^2.
@@ -61,6 +79,7 @@ struct Experiment {
 
 const char* coordination_name(Coordination c);
 const char* integrator_name(Integrator i);
+const char* precision_name(Precision p);
 //! One line naming the semantics, e.g. "paper" or "exact+followers_stop_at_rest+leader_lag".
 std::string semantics_name(const ModelOptions& o);
 

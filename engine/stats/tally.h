@@ -1,13 +1,19 @@
 #pragma once
 //! Running sums of one grid point's per-sample outcomes: counts exact in integers, severities in
-//! ExactSum, so tallies merged in any order (threads, batches, ranks, shards) give the same bits.
+//! ExactSum, distributions in exact histograms, so tallies merged in any order (threads, blocks,
+//! ranks, shards) give the same bits.
 
 #include <cstdint>
 #include <vector>
 
 #include "core/exact_sum.h"
+#include "stats/histogram.h"
 
 namespace platoon {
+
+//! Bin widths of the distributions a tally keeps (fixed, so tallies of any run can be merged).
+inline constexpr double kCollisionTimeBin_s = 0.1;
+inline constexpr double kImpactSpeedBin_mps = 0.25;
 
 struct Tally {
   std::int64_t samples = 0;        //!< n
@@ -17,16 +23,28 @@ struct Tally {
   ExactSum severity;               //!< sum of severity(j) = (sum of RV) / N(j), 0 without collision
   ExactSum severity_sq;            //!< sum of severity(j)^2
   std::vector<std::int64_t> link_collisions;  //!< [l - 1]: samples in which follower l hit l - 1
+  Histogram collision_time_s{kCollisionTimeBin_s};   //!< time of every collision (all links)
+  Histogram impact_speed_mps{kImpactSpeedBin_mps};   //!< RV of every collision (all links)
 
   explicit Tally(int followers = 0) : link_collisions(followers, 0) {}
   //! Adds one sample: its number of collisions and its mean relative velocity at impact.
   void add_sample(int sample_collisions, double sample_severity) {
+    add_sample_units(sample_collisions, ExactSum::fixed(sample_severity), sample_severity);
+  }
+  //! The same, with the severity already in 2^-40 units (SampleRecord::severity_units).
+  void add_sample_units(int sample_collisions, Int128 severity_units, double sample_severity) {
     ++samples;
     if (sample_collisions > 0) ++collided;
     collisions += sample_collisions;
     collisions_sq += static_cast<std::int64_t>(sample_collisions) * sample_collisions;
-    severity.add(sample_severity);
+    severity.add_fixed(severity_units);
     severity_sq.add(sample_severity * sample_severity);
+  }
+  //! Adds one collision event of follower l (1-based): when it happened and how hard.
+  void add_collision(int l, double time_s, double rv_mps) {
+    link_collisions[l - 1] += 1;
+    collision_time_s.add(time_s);
+    impact_speed_mps.add(rv_mps);
   }
   //! Adds another tally of the same grid point (the link vectors must have the same length).
   void merge(const Tally& o);

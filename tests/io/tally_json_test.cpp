@@ -14,7 +14,9 @@ Tally sample_tally() {
   t.add_sample(2, 3.141592653589793);
   t.add_sample(1, 1e-7);
   t.add_sample(3, 22.712345678901234);
-  t.link_collisions = {2, 3, 1};
+  // 6 collision events: link counts {2, 3, 1}, with their times and impact speeds.
+  const int links[] = {1, 1, 2, 2, 2, 3};
+  for (int k = 0; k < 6; ++k) t.add_collision(links[k], 0.37 + 4.1 * k, -0.3 + 7.7 * k);
   return t;
 }
 
@@ -27,6 +29,8 @@ TEST_CASE("tally: JSON round trip is lossless", "[io]") {
   const Tally back = tally_from_json(j, "x");
   CHECK(back == t);
   CHECK(back.severity.value() == t.severity.value());
+  CHECK(back.collision_time_s.count() == 6);
+  CHECK(back.impact_speed_mps.min() == -0.3);
   // Through text too, and merging after the round trip equals merging before it.
   const Tally back2 = tally_from_json(nlohmann::json::parse(j.dump()), "x");
   Tally m1 = t, m2 = back2;

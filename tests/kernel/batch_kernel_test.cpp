@@ -48,6 +48,7 @@ TEST_CASE("kernel matches the reference sample by sample in every mode", "[kerne
           const SampleOutcome got = kernel.outcome(j);
           INFO(m.name << " D0 = " << D0 << " sample " << first + j);
           REQUIRE(got.collided == ref.collided);
+          REQUIRE(got.collision_step == ref.collision_step);
           for (std::size_t l = 0; l < ref.rv_mps.size(); ++l) REQUIRE(std::abs(got.rv_mps[l] - ref.rv_mps[l]) <= 1e-9);
           collisions += ref.collisions();
         }
@@ -75,6 +76,7 @@ TEST_CASE("every ISA's kernel gives the same bits", "[kernel][isa]") {
           INFO(m.name << " isa " << isa << " lane " << j);
           REQUIRE(o.collided == first_isa[j].collided);
           REQUIRE(o.rv_mps == first_isa[j].rv_mps);  // bit for bit
+          REQUIRE(o.collision_step == first_isa[j].collision_step);
         }
       }
     }

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
 #include "kernel/simulate.h"
 
@@ -77,4 +78,40 @@ TEST_CASE("a set cancel flag makes simulate throw Cancelled", "[simulate]") {
   RunControl c;
   c.cancel = &cancel;
   CHECK_THROWS_AS(simulate(small_experiment(), c), Cancelled);
+}
+
+TEST_CASE("simulate_block: records add up to the tally, and a cancel stops a long sample", "[kernel]") {
+  platoon::Scenario s;
+  s.d_m = 2;
+  platoon::RunControl control;
+  control.lanes = 16;
+  const auto b = platoon::simulate_block(s, 8.25, 3, 100, 50, control, true);
+  REQUIRE(b.samples.size() == 50);
+  std::int64_t collisions = 0, collided = 0;
+  platoon::ExactSum severity;
+  for (const auto& r : b.samples) {
+    collisions += r.collisions;
+    collided += r.collided();
+    severity.add_fixed(r.severity_units);
+  }
+  CHECK(collisions == b.tally.collisions);
+  CHECK(collided == b.tally.collided);
+  CHECK(severity == b.tally.severity);
+  CHECK(b.tally.collision_time_s.count() == collisions);
+  CHECK(b.tally.impact_speed_mps.count() == collisions);
+  CHECK(b.tally.collision_time_s.max() <= s.T_s);
+
+  std::atomic<bool> cancel{true};
+  control.cancel = &cancel;
+  CHECK_THROWS_AS(platoon::simulate_block(s, 8.25, 3, 0, 4, control, false), platoon::Cancelled);
+  // The step loop itself watches the flag (a sample of 2e7 steps would otherwise run to its end).
+  s.T_s = 200000;
+  platoon::BatchKernel kernel(s, 8.25, 3, 8);
+  kernel.set_cancel(&cancel);
+  CHECK_FALSE(kernel.run(0, 4));
+  cancel = false;
+  s.T_s = 1;
+  platoon::BatchKernel short_kernel(s, 8.25, 3, 8);
+  short_kernel.set_cancel(&cancel);
+  CHECK(short_kernel.run(0, 4));
 }
