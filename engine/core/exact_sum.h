@@ -18,8 +18,10 @@ __extension__ typedef unsigned __int128 UInt128;
 class ExactSum {
  public:
   static constexpr double kScale = 0x1.0p40;  //!< resolution 2^-40 ~ 9.1e-13 per term
-  //! Largest magnitude a single term may have (keeps 2^87 of headroom for sums of many terms).
-  static constexpr double kMaxTerm = 0x1.0p40;
+  //! Largest magnitude a single term may have: 2^40 terms (validate.h's kMaxSamples) of 2^46 in
+  //! 2^-40 units sum to at most 2^126, inside the 128-bit integer. validate.h bounds every speed
+  //! (kMaxSpeedBound_mps) so that severities and their squares stay below it.
+  static constexpr double kMaxTerm = 0x1.0p46;
 
   void add(double x) { v_ += fixed(x); }
   //! Adds a term already in 2^-40 units (as fixed() returns it).
@@ -41,7 +43,7 @@ class ExactSum {
  private:
   static Int128 to_fixed(double x) {
     const double scaled = std::nearbyint(std::ldexp(x, 40));
-    // |scaled| <= 2^80 fits: split into high and low 40-bit halves to convert without overflow.
+    // |scaled| <= 2^86 fits: split into high and low 40-bit halves to convert without overflow.
     const double hi = std::trunc(std::ldexp(scaled, -40));
     const double lo = scaled - std::ldexp(hi, 40);
     return (static_cast<Int128>(static_cast<std::int64_t>(hi)) << 40) +
