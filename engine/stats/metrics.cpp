@@ -1,5 +1,6 @@
 #include "stats/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@ double normal_quantile_two_sided(double confidence) {
   double lo = 0, hi = 40;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;  // adjacent doubles: more steps would change nothing
     (std::erf(mid / std::sqrt(2.0)) < confidence ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
@@ -27,8 +29,10 @@ Estimate wilson(std::int64_t successes, std::int64_t n, double confidence) {
   const double z2 = z * z;
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
-  e.lo = std::max(0.0, centre - half);
-  e.hi = std::min(1.0, centre + half);
+  // Mathematically lo <= p <= hi; rounding can push an end past p (lo = 1e-18 at p = 0, or
+  // hi = 1 - 1e-16 at p = 1), so clamp: the interval always contains its own estimate.
+  e.lo = std::min(p, std::max(0.0, centre - half));
+  e.hi = std::max(p, std::min(1.0, centre + half));
   return e;
 }
 

@@ -60,3 +60,36 @@ TEST_CASE("tallies merge exactly and refuse other platoon sizes", "[tally]") {
   Tally c(3);
   CHECK_THROWS(a.merge(c));
 }
+
+TEST_CASE("Wilson bounds always contain the estimate", "[metrics]") {
+  // Rounding could leave lo a hair above 0 at p = 0, or hi a hair below 1 at p = 1: then the
+  // interval would exclude its own estimate. Every n up to 300, every count, three confidences.
+  for (double confidence : {0.5, 0.95, 0.999999}) {
+    for (std::int64_t n = 1; n <= 300; ++n) {
+      for (std::int64_t s = 0; s <= n; ++s) {
+        const Estimate e = wilson(s, n, confidence);
+        INFO("s = " << s << ", n = " << n << ", confidence = " << confidence);
+        REQUIRE(e.lo <= e.mean);
+        REQUIRE(e.mean <= e.hi);
+        REQUIRE(e.lo >= 0.0);
+        REQUIRE(e.hi <= 1.0);
+      }
+    }
+  }
+  const Estimate one = wilson(1, 1);
+  CHECK(one.hi == 1.0);
+  CHECK(one.mean == 1.0);
+  CHECK(wilson(0, 1).lo == 0.0);
+  for (std::int64_t n : {std::int64_t{1000000007}, std::int64_t{1} << 53, std::int64_t{1} << 62}) {
+    for (std::int64_t s : {std::int64_t{0}, std::int64_t{1}, n / 3, n - 1, n}) {
+      const Estimate e = wilson(s, n);
+      INFO("s = " << s << ", n = " << n);
+      CHECK(e.lo <= e.mean);
+      CHECK(e.mean <= e.hi);
+      CHECK(e.lo >= 0.0);
+      CHECK(e.hi <= 1.0);
+    }
+    CHECK(wilson(0, n).lo == 0.0);
+    CHECK(wilson(n, n).hi == 1.0);
+  }
+}
