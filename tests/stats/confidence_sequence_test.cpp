@@ -133,7 +133,7 @@ TEST_CASE("bernoulli_cs at huge n stays finite and near its asymptotic width",
 // can fail. 1000 replications: a coverage of 0.95 has a standard error of 0.007.
 // Observed (seed 2021 + index; Jeffreys CS, CS tuned at n = 2000, Wilson):
 // p = 0.02: 0.993, 0.973, 0.609; p = 0.3: 0.993, 0.976, 0.658; p = 0.5: 0.994, 0.976, 0.619.
-TEST_CASE("bernoulli_cs covers under stopping on the data; the Wilson interval does not",
+TEST_CASE("bernoulli_cs covers under stopping on the data, where the Wilson interval fails",
           "[confidence_sequence][coverage]") {
   const int reps = 1000, max_blocks = 100;
   const std::int64_t block = 100;
@@ -313,7 +313,7 @@ struct DiscreteSource {
 // 1.000, 0.603; high source 1.000, 1.000, 0.627. Mean halfwidths at n = 1e4: low source 0.106,
 // 0.100, 0.043; high source 0.314, 0.080, 0.031 (the price of validity at every n: about 2.5x
 // the normal halfwidth, 6x its sample count).
-TEST_CASE("bounded_mean_cs covers under stopping on the data; the normal interval does not",
+TEST_CASE("bounded_mean_cs covers under stopping on the data, where the normal interval fails",
           "[confidence_sequence][coverage]") {
   const std::array<DiscreteSource, 2> sources{DiscreteSource({0, 1, 2, 10}, {0.7, 0.15, 0.1, 0.05}),
                                               DiscreteSource({5, 6, 7, 10}, {0.1, 0.3, 0.4, 0.2})};
