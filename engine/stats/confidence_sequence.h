@@ -44,7 +44,7 @@ namespace platoon {
 //! The ends are the roots of log M_n(p) = ln(1/alpha) on each side of the MLE S / n (M_n <= 1),
 //! found to a relative 1e-12 by safeguarded false position and rounded outwards. S = 0 gives
 //! lo = 0 exactly, S = n gives hi = 1 exactly, n = 0 gives [0, 1]. Throws std::invalid_argument
-//! unless 0 <= successes <= n and 0 < confidence < 1.
+//! unless 0 <= successes <= n, 0 < confidence < 1 and tuned_n is finite.
 Interval bernoulli_cs(std::int64_t successes, std::int64_t n, double confidence = 0.95,
                       double tuned_n = 0);
 

@@ -92,6 +92,7 @@ TEST_CASE("bernoulli_cs: edges, and ends where M_n(p) = 1/alpha", "[confidence_s
   CHECK_THROWS(bernoulli_cs(5, 4));
   CHECK_THROWS(bernoulli_cs(-1, 4));
   CHECK_THROWS(bernoulli_cs(1, 4, 1.0));
+  CHECK_THROWS(bernoulli_cs(1, 4, 0.95, std::nan("")));
 }
 
 TEST_CASE("bernoulli_cs is an interval: no p outside it has M_n(p) < 1/alpha",
