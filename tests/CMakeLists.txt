@@ -31,7 +31,9 @@ function(platoon_test_folder dir)
     if(lib STREQUAL "platoon::sweep")
       add_dependencies(test_${dir} platoon)  # these tests run the real binary
     endif()
-    catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/" PROPERTIES TIMEOUT 600)
+    # -w NoTests: a test whose name ctest cannot pass back to Catch (a ";" in it) fails instead of
+    # silently running nothing.
+    catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/" EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 600)
   endif()
 endfunction()
 

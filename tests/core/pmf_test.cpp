@@ -52,7 +52,7 @@ TEST_CASE("inverse CDF edges: u = 0 gives the first value, u just below 1 the la
   CHECK(pmf.sample(std::nextafter(1.0, 0.0)) == 9.75);
 }
 
-TEST_CASE("uniform and table shapes; bad tables are refused with the field named", "[pmf]") {
+TEST_CASE("uniform and table shapes, bad tables are refused with the field named", "[pmf]") {
   PmfSpec u;
   u.shape = PmfSpec::Shape::uniform;
   u.count = 4;

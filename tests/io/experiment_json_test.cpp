@@ -101,7 +101,7 @@ TEST_CASE("experiment: canonical text is stable and independent of key order", "
       std::string::npos);
 }
 
-TEST_CASE("experiment: D0 as a number or a list; integers where numbers go", "[io]") {
+TEST_CASE("experiment: D0 as a number or a list, integers where numbers go", "[io]") {
   CHECK(parse_experiment_text(R"({"D0": 6})", "x").D0_mps2 == std::vector<double>{6.0});
   CHECK(parse_experiment_text(R"({"D0": [6, 7.5]})", "x").D0_mps2 == std::vector<double>{6.0, 7.5});
   CHECK(parse_experiment_text(R"({"samples": 1e6})", "x").samples == 1000000);

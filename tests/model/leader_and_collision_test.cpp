@@ -34,7 +34,7 @@ TEST_CASE("the paper's leader brakes at D0 to rest and stays there", "[leader]")
   CHECK(x0s.back() == Approx(dist).epsilon(1e-12));
 }
 
-TEST_CASE("a collision freezes both vehicles of the pair; a chain collision follows", "[collision]") {
+TEST_CASE("a collision freezes both vehicles of the pair, and a chain collision follows", "[collision]") {
   // Three vehicles, no coordination: the leader brakes hard (9.75), follower 1 weakly (4.75), so
   // follower 1 hits the leader; follower 2 (9.75) then hits the frozen follower 1.
   Scenario s;
