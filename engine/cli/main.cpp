@@ -1,17 +1,18 @@
 //! `platoon`: Monte Carlo safety of CACC / CACC+ platoons in emergency braking.
 //! Each subcommand lives in its own <name>_command.cpp and registers itself (command_registry.h).
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "core/version.h"
+#include "io/json_fields.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
 
@@ -28,8 +29,9 @@ int main(int argc, char** argv) {
   using namespace platoon;
   CLI::App app{"platoon: Monte Carlo safety of CACC / CACC+ platoons in emergency braking"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", fmt::format("platoon {} (git {}, {}, kernel {})", tool_version(),
-                                                git_commit(), compiler_id(), kernel_isa()));
+  app.set_version_flag(
+      "--version", fmt::format("platoon {} (git {}, {}, kernel {})", tool_version(), git_commit(),
+                               compiler_id(), kernel_isa()));
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -41,6 +43,26 @@ int main(int argc, char** argv) {
   std::vector<std::function<int()>> actions;
   for (auto& entry : registry) actions.push_back(entry.factory(app));
 
+  // The first word that is not a global option must be a subcommand: name it when it is not one
+  // (CLI11 would only say that a subcommand is required).
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("-", 0) == 0) continue;
+    std::vector<std::string> names;
+    for (const auto& entry : registry) names.push_back(entry.name);
+    if (std::find(names.begin(), names.end(), a) != names.end()) break;
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    std::cerr << fmt::format(
+        "platoon: unknown subcommand \"{}\" (did you mean \"{}\"?); the "
+        "subcommands are {}; see platoon --help\n",
+        a, nearest_key(a, names), list);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,19 +1,23 @@
 //! `platoon run`: one experiment from flags and/or a JSON config, over a list of D0 values; prints
-//! a table to stdout and, with --out PREFIX, writes PREFIX.json and PREFIX.csv atomically.
+//! a table to stdout and, with --out PREFIX, writes PREFIX.json and PREFIX.csv atomically (with
+//! --out DIR, an existing folder, DIR/result.json and DIR/result.csv). Its field flags come from
+//! the registry (io/field_registry.h) and are read by cli/flag_parse.h's one rule.
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <algorithm>
+#include <climits>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
 
 #include "cli/command_registry.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
@@ -21,6 +25,7 @@
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
 #include "io/experiment_json.h"
+#include "io/field_registry.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "io/pmf_json.h"
@@ -35,228 +40,281 @@ namespace platoon::cli {
 
 namespace {
 
-//! Largest --threads accepted.
+//! Largest --threads accepted (0 = all cores).
 constexpr int kMaxThreads = 4096;
+//! What `--out DIR` writes inside an existing folder DIR.
+constexpr const char* kResultStem = "result";
 
-//! Every flag of the command, bound by CLI11; `given` says which ones the user set.
+//! The command's flags: the registry's fields (io/field_registry.h), one unbound CLI11 option each,
+//! read with cli/flag_parse.h's rule, plus the flags about the run itself.
 struct RunFlags {
-  std::string config, out, pmf_file;
-  bool dump_default = false;
-  int threads = 0;
-  int followers = 0, r = 0, pmf_count = 0;
-  std::string coordination, integrator, samples, seed, pmf_shape;
-  double tau = 0, tau0 = 0, ka = 0, kv = 0, kp = 0, hw = 0, d = 0, v0 = 0, T = 0, h = 0;
-  double pmf_lower = 0, pmf_upper = 0, pmf_mean = 0, pmf_sigma = 0;
-  std::vector<double> D0, pmf_values, pmf_probabilities;
-  bool followers_stop_at_rest = false, leader_lag = false;
+  CLI::App* cmd = nullptr;
   std::map<std::string, CLI::Option*> opt;  //!< by flag name without dashes
 
-  bool given(const std::string& name) const {
-    const auto it = opt.find(name);
-    return it != opt.end() && it->second->count() > 0;
+  const std::string* value(const std::string& name) const {
+    return single_flag_value(opt.at(name), name);
   }
+  bool given(const std::string& name) const { return opt.at(name)->count() > 0; }
 };
 
-[[noreturn]] void flag_error(const std::string& flag, const std::string& value,
-                             const std::string& allowed) {
-  throw FieldError(flag, "command line",
-                   fmt::format("--{} = {} is not allowed: {}", flag, value, allowed));
-}
-
-int choice(const std::string& flag, const std::string& value,
-           const std::vector<std::string>& allowed) {
-  for (std::size_t i = 0; i < allowed.size(); ++i)
-    if (value == allowed[i]) return static_cast<int>(i);
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + a;
-  flag_error(flag, value,
-             fmt::format("expected {} (did you mean {}?)", list, nearest_key(value, allowed)));
-}
-
-//! An integer flag that may be written 20000, 2e4 or 1e6.
-std::int64_t parse_count(const std::string& flag, const std::string& text, std::int64_t lo,
-                         std::int64_t hi, const std::string& allowed) {
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (!text.empty() && *end == '\0' && errno == 0) {
-    if (v < lo || v > hi) flag_error(flag, text, allowed);
-    return v;
+//! The help line of a field's flag: its help, what it takes and its default.
+std::string flag_help(const FieldSpec& f) {
+  const Experiment d;
+  std::string def;
+  if (f.is_present(d)) {
+    const nlohmann::json v = f.get(d);
+    def = v.is_string() ? v.get<std::string>() : v.dump();
+    if (f.key == "D0") def = "4.75 .. 9.75 by 0.5";
   }
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(x) || x != std::floor(x) ||
-      x < static_cast<double>(lo) || x > static_cast<double>(hi))
-    flag_error(flag, text, allowed);
-  return static_cast<std::int64_t>(x);
+  std::string takes;
+  switch (f.kind) {
+    case FieldKind::choice:
+      for (const auto& c : f.choices) takes += (takes.empty() ? "" : " | ") + c;
+      break;
+    case FieldKind::integer:
+    case FieldKind::unsigned_integer:
+      takes = "integer " + integer_range_phrase(f.min_integer, f.max_integer);
+      break;
+    case FieldKind::number_list:
+    case FieldKind::integer_list:
+      takes = f.list_size == 2 ? "MIN MAX" : "comma-separated list";
+      if (!f.unit.empty() && f.unit != "1") takes += ", " + f.unit;
+      break;
+    case FieldKind::number:
+      if (!f.unit.empty() && f.unit != "1") takes = f.unit;
+      break;
+    case FieldKind::boolean:
+      break;
+  }
+  std::string h = f.help;
+  if (!takes.empty()) h += "; " + takes;
+  if (!def.empty() && f.kind != FieldKind::boolean) h += " (" + def + ")";
+  if (!f.key.empty() && f.key != f.flag) h += " [" + f.key + "]";
+  return h;
 }
 
-std::uint64_t parse_seed(const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  if (text.empty() || text[0] == '-') flag_error("seed", text, "an integer in 0..2^64-1");
-  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (*end != '\0' || errno != 0) flag_error("seed", text, "an integer in 0..2^64-1");
-  return v;
+CLI::Option* add_value(CLI::App* cmd, const std::string& name, const std::string& help) {
+  return cmd->add_option(name)->description(help);
+}
+
+CLI::Option* add_switch(CLI::App* cmd, const std::string& name, const std::string& help) {
+  return cmd->add_flag(name)->description(help);
 }
 
 void add_flags(CLI::App* cmd, RunFlags& f) {
+  f.cmd = cmd;
   auto& o = f.opt;
-  o["config"] = cmd->add_option("--config", f.config,
-                                "experiment JSON file (- for stdin); flags override it");
-  o["out"] = cmd->add_option("--out", f.out, "write PREFIX.json and PREFIX.csv (atomically)");
-  o["dump-default"] = cmd->add_flag(
-      "--dump-default", f.dump_default,
-      "print the experiment (the defaults, with any config and flags) as JSON and exit");
-  o["threads"] = cmd->add_option("--threads", f.threads, "threads (default: all cores)");
-  o["followers"] =
-      cmd->add_option("--followers", f.followers, "N, followers behind the leader (10)");
-  o["coordination"] = cmd->add_option("--coordination", f.coordination, "none | cacc (cacc)");
-  o["r"] =
-      cmd->add_option("--r", f.r, "predecessors each follower listens to: 1 CACC, >= 2 CACC+ (1)");
-  o["tau"] = cmd->add_option("--tau", f.tau, "actuator lag tau, s (0.5)");
-  o["tau0"] =
-      cmd->add_option("--tau0", f.tau0, "lag bound of the string-stability region, s (0.5)");
-  o["ka"] = cmd->add_option("--ka", f.ka, "acceleration gain per predecessor (0.2)");
-  o["kv"] = cmd->add_option("--kv", f.kv, "velocity gain per predecessor, 1/s (0.92)");
-  o["kp"] = cmd->add_option("--kp", f.kp, "spacing gain per predecessor, 1/s^2 (0.03)");
-  o["hw"] = cmd->add_option("--hw", f.hw, "time headway, s (0.86)");
-  o["d"] = cmd->add_option("--d", f.d, "standstill spacing, m (6)");
-  o["v0"] = cmd->add_option("--v0", f.v0, "initial speed, m/s (25)");
-  o["T"] = cmd->add_option("--T", f.T, "horizon, s (50)");
-  o["h"] = cmd->add_option("--h", f.h, "time step, s (0.01)");
-  o["D0"] = cmd->add_option("--D0", f.D0,
-                            "leader decelerations, m/s^2: one value or a list (4.75 .. 9.75)")
-                ->delimiter(',');
-  o["samples"] = cmd->add_option("--samples", f.samples, "n, Monte Carlo samples per D0 (2000)");
-  o["seed"] = cmd->add_option("--seed", f.seed, "seed of the generator (1)");
-  o["integrator"] = cmd->add_option("--integrator", f.integrator, "paper | exact (paper)");
-  o["followers-stop-at-rest"] = cmd->add_flag("--followers-stop-at-rest", f.followers_stop_at_rest,
-                                              "brakes never drive a follower backwards");
-  o["leader-lag"] = cmd->add_flag("--leader-lag", f.leader_lag,
-                                  "the leader's command passes through the lag tau");
-  o["pmf"] =
-      cmd->add_option("--pmf", f.pmf_file, "deceleration pmf JSON file (see --dump-default's pmf)");
-  o["pmf-shape"] = cmd->add_option("--pmf-shape", f.pmf_shape, "normal | uniform | table (normal)");
-  o["pmf-lower"] =
-      cmd->add_option("--pmf-lower", f.pmf_lower, "lowest value of the grid, m/s^2 (4.75)");
-  o["pmf-upper"] =
-      cmd->add_option("--pmf-upper", f.pmf_upper, "highest value of the grid, m/s^2 (9.75)");
-  o["pmf-count"] = cmd->add_option("--pmf-count", f.pmf_count, "values on the grid (11)");
-  o["pmf-mean"] = cmd->add_option("--pmf-mean", f.pmf_mean, "normal shape's mean, m/s^2 (7.25)");
-  o["pmf-sigma"] = cmd->add_option("--pmf-sigma", f.pmf_sigma, "normal shape's sigma, m/s^2 (1.2)");
-  o["pmf-values"] =
-      cmd->add_option("--pmf-values", f.pmf_values, "table shape's values, m/s^2")->delimiter(',');
-  o["pmf-probabilities"] =
-      cmd->add_option("--pmf-probabilities", f.pmf_probabilities, "table shape's probabilities")
-          ->delimiter(',');
+  o["config"] = add_value(cmd, "--config", "experiment JSON file (- for stdin); flags override it");
+  o["out"] =
+      add_value(cmd, "--out",
+                "write PREFIX.json and PREFIX.csv (atomically); an existing folder DIR gets DIR/" +
+                    std::string(kResultStem) + ".json and DIR/" + kResultStem + ".csv");
+  o["dump-default"] = add_switch(
+      cmd, "--dump-default",
+      "print the experiment (the defaults, with any config and flags) as JSON, with a \"_doc\" "
+      "object describing every field, and exit; it reads back with --config");
+  o["list-fields"] = add_switch(
+      cmd, "--list-fields", "print every field: JSON key, flag, what it takes, default, meaning");
+  o["threads"] = add_value(cmd, "--threads", "threads, 0 = all cores (0)");
+  o["pmf"] = add_value(cmd, "--pmf", "deceleration pmf JSON file (see --dump-default's pmf)");
+  for (const auto& field : experiment_fields()) {
+    if (field.flag.empty()) continue;
+    const std::string name = "--" + field.flag;
+    if (field.kind == FieldKind::boolean)
+      o[field.flag] = add_switch(cmd, name, flag_help(field));
+    else if (field.list_size == 2)
+      o[field.flag] = add_value(cmd, name, flag_help(field))->expected(1, 2);
+    else
+      o[field.flag] = add_value(cmd, name, flag_help(field));
+    o[field.flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  }
+  for (const char* name : {"config", "out", "threads", "pmf"})
+    o[name]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->allow_extras();  // reject_extras names what is left over
 }
 
 //! Where each field's value came from, when not from the config: field path -> origin.
 using Origins = std::map<std::string, std::string>;
 
-//! Applies the --pmf file and the --pmf-* flags over the pmf `p`.
-void apply_pmf_flags(const RunFlags& f, PmfSpec& p, Origins& origins, std::string& pmf_text) {
-  if (f.given("pmf")) {
-    pmf_text = read_text_file(f.pmf_file);
-    const std::string where = f.pmf_file == "-" ? "<stdin>" : f.pmf_file;
-    const auto j = parse_json_text(pmf_text, where);
-    try {
-      p = pmf_from_json(j, where, "pmf");
-    } catch (const FieldError& e) {
-      throw with_line(e, pmf_text);
+//! A field's flag value as the JSON value check_field_value() takes.
+nlohmann::json flag_json(const FieldSpec& f, const RunFlags& flags) {
+  const std::string& name = f.flag;
+  if (f.kind == FieldKind::boolean) return switch_given(flags.opt.at(name), name);
+  std::string text;
+  if (f.list_size == 2) {
+    // --tau-range MIN MAX, or MIN,MAX: two numbers in all.
+    const auto& r = flags.opt.at(name)->results();
+    if (r.size() > 2)
+      throw FieldError(name, kCommandLine,
+                       fmt::format("--{} is given more than once or with more than two values: "
+                                   "give it once, as --{} MIN MAX",
+                                   name, name));
+    for (const auto& x : r) text += (text.empty() ? "" : ",") + x;
+  } else {
+    text = *flags.value(name);
+  }
+  switch (f.kind) {
+    case FieldKind::number:
+      return parse_number_flag(name, text);
+    case FieldKind::integer:
+      return parse_integer_flag(name, text, f.min_integer,
+                                static_cast<std::int64_t>(std::min<std::uint64_t>(
+                                    f.max_integer, std::numeric_limits<std::int64_t>::max())));
+    case FieldKind::unsigned_integer:
+      return parse_unsigned_flag(name, text, static_cast<std::uint64_t>(f.min_integer),
+                                 f.max_integer);
+    case FieldKind::choice:
+      return f.choices.at(static_cast<std::size_t>(parse_choice_flag(name, text, f.choices)));
+    case FieldKind::number_list:
+    case FieldKind::integer_list: {
+      nlohmann::json list = nlohmann::json::array();
+      const auto items = split_list_flag(name, text);
+      if (f.list_size && items.size() != f.list_size)
+        flag_error(name, text, fmt::format("expected {} numbers, MIN MAX", f.list_size));
+      for (const auto& item : items) {
+        if (f.kind == FieldKind::number_list) {
+          list.push_back(parse_number_flag(name, item));
+        } else {
+          list.push_back(parse_integer_flag(name, item, f.min_integer,
+                                            static_cast<std::int64_t>(f.max_integer)));
+        }
+      }
+      return list;
     }
-    origins["pmf"] = where;
+    case FieldKind::boolean:
+      break;
   }
-  if (f.given("pmf-shape")) {
-    p.shape = static_cast<PmfSpec::Shape>(
-        choice("pmf-shape", f.pmf_shape, {"table", "normal", "uniform"}));
-  } else if (f.given("pmf-values") || f.given("pmf-probabilities")) {
-    p.shape = PmfSpec::Shape::table;
+  return nullptr;
+}
+
+//! Applies every field flag given over `e`: first the values flags imply (--pmf-values implies
+//! pmf.shape = table unless --pmf-shape is given), then the flags' own values.
+void apply_field_flags(const RunFlags& flags, Experiment& e, Origins& origins) {
+  const auto& fields = experiment_fields();
+  std::map<std::string, std::string> set_by;  // key -> the flag that sets it
+  for (const auto& f : fields) {
+    if (f.flag.empty() || !flags.given(f.flag)) continue;
+    std::vector<std::string> keys = f.also_sets;
+    if (!f.key.empty()) keys.push_back(f.key);
+    for (const auto& k : keys) {
+      if (const auto it = set_by.find(k); it != set_by.end())
+        throw FieldError(
+            f.flag, kCommandLine,
+            fmt::format("--{} and --{} both set {}: give one of them", it->second, f.flag, k));
+      set_by[k] = f.flag;
+    }
   }
-  const auto set = [&](const char* flag, const char* field, auto& target, const auto& value) {
-    if (!f.given(flag)) return;
-    target = value;
-    origins[std::string("pmf.") + field] = fmt::format("command line (--{})", flag);
-  };
-  set("pmf-lower", "lower", p.lower_mps2, f.pmf_lower);
-  set("pmf-upper", "upper", p.upper_mps2, f.pmf_upper);
-  set("pmf-count", "count", p.count, f.pmf_count);
-  set("pmf-mean", "mean", p.mean_mps2, f.pmf_mean);
-  set("pmf-sigma", "sigma", p.sigma_mps2, f.pmf_sigma);
-  set("pmf-values", "values", p.values_mps2, f.pmf_values);
-  set("pmf-probabilities", "probabilities", p.probabilities, f.pmf_probabilities);
-  const bool table = p.shape == PmfSpec::Shape::table, normal = p.shape == PmfSpec::Shape::normal;
-  for (const char* flag : {"pmf-lower", "pmf-upper", "pmf-count", "pmf-mean", "pmf-sigma",
-                           "pmf-values", "pmf-probabilities"}) {
-    const std::string name = flag;
-    const bool used = name == "pmf-values" || name == "pmf-probabilities" ? table
-                      : name == "pmf-mean" || name == "pmf-sigma"         ? normal
-                                                                          : !table;
-    if (f.given(name) && !used)
-      throw FieldError(
-          name, "command line",
-          fmt::format(
-              "--{} is not used by pmf shape \"{}\" (normal takes --pmf-lower/-upper/-count/"
-              "-mean/-sigma, uniform --pmf-lower/-upper/-count, table --pmf-values/-probabilities)",
-              name, shape_name(p.shape)));
+  for (const auto& f : fields) {
+    if (f.flag.empty() || !flags.given(f.flag)) continue;
+    for (const auto& [key, value] : f.implies) {
+      if (set_by.count(key)) continue;  // its own flag decides
+      const FieldSpec* target = find_field(key);
+      target->set(e, value);
+      origins[key] = fmt::format("command line (--{} implies {} = {})", f.flag, key,
+                                 value.is_string() ? value.get<std::string>() : value.dump());
+    }
+  }
+  for (const auto& f : fields) {
+    if (f.flag.empty() || !flags.given(f.flag)) continue;
+    const std::string origin = fmt::format("command line (--{})", f.flag);
+    nlohmann::json v = flag_json(f, flags);
+    if (f.kind == FieldKind::boolean && !v.get<bool>()) continue;
+    v = check_field_value(f, v, origin, f.key.empty() ? f.flag : f.key);
+    f.set(e, v);
+    if (!f.key.empty()) origins[f.key] = origin;
+    for (const auto& k : f.also_sets) origins[k] = origin;
+  }
+  // A flag of another mode (--pmf-sigma with shape table) is refused, naming what the mode takes.
+  for (const auto& f : fields) {
+    if (f.flag.empty() || !flags.given(f.flag) || f.is_present(e)) continue;
+    std::string takes;
+    for (const auto& g : fields)
+      if (g.present_mode == f.present_mode && g.is_present(e) && !g.flag.empty())
+        takes += (takes.empty() ? "--" : ", --") + g.flag;
+    const FieldSpec* mode = find_field(f.present_mode);
+    std::string words = f.present_mode;
+    std::replace(words.begin(), words.end(), '.', ' ');
+    throw FieldError(f.flag, kCommandLine,
+                     fmt::format("--{} is not used by {} {}: it takes {}", f.flag, words,
+                                 mode->get(e).dump(), takes));
   }
 }
 
-//! The experiment the flags describe: the config (or the defaults), then every flag given.
+//! The experiment the flags describe: the config (or the defaults), the --pmf file, then every
+//! field flag given.
 Experiment build_experiment(const RunFlags& f, std::string& where, std::string& config_text,
                             Origins& origins, std::string& pmf_text) {
   Experiment e;
-  where = "command line";
-  if (f.given("config")) {
-    where = f.config == "-" ? "<stdin>" : f.config;
-    config_text = read_text_file(f.config);
+  where = kCommandLine;
+  if (const std::string* config = f.value("config")) {
+    where = *config == "-" ? "<stdin>" : *config;
+    config_text = read_text_file(*config, kMaxInputBytes, &interrupt_flag());
     e = parse_experiment_text(config_text, where);
   }
-  Scenario& s = e.scenario;
-  const auto set = [&](const char* flag, auto& target, const auto& value) {
-    if (!f.given(flag)) return;
-    target = value;
-    origins[flag] = fmt::format("command line (--{})", flag);
-  };
-  set("followers", s.followers, f.followers);
-  if (f.given("coordination")) {
-    s.coordination = choice("coordination", f.coordination, {"none", "cacc"}) == 0
-                         ? Coordination::none
-                         : Coordination::cacc;
-    origins["coordination"] = "command line (--coordination)";
+  if (const std::string* pmf = f.value("pmf")) {
+    if (*pmf == "-" && f.value("config") && *f.value("config") == "-")
+      flag_error("pmf", *pmf, "--config already reads standard input");
+    const std::string pmf_where = *pmf == "-" ? "<stdin>" : *pmf;
+    pmf_text = read_text_file(*pmf, kMaxInputBytes, &interrupt_flag());
+    const auto j = parse_json_text(pmf_text, pmf_where);
+    try {
+      e.scenario.decel = pmf_from_json(j, pmf_where, "pmf");
+    } catch (const FieldError& err) {
+      throw with_line(err, pmf_text);
+    }
+    origins["pmf"] = pmf_where;
   }
-  set("r", s.r, f.r);
-  set("tau", s.tau_s, f.tau);
-  set("tau0", s.tau0_s, f.tau0);
-  set("ka", s.ka, f.ka);
-  set("kv", s.kv, f.kv);
-  set("kp", s.kp, f.kp);
-  set("hw", s.hw_s, f.hw);
-  set("d", s.d_m, f.d);
-  set("v0", s.v0_mps, f.v0);
-  set("T", s.T_s, f.T);
-  set("h", s.h_s, f.h);
-  set("D0", e.D0_mps2, f.D0);
-  if (f.given("samples")) {
-    e.samples =
-        parse_count("samples", f.samples, 1, kMaxSamples,
-                    fmt::format("samples (n) must be an integer in 1..2^40 ({})", kMaxSamples));
-    origins["samples"] = "command line (--samples)";
-  }
-  if (f.given("seed")) {
-    e.seed = parse_seed(f.seed);
-    origins["seed"] = "command line (--seed)";
-  }
-  if (f.given("integrator")) {
-    s.options.integrator = choice("integrator", f.integrator, {"paper", "exact"}) == 0
-                               ? Integrator::paper
-                               : Integrator::exact;
-    origins["options"] = "command line (--integrator)";
-  }
-  set("followers-stop-at-rest", s.options.followers_stop_at_rest, f.followers_stop_at_rest);
-  set("leader-lag", s.options.leader_lag, f.leader_lag);
-  apply_pmf_flags(f, s.decel, origins, pmf_text);
+  apply_field_flags(f, e, origins);
   return e;
+}
+
+//! The two result files --out names: PREFIX.json and PREFIX.csv, or inside an existing folder.
+struct OutputFiles {
+  std::string json, csv;
+};
+
+//! Checks --out before any work: the folder accepts files, neither name is a folder, each name
+//! fits the file system.
+OutputFiles check_outputs(const std::string& out) {
+  namespace fs = std::filesystem;
+  if (out.empty())
+    flag_error("out", out,
+               "a path prefix such as results/run1 (PREFIX.json, PREFIX.csv) or a folder");
+  std::error_code ec;
+  OutputFiles files;
+  if (fs::is_directory(out, ec)) {
+    const fs::path dir(out);
+    files = {(dir / (std::string(kResultStem) + ".json")).string(),
+             (dir / (std::string(kResultStem) + ".csv")).string()};
+  } else if (out.back() == '/') {
+    flag_error("out", out,
+               "the folder does not exist: give an existing folder, or a path prefix such as "
+               "results/run1 (PREFIX.json, PREFIX.csv)");
+  } else {
+    files = {out + ".json", out + ".csv"};
+  }
+  const std::string parent = parent_directory(files.json);
+  ensure_writable_directory(parent);
+  long name_max = pathconf(parent.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  for (const std::string& file : {files.json, files.csv}) {
+    const std::string name = fs::path(file).filename().string();
+    if (static_cast<long>(name.size()) > name_max)
+      flag_error("out", out,
+                 fmt::format("the file name {} is {} bytes long: this file system allows {}", name,
+                             name.size(), name_max));
+    if (file.size() >= PATH_MAX)
+      flag_error("out", out,
+                 fmt::format("the path is {} bytes long: at most {}", file.size(), PATH_MAX - 1));
+    if (fs::is_directory(file, ec))
+      flag_error("out", out,
+                 fmt::format("{} is a folder: the result cannot be written there", file));
+    if (fs::exists(file, ec) && !fs::is_regular_file(file, ec))
+      flag_error(
+          "out", out,
+          fmt::format("{} exists and is not a regular file: the result cannot replace it", file));
+  }
+  return files;
 }
 
 //! validate() with each error pointed at where its value came from: a flag, a file's line.
@@ -315,24 +373,27 @@ std::string table_text(const Experiment& e, const std::vector<Tally>& tallies) {
 }
 
 int run(const RunFlags& f) {
+  reject_extras(*f.cmd);
   auto log = spdlog::get(kLoggerName);
+  if (switch_given(f.opt.at("list-fields"), "list-fields")) {
+    std::cout << field_table_text() << std::flush;
+    return 0;
+  }
+  const bool dump = switch_given(f.opt.at("dump-default"), "dump-default");
+  int threads = 0;
+  if (const std::string* t = f.value("threads"))
+    threads = static_cast<int>(parse_integer_flag("threads", *t, 0, kMaxThreads));
+  const std::string* out = f.value("out");
   std::string where, config_text, pmf_text;
   Origins origins;
   const Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
   validate_with_origins(e, where, config_text, origins, pmf_text);
-  if (f.given("threads") && (f.threads < 1 || f.threads > kMaxThreads))
-    flag_error("threads", std::to_string(f.threads),
-               fmt::format("threads must be in 1..{}", kMaxThreads));
-  if (f.dump_default) {
-    std::cout << experiment_to_json(e).dump(2) << '\n';
+  if (dump) {
+    std::cout << experiment_json_with_docs(e).dump(2) << '\n';
     return 0;
   }
-  if (f.given("out")) {
-    if (f.out.empty() || f.out.back() == '/')
-      flag_error("out", f.out.empty() ? "\"\"" : f.out,
-                 "a path prefix such as results/run1 (PREFIX.json, PREFIX.csv)");
-    ensure_writable_directory(parent_directory(f.out));
-  }
+  std::optional<OutputFiles> files;
+  if (out) files = check_outputs(*out);
 
   for (const auto& w : warnings(e)) log->warn("{}", w);
   std::optional<bool> stable;
@@ -346,7 +407,6 @@ int run(const RunFlags& f) {
           s.ka, s.kv, s.kp, s.r, s.hw_s, s.tau0_s);
   }
 
-  const int threads = f.given("threads") ? f.threads : 0;
   RunInfo info = start_run(e.seed, threads);
   Progress progress("run", e.samples * static_cast<std::int64_t>(e.D0_mps2.size()), "samples");
   RunControl control;
@@ -358,12 +418,12 @@ int run(const RunFlags& f) {
   finish_run(info);
 
   std::cout << table_text(e, tallies) << std::flush;
-  if (f.given("out")) {
+  if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);
-    write_file_atomically(f.out + ".json", doc.dump(2) + "\n");
-    write_file_atomically(f.out + ".csv", experiment_table(e, tallies).to_string());
-    log->info("wrote {}.json and {}.csv", f.out, f.out);
+    write_file_atomically(files->json, doc.dump(2) + "\n");
+    write_file_atomically(files->csv, experiment_table(e, tallies).to_string());
+    log->info("wrote {} and {}", files->json, files->csv);
   }
   return 0;
 }
@@ -371,6 +431,11 @@ int run(const RunFlags& f) {
 RegisterCommand reg{"run", 10, [](CLI::App& app) -> std::function<int()> {
                       auto* cmd = app.add_subcommand(
                           "run", "simulate one experiment over a list of D0 values");
+                      cmd->footer(
+                          "Every field is a JSON key of --config and a flag (run --list-fields); "
+                          "numbers are decimal in JSON syntax, lists one comma-separated value, "
+                          "and a flag may be given once. Exit status: 0 done, 2 bad input "
+                          "(nothing written), 130/143 interrupted.");
                       auto flags = std::make_shared<RunFlags>();
                       add_flags(cmd, *flags);
                       return [flags] { return run(*flags); };

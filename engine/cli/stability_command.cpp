@@ -6,12 +6,15 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/command_registry.h"
-#include "io/stability_json.h"
+#include "cli/flag_parse.h"
 #include "core/version.h"
+#include "io/stability_json.h"
 #include "model/validation_error.h"
 #include "stability/string_stability_region.h"
 #include "stability/transfer_function.h"
@@ -31,7 +34,6 @@ void require(bool ok, const std::string& flag, double value, const std::string& 
 }
 
 int run_stability(const StabilityArgs& a) {
-  require(a.r >= 1 && a.r <= 100, "r", a.r, "must be an integer in [1, 100]");
   require(std::isfinite(a.ka) && a.ka >= 0, "ka", a.ka, "must be >= 0");
   require(std::isfinite(a.kv) && a.kv >= 0, "kv", a.kv, "must be >= 0 (1/s)");
   require(std::isfinite(a.kp) && a.kp >= 0, "kp", a.kp, "must be >= 0 (1/s^2)");
@@ -40,8 +42,6 @@ int run_stability(const StabilityArgs& a) {
   require(a.grid.w_min_rad_s > 0, "w-min", a.grid.w_min_rad_s, "must be > 0 (rad/s)");
   require(a.grid.w_max_rad_s > a.grid.w_min_rad_s, "w-max", a.grid.w_max_rad_s,
           "must be > --w-min (rad/s)");
-  require(a.grid.n_w >= 16, "n-w", a.grid.n_w, "must be >= 16");
-  require(a.grid.n_tau >= 1, "n-tau", a.grid.n_tau, "must be >= 1");
 
   const StabilityRegion s = admissible_region(a.r, a.ka, a.hw_s, a.tau0_s);
   const RegionMargins m = region_margins(s, a.kv, a.kp);
@@ -100,30 +100,67 @@ int run_stability(const StabilityArgs& a) {
   return 0;
 }
 
+//! The flags, unbound: each is read with cli/flag_parse.h's rule once the command line is parsed.
+struct StabilityFlags {
+  CLI::App* cmd = nullptr;
+  std::map<std::string, CLI::Option*> opt;
+};
+
+StabilityArgs read_stability_flags(const StabilityFlags& f) {
+  reject_extras(*f.cmd);
+  StabilityArgs a;
+  const auto number = [&](const char* name, double& out) {
+    if (const std::string* v = single_flag_value(f.opt.at(name), name))
+      out = parse_number_flag(name, *v);
+  };
+  const auto integer = [&](const char* name, int& out, int lo, int hi) {
+    if (const std::string* v = single_flag_value(f.opt.at(name), name))
+      out = static_cast<int>(parse_integer_flag(name, *v, lo, hi));
+  };
+  constexpr int kBig = std::numeric_limits<int>::max();
+  integer("r", a.r, 1, 100);
+  number("ka", a.ka);
+  number("kv", a.kv);
+  number("kp", a.kp);
+  number("hw", a.hw_s);
+  number("tau0", a.tau0_s);
+  number("w-min", a.grid.w_min_rad_s);
+  number("w-max", a.grid.w_max_rad_s);
+  integer("n-w", a.grid.n_w, 16, kBig);
+  integer("n-tau", a.grid.n_tau, 1, kBig);
+  a.json = switch_given(f.opt.at("json"), "json");
+  return a;
+}
+
 RegisterCommand reg{
     "stability", 60, [](CLI::App& app) -> std::function<int()> {
-      auto args = std::make_shared<StabilityArgs>();
+      auto flags = std::make_shared<StabilityFlags>();
       CLI::App* sub = app.add_subcommand(
           "stability",
           "Is (kv, kp) inside the robust string-stability region of Fig. 4? Also "
           "the numerical sup of |r H(jw)| over w and tau in (0, tau0]");
-      sub->add_option("--r", args->r, "predecessors (1 = CACC, >= 2 = CACC+)")
-          ->capture_default_str();
-      sub->add_option("--ka", args->ka, "acceleration gain per predecessor")->capture_default_str();
-      sub->add_option("--kv", args->kv, "velocity gain per predecessor, 1/s")
-          ->capture_default_str();
-      sub->add_option("--kp", args->kp, "spacing gain per predecessor, 1/s^2")
-          ->capture_default_str();
-      sub->add_option("--hw", args->hw_s, "time headway, s")->capture_default_str();
-      sub->add_option("--tau0", args->tau0_s, "bound of the lag tau, s")->capture_default_str();
-      sub->add_option("--w-min", args->grid.w_min_rad_s, "lowest frequency, rad/s")
-          ->capture_default_str();
-      sub->add_option("--w-max", args->grid.w_max_rad_s, "highest frequency, rad/s")
-          ->capture_default_str();
-      sub->add_option("--n-w", args->grid.n_w, "log-spaced frequencies")->capture_default_str();
-      sub->add_option("--n-tau", args->grid.n_tau, "lags in (0, tau0]")->capture_default_str();
-      sub->add_flag("--json", args->json, "print JSON instead of text");
-      return [args] { return run_stability(*args); };
+      flags->cmd = sub;
+      const StabilityArgs d;
+      const auto option = [&](const char* name, const std::string& help, auto def) {
+        flags->opt[name] = sub->add_option(std::string("--") + name)
+                               ->description(fmt::format("{} ({})", help, def))
+                               ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      };
+      option("r", "predecessors (1 = CACC, >= 2 = CACC+)", d.r);
+      option("ka", "acceleration gain per predecessor", d.ka);
+      option("kv", "velocity gain per predecessor, 1/s", d.kv);
+      option("kp", "spacing gain per predecessor, 1/s^2", d.kp);
+      option("hw", "time headway, s", d.hw_s);
+      option("tau0", "bound of the lag tau, s", d.tau0_s);
+      option("w-min", "lowest frequency, rad/s", d.grid.w_min_rad_s);
+      option("w-max", "highest frequency, rad/s", d.grid.w_max_rad_s);
+      option("n-w", "log-spaced frequencies", d.grid.n_w);
+      option("n-tau", "lags in (0, tau0]", d.grid.n_tau);
+      flags->opt["json"] = sub->add_flag("--json")
+                               ->description("print JSON instead of text")
+                               ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      sub->allow_extras();
+      return [flags] { return run_stability(read_stability_flags(*flags)); };
     }};
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "io/field_registry.h"
 #include "stats/metrics.h"
 
 namespace platoon {
@@ -47,36 +48,10 @@ std::vector<std::string> experiment_table_columns() {
   for (const char* m :
        {"p_collision", "expected_collisions", "severity", "severity_given_collision"})
     for (const char* suffix : {"", "_se", "_lo", "_hi"}) c.push_back(std::string(m) + suffix);
-  for (const char* p : {"colliding_samples",
-                        "hoeffding_epsilon",
-                        "coordination",
-                        "r",
-                        "d",
-                        "followers",
-                        "tau",
-                        "tau0",
-                        "ka",
-                        "kv",
-                        "kp",
-                        "hw",
-                        "v0",
-                        "T",
-                        "h",
-                        "pmf_shape",
-                        "pmf_lower",
-                        "pmf_upper",
-                        "pmf_count",
-                        "pmf_mean",
-                        "pmf_sigma",
-                        "pmf_values",
-                        "pmf_probabilities",
-                        "integrator",
-                        "followers_stop_at_rest",
-                        "leader_lag",
-                        "semantics",
-                        "seed",
-                        "samples"})
-    c.push_back(p);
+  c.push_back("colliding_samples");
+  c.push_back("hoeffding_epsilon");
+  for (const auto& f : experiment_fields())
+    if (!f.column.empty()) c.push_back(f.column);
   return c;
 }
 
@@ -84,16 +59,11 @@ CsvTable experiment_table(const Experiment& e, const std::vector<Tally>& tallies
   if (tallies.size() != e.D0_mps2.size())
     throw std::invalid_argument(fmt::format("experiment_table: {} tallies for {} D0 values",
                                             tallies.size(), e.D0_mps2.size()));
-  const Scenario& s = e.scenario;
-  const PmfSpec& p = s.decel;
+  // The parameter cells are the same on every row.
+  std::vector<std::string> parameters;
+  for (const auto& f : experiment_fields())
+    if (!f.column.empty()) parameters.push_back(field_csv_cell(f, e));
   const auto num = CsvTable::number;
-  const auto list = [](const std::vector<double>& v) {
-    std::string t;
-    for (double x : v) t += (t.empty() ? "" : ";") + CsvTable::number(x);
-    return t;
-  };
-  const bool grid = p.shape != PmfSpec::Shape::table;
-  const bool normal = p.shape == PmfSpec::Shape::normal;
   CsvTable table(experiment_table_columns());
   for (std::size_t j = 0; j < tallies.size(); ++j) {
     const Metrics m = summarize(tallies[j]);
@@ -103,26 +73,7 @@ CsvTable experiment_table(const Experiment& e, const std::vector<Tally>& tallies
       for (double x : {est->mean, est->se, est->lo, est->hi}) row.push_back(num(x));
     row.push_back(std::to_string(m.colliding_samples));
     row.push_back(num(m.hoeffding_epsilon));
-    row.push_back(coordination_name(s.coordination));
-    row.push_back(std::to_string(s.r));
-    row.push_back(num(s.d_m));
-    row.push_back(std::to_string(s.followers));
-    for (double x : {s.tau_s, s.tau0_s, s.ka, s.kv, s.kp, s.hw_s, s.v0_mps, s.T_s, s.h_s})
-      row.push_back(num(x));
-    row.push_back(shape_name(p.shape));
-    row.push_back(grid ? num(p.lower_mps2) : "");
-    row.push_back(grid ? num(p.upper_mps2) : "");
-    row.push_back(grid ? std::to_string(p.count) : "");
-    row.push_back(normal ? num(p.mean_mps2) : "");
-    row.push_back(normal ? num(p.sigma_mps2) : "");
-    row.push_back(grid ? "" : list(p.values_mps2));
-    row.push_back(grid ? "" : list(p.probabilities));
-    row.push_back(integrator_name(s.options.integrator));
-    row.push_back(s.options.followers_stop_at_rest ? "true" : "false");
-    row.push_back(s.options.leader_lag ? "true" : "false");
-    row.push_back(semantics_name(s.options));
-    row.push_back(std::to_string(e.seed));
-    row.push_back(std::to_string(e.samples));
+    row.insert(row.end(), parameters.begin(), parameters.end());
     table.add_row(std::move(row));
   }
   return table;

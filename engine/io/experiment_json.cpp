@@ -1,5 +1,10 @@
 #include "io/experiment_json.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "io/field_registry.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "io/pmf_json.h"
@@ -8,70 +13,101 @@ namespace platoon {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {
-    "followers", "coordination", "r", "tau", "tau0", "ka",      "kv",   "kp",  "hw",
-    "d",         "v0",           "T", "h",   "D0",   "samples", "seed", "pmf", "options"};
-const std::vector<std::string> kOptionKeys = {"integrator", "followers_stop_at_rest", "leader_lag"};
+using nlohmann::json;
+
+std::string group_of(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot == std::string::npos ? "" : key.substr(0, dot);
+}
+
+std::string leaf_of(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+//! The nested objects of the experiment ("pmf", "options", "comms", ...), in registry order.
+const std::vector<std::string>& group_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& f : experiment_fields()) {
+      const std::string g = group_of(f.key);
+      if (!g.empty() && std::find(n.begin(), n.end(), g) == n.end()) n.push_back(g);
+    }
+    return n;
+  }();
+  return names;
+}
+
+//! Reads the registry's fields of one object ("" the top level, else a group) into `e`.
+}  // namespace
+
+void read_field_group(const json& j, const std::string& where, const std::string& group,
+                      const std::string& path, Experiment& e) {
+  JsonObjectReader in(j, where, path);
+  std::vector<const FieldSpec*> fields;
+  std::vector<std::string> known;
+  for (const auto& f : experiment_fields())
+    if (f.is_input() && group_of(f.key) == group) {
+      fields.push_back(&f);
+      known.push_back(leaf_of(f.key));
+    }
+  if (group.empty()) {
+    for (const auto& g : group_names()) known.push_back(g);
+    known.push_back(kDocKey);
+  }
+  in.reject_unknown(known);
+  for (const FieldSpec* f : fields)
+    if (in.has(leaf_of(f->key)))
+      f->set(e, check_field_value(*f, in.at(leaf_of(f->key)), where, f->key));
+  // A field of another mode (pmf.sigma with shape "table") is refused, naming what the mode takes.
+  for (const FieldSpec* f : fields) {
+    if (!in.has(leaf_of(f->key)) || f->is_present(e)) continue;
+    std::string takes;
+    for (const FieldSpec* g : fields)
+      if (g->is_present(e)) takes += (takes.empty() ? "" : ", ") + leaf_of(g->key);
+    const FieldSpec* mode = find_field(f->present_mode);
+    std::string mode_words = f->present_mode, noun = leaf_of(f->present_mode);
+    std::replace(mode_words.begin(), mode_words.end(), '.', ' ');
+    throw FieldError(f->key, where,
+                     fmt::format("{} is not used by {} {}: that {} takes {}", f->key, mode_words,
+                                 mode ? mode->get(e).dump() : "?", noun, takes));
+  }
+  if (group.empty()) {
+    for (const auto& g : group_names())
+      if (in.has(g)) read_field_group(in.at(g), where, g, g, e);
+    if (in.has(kDocKey) && !in.at(kDocKey).is_object())
+      in.type_error(kDocKey, in.at(kDocKey), "an object {key: description} (it is ignored)");
+  }
+}
+
+namespace {
+
+void set_nested(json& j, const std::string& key, json value) {
+  const std::string g = group_of(key);
+  if (g.empty())
+    j[key] = std::move(value);
+  else
+    j[g][leaf_of(key)] = std::move(value);
+}
 
 }  // namespace
 
 Experiment experiment_from_json(const nlohmann::json& j, const std::string& where) {
-  JsonObjectReader in(j, where, "");
-  in.reject_unknown(kTopKeys);
   Experiment e;
-  Scenario& s = e.scenario;
-  in.read("followers", s.followers);
-  const int c = in.read_choice("coordination", {"none", "cacc"});
-  if (c >= 0) s.coordination = c == 0 ? Coordination::none : Coordination::cacc;
-  in.read("r", s.r);
-  in.read("tau", s.tau_s);
-  in.read("tau0", s.tau0_s);
-  in.read("ka", s.ka);
-  in.read("kv", s.kv);
-  in.read("kp", s.kp);
-  in.read("hw", s.hw_s);
-  in.read("d", s.d_m);
-  in.read("v0", s.v0_mps);
-  in.read("T", s.T_s);
-  in.read("h", s.h_s);
-  in.read("D0", e.D0_mps2, /*allow_scalar=*/true);
-  in.read("samples", e.samples);
-  in.read("seed", e.seed);
-  if (in.has("pmf")) s.decel = pmf_from_json(in.at("pmf"), where, "pmf", s.decel);
-  if (in.has("options")) {
-    JsonObjectReader opt(in.at("options"), where, "options");
-    opt.reject_unknown(kOptionKeys);
-    const int i = opt.read_choice("integrator", {"paper", "exact"});
-    if (i >= 0) s.options.integrator = i == 0 ? Integrator::paper : Integrator::exact;
-    opt.read("followers_stop_at_rest", s.options.followers_stop_at_rest);
-    opt.read("leader_lag", s.options.leader_lag);
-  }
+  read_field_group(j, where, "", "", e);
   return e;
 }
 
 nlohmann::json experiment_to_json(const Experiment& e) {
-  const Scenario& s = e.scenario;
-  nlohmann::json j;  // std::map keys: the order is fixed (sorted) whatever the insertion order
-  j["followers"] = s.followers;
-  j["coordination"] = coordination_name(s.coordination);
-  j["r"] = s.r;
-  j["tau"] = s.tau_s;
-  j["tau0"] = s.tau0_s;
-  j["ka"] = s.ka;
-  j["kv"] = s.kv;
-  j["kp"] = s.kp;
-  j["hw"] = s.hw_s;
-  j["d"] = s.d_m;
-  j["v0"] = s.v0_mps;
-  j["T"] = s.T_s;
-  j["h"] = s.h_s;
-  j["D0"] = e.D0_mps2;
-  j["samples"] = e.samples;
-  j["seed"] = e.seed;
-  j["pmf"] = pmf_to_json(s.decel);
-  j["options"] = {{"integrator", integrator_name(s.options.integrator)},
-                  {"followers_stop_at_rest", s.options.followers_stop_at_rest},
-                  {"leader_lag", s.options.leader_lag}};
+  json j = json::object();  // std::map keys: the order is fixed (sorted) whatever the insertion
+  for (const auto& f : experiment_fields())
+    if (f.is_input() && f.is_present(e)) set_nested(j, f.key, f.get(e));
+  return j;
+}
+
+nlohmann::json experiment_json_with_docs(const Experiment& e) {
+  json j = experiment_to_json(e);
+  j[kDocKey] = field_docs();
   return j;
 }
 
@@ -112,8 +148,9 @@ nlohmann::json unit_identity_json(const Experiment& e) {
   return j;
 }
 
-Experiment parse_experiment_text(const std::string& text, const std::string& where) {
-  const nlohmann::json j = parse_json_text(text, where);
+Experiment parse_experiment_text(const std::string& text, const std::string& where,
+                                 const JsonLimits& limits) {
+  const nlohmann::json j = parse_json_text(text, where, limits);
   try {
     return experiment_from_json(j, where);
   } catch (const FieldError& err) {

@@ -10,22 +10,36 @@
 namespace platoon {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
+  // Optimal string alignment: insertions, deletions, substitutions and adjacent transpositions
+  // ("tua" -> "tau") each cost 1.
+  const auto same = [&](std::size_t i, std::size_t j) {
+    return std::tolower(static_cast<unsigned char>(a[i])) ==
+           std::tolower(static_cast<unsigned char>(b[j]));
+  };
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same(i - 1, j - 1) ? 0 : 1)});
+      if (i > 1 && j > 1 && same(i - 1, j - 2) && same(i - 2, j - 1))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
+  return d[a.size()][b.size()];
 }
 
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates) {
+  const auto lower = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  // A candidate that the key begins ("gilbert" -> "gilbert_elliott") is what was meant.
   std::string best;
+  if (!key.empty())
+    for (const auto& c : candidates)
+      if (lower(c).rfind(lower(key), 0) == 0 && (best.empty() || c.size() < best.size())) best = c;
+  if (!best.empty()) return best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& c : candidates) {
     const std::size_t d = edit_distance(key, c);
@@ -64,53 +78,113 @@ std::string json_type_phrase(const nlohmann::json& v) {
 
 namespace {
 
-[[noreturn]] void type_fail(const std::string& where, const std::string& field,
-                            const nlohmann::json& v, const std::string& expected) {
-  throw FieldError(field, where,
-                   fmt::format("{} = {} has the wrong type ({}): expected {}", field,
-                               json_excerpt(v), json_type_phrase(v), expected));
-}
-
 std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
 }
 
+std::string power_of_two_phrase(std::uint64_t x) {
+  for (int k = 20; k < 64; ++k) {
+    const std::uint64_t p = std::uint64_t{1} << k;
+    if (x == p) return fmt::format("2^{}", k);
+    if (x == p - 1) return fmt::format("2^{}-1", k);
+  }
+  if (x == std::numeric_limits<std::uint64_t>::max()) return "2^64-1";
+  return std::to_string(x);
+}
+
+[[noreturn]] void range_fail(const std::string& where, const std::string& field,
+                             const nlohmann::json& v, const std::string& allowed,
+                             const char* what) {
+  throw FieldError(field, where,
+                   fmt::format("{} = {} {}: expected {}", field, json_excerpt(v), what, allowed));
+}
+
 }  // namespace
 
+std::string integer_range_phrase(std::int64_t lo, std::uint64_t hi) {
+  const std::string l =
+      lo < 0 && lo == std::numeric_limits<std::int64_t>::min()
+          ? "-2^63"
+          : (lo >= 0 ? power_of_two_phrase(static_cast<std::uint64_t>(lo)) : std::to_string(lo));
+  return fmt::format("{}..{}", l, power_of_two_phrase(hi));
+}
+
+void json_type_error(const std::string& where, const std::string& field, const nlohmann::json& v,
+                     const std::string& expected) {
+  throw FieldError(field, where,
+                   fmt::format("{} = {} has the wrong type ({}): expected {}", field,
+                               json_excerpt(v), json_type_phrase(v), expected));
+}
+
 double json_number(const nlohmann::json& v, const std::string& where, const std::string& field) {
-  if (!v.is_number()) type_fail(where, field, v, "a number");
-  return v.get<double>();
+  if (!v.is_number()) json_type_error(where, field, v, "a number");
+  const double x = v.get<double>();
+  return x == 0 ? 0.0 : x;  // -0.0 reads as 0: one experiment, one id
 }
 
 std::int64_t json_integer(const nlohmann::json& v, const std::string& where,
                           const std::string& field, std::int64_t lo, std::int64_t hi) {
-  const std::string allowed = fmt::format("an integer in {}..{}", lo, hi);
+  const std::string allowed =
+      "an integer in " +
+      integer_range_phrase(lo, static_cast<std::uint64_t>(std::max<std::int64_t>(hi, 0)));
+  if (!v.is_number()) json_type_error(where, field, v, allowed);
   if (v.is_number_unsigned()) {
     const auto u = v.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(hi))
-      throw FieldError(field, where,
-                       fmt::format("{} = {} is out of range: expected {}", field, u, allowed));
+    if (hi < 0 || u > static_cast<std::uint64_t>(hi))
+      range_fail(where, field, v, allowed, "is out of range");
     return static_cast<std::int64_t>(u);
   }
-  std::int64_t x = 0;
   if (v.is_number_integer()) {
-    x = v.get<std::int64_t>();
-  } else if (v.is_number_float()) {
-    const double d = v.get<double>();
-    if (!(d == std::floor(d)) || !(std::abs(d) < 0x1.0p62))
-      throw FieldError(field, where,
-                       fmt::format("{} = {} is not a whole number: expected {}", field,
-                                   json_excerpt(v), allowed));
-    x = static_cast<std::int64_t>(d);
-  } else {
-    type_fail(where, field, v, allowed);
+    const auto x = v.get<std::int64_t>();
+    if (x < lo || x > hi) range_fail(where, field, v, allowed, "is out of range");
+    return x;
   }
-  if (x < lo || x > hi)
-    throw FieldError(field, where,
-                     fmt::format("{} = {} is out of range: expected {}", field, x, allowed));
+  const double d = v.get<double>();
+  if (!(d == std::floor(d))) range_fail(where, field, v, allowed, "is not a whole number");
+  // Compare as doubles first: 2^63 and above do not convert to int64.
+  if (!(d >= static_cast<double>(lo) && d <= static_cast<double>(hi)) || d >= 0x1.0p63)
+    range_fail(where, field, v, allowed, "is out of range");
+  const auto x = static_cast<std::int64_t>(d);
+  if (x < lo || x > hi) range_fail(where, field, v, allowed, "is out of range");
   return x;
+}
+
+std::uint64_t json_unsigned(const nlohmann::json& v, const std::string& where,
+                            const std::string& field, std::uint64_t lo, std::uint64_t hi) {
+  const std::string allowed =
+      "an integer in " + integer_range_phrase(static_cast<std::int64_t>(lo), hi);
+  if (!v.is_number()) json_type_error(where, field, v, allowed);
+  std::uint64_t u = 0;
+  if (v.is_number_unsigned()) {
+    u = v.get<std::uint64_t>();
+  } else if (v.is_number_integer()) {
+    const auto x = v.get<std::int64_t>();
+    if (x < 0) range_fail(where, field, v, allowed, "is out of range");
+    u = static_cast<std::uint64_t>(x);
+  } else {
+    const double d = v.get<double>();
+    if (!(d == std::floor(d))) range_fail(where, field, v, allowed, "is not a whole number");
+    if (!(d >= 0 && d < 0x1.0p64)) range_fail(where, field, v, allowed, "is out of range");
+    u = static_cast<std::uint64_t>(d);
+  }
+  if (u < lo || u > hi) range_fail(where, field, v, allowed, "is out of range");
+  return u;
+}
+
+int json_choice(const nlohmann::json& v, const std::string& where, const std::string& field,
+                const std::vector<std::string>& allowed) {
+  std::string quoted;
+  for (const auto& a : allowed) quoted += (quoted.empty() ? "\"" : " | \"") + a + "\"";
+  if (!v.is_string()) json_type_error(where, field, v, "one of " + quoted);
+  const auto s = v.get<std::string>();
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    if (s == allowed[i]) return static_cast<int>(i);
+  throw FieldError(
+      field, where,
+      fmt::format("{} = \"{}\" is not allowed: expected one of {} (did you mean \"{}\"?)", field, s,
+                  quoted, nearest_key(s, allowed)));
 }
 
 JsonObjectReader::JsonObjectReader(const nlohmann::json& j, std::string where, std::string path)
@@ -136,7 +210,7 @@ void JsonObjectReader::reject_unknown(const std::vector<std::string>& known) con
 
 void JsonObjectReader::type_error(const std::string& key, const nlohmann::json& v,
                                   const std::string& expected) const {
-  type_fail(where_, field(key), v, expected);
+  json_type_error(where_, field(key), v, expected);
 }
 
 void JsonObjectReader::read(const std::string& key, double& out) const {
@@ -163,14 +237,8 @@ void JsonObjectReader::read(const std::string& key, std::int64_t& out) const {
 }
 
 void JsonObjectReader::read(const std::string& key, std::uint64_t& out) const {
-  if (!has(key)) return;
-  const auto& v = at(key);
-  if (v.is_number_unsigned()) {
-    out = v.get<std::uint64_t>();
-  } else {
-    out = static_cast<std::uint64_t>(
-        json_integer(v, where_, field(key), 0, std::numeric_limits<std::int64_t>::max()));
-  }
+  if (has(key))
+    out = json_unsigned(at(key), where_, field(key), 0, std::numeric_limits<std::uint64_t>::max());
 }
 
 void JsonObjectReader::read(const std::string& key, std::string& out) const {
@@ -199,17 +267,7 @@ void JsonObjectReader::read(const std::string& key, std::vector<double>& out,
 int JsonObjectReader::read_choice(const std::string& key,
                                   const std::vector<std::string>& allowed) const {
   if (!has(key)) return -1;
-  std::string quoted;
-  for (const auto& a : allowed) quoted += (quoted.empty() ? "\"" : " | \"") + a + "\"";
-  const auto& v = at(key);
-  if (!v.is_string()) type_error(key, v, "one of " + quoted);
-  const auto s = v.get<std::string>();
-  for (std::size_t i = 0; i < allowed.size(); ++i)
-    if (s == allowed[i]) return static_cast<int>(i);
-  throw FieldError(
-      field(key), where_,
-      fmt::format("{} = \"{}\" is not allowed: expected one of {} (did you mean \"{}\"?)",
-                  field(key), s, quoted, nearest_key(s, allowed)));
+  return json_choice(at(key), where_, field(key), allowed);
 }
 
 }  // namespace platoon

@@ -15,7 +15,8 @@ namespace platoon {
 
 //! Levenshtein distance (case-insensitive), for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
-//! The candidate nearest to `key` by edit distance (ties: the first listed).
+//! The shortest candidate that begins with `key`, else the nearest by edit distance (ties: the
+//! first listed).
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
 //! A JSON value as it would appear in a message: short, one line.
 std::string json_excerpt(const nlohmann::json& v);
@@ -43,6 +44,7 @@ class JsonObjectReader {
   void read(const std::string& key, bool& out) const;
   void read(const std::string& key, int& out) const;
   void read(const std::string& key, std::int64_t& out) const;
+  //! Any value in 0..2^64-1 (2e19 and 1.8e19 count when whole).
   void read(const std::string& key, std::uint64_t& out) const;
   void read(const std::string& key, std::string& out) const;
   //! A list of numbers; with `allow_scalar` a single number reads as a list of one.
@@ -59,10 +61,23 @@ class JsonObjectReader {
   std::string where_, path_;
 };
 
-//! A number read as a double (integers too); throws FieldError otherwise.
+//! "1..2^40", "0..2^64-1", "1..100000": an integer range as every message states it.
+std::string integer_range_phrase(std::int64_t lo, std::uint64_t hi);
+
+//! Throws FieldError "<field> = <value> has the wrong type (<type>): expected <expected>".
+[[noreturn]] void json_type_error(const std::string& where, const std::string& field,
+                                  const nlohmann::json& v, const std::string& expected);
+//! A number read as a double (integers too), -0.0 read as 0; throws FieldError otherwise.
 double json_number(const nlohmann::json& v, const std::string& where, const std::string& field);
-//! An integral number (1e6 and 3.0 count) in [lo, hi]; throws FieldError otherwise.
+//! An integral number (1e6 and 3.0 count) in [lo, hi]; throws FieldError stating that range
+//! otherwise (for a non-whole number too).
 std::int64_t json_integer(const nlohmann::json& v, const std::string& where,
                           const std::string& field, std::int64_t lo, std::int64_t hi);
+//! The same for unsigned integers: [lo, hi] may reach 2^64-1 (a seed).
+std::uint64_t json_unsigned(const nlohmann::json& v, const std::string& where,
+                            const std::string& field, std::uint64_t lo, std::uint64_t hi);
+//! A string among `allowed`: its index; throws FieldError naming the choices and the nearest one.
+int json_choice(const nlohmann::json& v, const std::string& where, const std::string& field,
+                const std::vector<std::string>& allowed);
 
 }  // namespace platoon

@@ -1,30 +1,88 @@
 #include "io/json_text.h"
 
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <iostream>
-#include <iterator>
-#include <sstream>
+#include <map>
+#include <vector>
+
+#include "kernel/simulate.h"
 
 namespace platoon {
 
-std::string read_text_file(const std::string& path) {
-  if (path == "-") {
-    std::ostringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
+namespace {
+
+std::string size_phrase(std::size_t bytes) {
+  if (bytes % (std::size_t{1} << 20) == 0) return fmt::format("{} MiB", bytes >> 20);
+  return fmt::format("{} bytes", bytes);
+}
+
+std::string read_stdin(std::size_t max_bytes, const std::atomic<bool>* cancel) {
+  std::string s;
+  char buf[1 << 16];
+  for (;;) {
+    if (cancel && cancel->load()) throw Cancelled();
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    const int ready = poll(&p, 1, 100);  // wake up every 0.1 s to look at the cancel flag
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      throw ValidationError(fmt::format("<stdin>: cannot read: {}", std::strerror(errno)));
+    }
+    if (ready == 0) continue;
+    const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      throw ValidationError(fmt::format("<stdin>: cannot read: {}", std::strerror(errno)));
+    }
+    if (n == 0) break;
+    s.append(buf, static_cast<std::size_t>(n));
+    if (s.size() > max_bytes)
+      throw ValidationError(fmt::format("<stdin>: more than {}: an input may hold at most {}",
+                                        size_phrase(max_bytes), size_phrase(max_bytes)));
   }
+  if (cancel && cancel->load()) throw Cancelled();
+  return s;
+}
+
+}  // namespace
+
+std::string read_text_file(const std::string& path, std::size_t max_bytes,
+                           const std::atomic<bool>* cancel) {
+  if (path == "-") return read_stdin(max_bytes, cancel);
+  struct stat st {};
+  if (path.empty()) throw ValidationError("\"\": cannot open for reading: an empty file name");
+  if (stat(path.c_str(), &st) != 0)
+    throw ValidationError(
+        fmt::format("{}: cannot open for reading: {}", path, std::strerror(errno)));
+  if (S_ISDIR(st.st_mode))
+    throw ValidationError(fmt::format("{}: is a folder, not a file: expected a JSON file", path));
+  if (!S_ISREG(st.st_mode))
+    throw ValidationError(fmt::format(
+        "{}: is not a regular file (a FIFO, a device or a socket): expected a JSON file, or - "
+        "for standard input",
+        path));
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    throw ValidationError(fmt::format("{}: is {} bytes: an input may hold at most {}", path,
+                                      st.st_size, size_phrase(max_bytes)));
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ValidationError(
         fmt::format("{}: cannot open for reading: {}", path, std::strerror(errno)));
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string s;
+  s.resize(max_bytes + 1);
+  in.read(s.data(), static_cast<std::streamsize>(s.size()));
   if (in.bad())
     throw ValidationError(fmt::format("{}: cannot read: {}", path, std::strerror(errno)));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  if (s.size() > max_bytes)  // it grew while we read it
+    throw ValidationError(fmt::format("{}: more than {}: an input may hold at most that", path,
+                                      size_phrase(max_bytes)));
   return s;
 }
 
@@ -41,7 +99,72 @@ std::pair<int, int> line_and_column(const std::string& text, std::size_t offset)
   return {line, col};
 }
 
-nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
+namespace {
+
+[[noreturn]] void text_fail(const std::string& text, const std::string& where, std::size_t at,
+                            const std::string& what) {
+  const auto [line, col] = line_and_column(text, at);
+  throw ValidationError(fmt::format("{}:{}:{}: {}", where, line, col, what));
+}
+
+//! What nlohmann's DOM parser does not check, checked without building anything: NUL bytes,
+//! nesting depth (before recursion could exhaust the stack) and keys repeated in one object.
+//! Syntax errors are left to the parser, which reports them with their position.
+void prescan(const std::string& text, const std::string& where, const JsonLimits& limits) {
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    text_fail(text, where, nul, "malformed JSON: a NUL byte (JSON text may not contain one)");
+  struct Frame {
+    bool object;
+    bool expect_key;
+    std::map<std::string, std::size_t> keys;  //!< key -> offset of its first occurrence
+  };
+  std::vector<Frame> stack;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      std::size_t j = i + 1;
+      while (j < n && text[j] != '"') j += text[j] == '\\' ? 2 : 1;
+      if (j >= n) return;  // unterminated: the parser says where
+      if (!stack.empty() && stack.back().object && stack.back().expect_key) {
+        std::string key;
+        try {
+          key = nlohmann::json::parse(text.substr(i, j - i + 1)).get<std::string>();
+        } catch (const nlohmann::json::exception&) {
+          return;  // a malformed string: the parser says where
+        }
+        const auto [it, fresh] = stack.back().keys.emplace(key, i);
+        if (!fresh)
+          text_fail(text, where, i,
+                    fmt::format("malformed JSON: duplicate key \"{}\" (first at line {}): each key "
+                                "may appear once in an object",
+                                key, line_and_column(text, it->second).first));
+        stack.back().expect_key = false;
+      }
+      i = j;
+    } else if (c == '{' || c == '[') {
+      if (stack.size() >= static_cast<std::size_t>(limits.max_depth))
+        text_fail(text, where, i,
+                  fmt::format("malformed JSON: nested deeper than {} levels of objects and lists",
+                              limits.max_depth));
+      stack.push_back({c == '{', c == '{', {}});
+    } else if (c == '}' || c == ']') {
+      if (stack.empty()) return;
+      stack.pop_back();
+    } else if (c == ',') {
+      if (!stack.empty() && stack.back().object) stack.back().expect_key = true;
+    }
+  }
+}
+
+}  // namespace
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& where,
+                               const JsonLimits& limits) {
+  if (text.size() > limits.max_bytes)
+    throw ValidationError(fmt::format("{}: {} bytes: a JSON input may hold at most {}", where,
+                                      text.size(), size_phrase(limits.max_bytes)));
+  prescan(text, where, limits);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

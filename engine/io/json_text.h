@@ -1,7 +1,13 @@
 #pragma once
 //! JSON text in and out of files, with positions in errors: malformed input is reported as
 //! `where:line:column: ...`, and a field can be traced back to the line that sets it.
+//!
+//! Every document the tool reads goes through read_text_file and parse_json_text, which bound it:
+//! at most kMaxInputBytes, nested at most kMaxJsonDepth deep (checked before any tree is built, so
+//! a hostile file cannot exhaust the stack), no NUL byte, no key twice in one object, valid UTF-8.
 
+#include <atomic>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -9,12 +15,30 @@
 
 namespace platoon {
 
-//! The whole content of a file, or of standard input for "-"; throws ValidationError naming the
-//! path.
-std::string read_text_file(const std::string& path);
+//! Largest input document (a config, a pmf, a sweep file, a job file): 64 MiB.
+inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
+//! Deepest nesting of objects and lists in a document.
+inline constexpr int kMaxJsonDepth = 64;
 
-//! Parses JSON; throws ValidationError "<where>:<line>:<column>: malformed JSON: ..." on bad text.
-nlohmann::json parse_json_text(const std::string& text, const std::string& where);
+//! What parse_json_text accepts.
+struct JsonLimits {
+  std::size_t max_bytes = kMaxInputBytes;
+  int max_depth = kMaxJsonDepth;
+};
+
+//! The whole content of a regular file, or of standard input for "-". Throws ValidationError
+//! naming the path when it cannot be opened, is a folder, a FIFO or a device, or holds more than
+//! `max_bytes`. Standard input is read so that a set `cancel` flag (SIGINT) is seen within 0.1 s
+//! even while nothing arrives: it then throws Cancelled (kernel/simulate.h), which the command
+//! turns into exit status 130.
+std::string read_text_file(const std::string& path, std::size_t max_bytes = kMaxInputBytes,
+                           const std::atomic<bool>* cancel = nullptr);
+
+//! Parses JSON within `limits`; throws ValidationError "<where>:<line>:<column>: ..." on malformed
+//! text, a NUL byte, invalid UTF-8, a key repeated in one object (naming it and its first line),
+//! nesting deeper than limits.max_depth, or more than limits.max_bytes.
+nlohmann::json parse_json_text(const std::string& text, const std::string& where,
+                               const JsonLimits& limits = {});
 
 //! Line (from 1) and column (from 1) of a byte offset in a text.
 std::pair<int, int> line_and_column(const std::string& text, std::size_t offset);

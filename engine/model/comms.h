@@ -37,6 +37,8 @@ struct CommsSpec {
 
   //! The long-run fraction of messages lost: loss_p, or (p_gb e_bad + p_bg e_good) / (p_gb + p_bg).
   double mean_loss() const;
+  //! Member-wise: validation compares a spec with its defaults.
+  bool operator==(const CommsSpec&) const = default;
 };
 
 const char* loss_model_name(LossModel m);

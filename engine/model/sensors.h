@@ -10,6 +10,8 @@ struct SensorSpec {
   double rel_speed_noise_mps = 0;  //!< standard deviation of the radar relative speed's noise
 
   bool noisy() const { return gap_noise_m != 0 || rel_speed_noise_mps != 0; }
+  //! Member-wise: validation compares a spec with its defaults.
+  bool operator==(const SensorSpec&) const = default;
 };
 
 }  // namespace platoon

@@ -5,15 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "core/pmf.h"
 
 namespace platoon {
 
 namespace {
-
-//! Largest number of values a pmf may have (the sampler searches them linearly).
-constexpr int kMaxPmfValues = 100000;
 
 [[noreturn]] void fail(const std::string& where, const std::string& field, const std::string& value,
                        const std::string& allowed) {
@@ -85,6 +84,181 @@ void validate_pmf(const PmfSpec& p, const std::string& where) {
   }
 }
 
+std::string num(double x) {
+  return fmt::format("{}", x);
+}
+
+void probability(const std::string& where, const std::string& field, double x) {
+  finite(where, field, x);
+  if (!(x >= 0 && x <= 1))
+    fail(where, field, num(x), fmt::format("{} is a probability: it must be in [0, 1]", field));
+}
+
+//! x is a whole number of steps h (within 1e-9), at most T.
+void multiple_of_h(const Scenario& s, const std::string& where, const std::string& field, double x,
+                   const char* zero_means) {
+  non_negative(where, field, x, "s");
+  if (x > s.T_s)
+    fail(where, field, num(x), fmt::format("{} must be at most T = {} s", field, s.T_s));
+  const double k = x / s.h_s;
+  if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k))
+    fail(where, field, num(x),
+         fmt::format("{} must be a whole multiple of h = {} s ({}), got {}/h = {:.12g}", field,
+                     s.h_s, zero_means, field, k));
+}
+
+//! A field the chosen mode does not use must keep its default.
+void unused(const std::string& where, const std::string& field, double x, double def,
+            const std::string& used_with, const std::string& mode_now) {
+  if (x != def)
+    fail(where, field, num(x),
+         fmt::format("{} is used only with {}, and {}; remove it (its default is {})", field,
+                     used_with, mode_now, def));
+}
+
+void validate_comms(const Scenario& s, const std::string& where) {
+  const CommsSpec& c = s.comms;
+  const CommsSpec d;
+  multiple_of_h(s, where, "comms.beacon", c.beacon_s, "0 = every step");
+  multiple_of_h(s, where, "comms.latency", c.latency_s, "0 = no delay");
+  for (const auto& [field, x] : {std::pair<const char*, double>{"comms.loss_p", c.loss_p},
+                                 {"comms.p_gb", c.p_gb},
+                                 {"comms.p_bg", c.p_bg},
+                                 {"comms.e_good", c.e_good},
+                                 {"comms.e_bad", c.e_bad}})
+    probability(where, field, x);
+  const std::string mode = fmt::format("comms.loss is {}", loss_model_name(c.loss));
+  if (c.loss != LossModel::bernoulli)
+    unused(where, "comms.loss_p", c.loss_p, d.loss_p, "comms.loss = bernoulli", mode);
+  if (c.loss != LossModel::gilbert_elliott) {
+    const std::string ge = "comms.loss = gilbert_elliott";
+    unused(where, "comms.p_gb", c.p_gb, d.p_gb, ge, mode);
+    unused(where, "comms.p_bg", c.p_bg, d.p_bg, ge, mode);
+    unused(where, "comms.e_good", c.e_good, d.e_good, ge, mode);
+    unused(where, "comms.e_bad", c.e_bad, d.e_bad, ge, mode);
+  } else if (!(c.p_gb + c.p_bg > 0)) {
+    fail(where, "comms.p_bg", num(c.p_bg),
+         "comms.p_gb + comms.p_bg must be > 0 for gilbert_elliott (with both 0 the chain never "
+         "moves and has no stationary distribution)");
+  }
+  non_negative(where, "comms.max_age", c.max_age_s, "s");
+  if (c.on_loss != OnLoss::degrade)
+    unused(where, "comms.max_age", c.max_age_s, d.max_age_s, "comms.on_loss = degrade",
+           fmt::format("comms.on_loss is {}", on_loss_name(c.on_loss)));
+}
+
+void validate_sensors(const Scenario& s, const std::string& where) {
+  for (const auto& [field, x, unit] :
+       {std::tuple<const char*, double, const char*>{"sensors.gap_noise", s.sensors.gap_noise_m,
+                                                     "m"},
+        {"sensors.rel_speed_noise", s.sensors.rel_speed_noise_mps, "m/s"}}) {
+    non_negative(where, field, x, unit);
+    if (x > kMaxNoiseSigma)
+      fail(where, field, num(x),
+           fmt::format("{} is a standard deviation: it must be at most {:g} {}", field,
+                       kMaxNoiseSigma, unit));
+  }
+}
+
+void validate_vehicles(const Scenario& s, const std::string& where) {
+  const VehicleSpec& v = s.vehicles;
+  const VehicleSpec d;
+  if (v.lag == LagModel::uniform) {
+    positive(where, "vehicles.tau_min", v.tau_min_s, "s");
+    positive(where, "vehicles.tau_max", v.tau_max_s, "s");
+    if (v.tau_min_s > v.tau_max_s)
+      fail(where, "vehicles.tau_min", num(v.tau_min_s),
+           fmt::format("vehicles.tau_min must be <= vehicles.tau_max = {} s", v.tau_max_s));
+    if (s.h_s > v.tau_min_s / 5)
+      fail(where, "h", num(s.h_s),
+           fmt::format("h must be small against the smallest lag: h <= vehicles.tau_min/5 = {} s",
+                       v.tau_min_s / 5));
+  } else {
+    const std::string mode = "vehicles.tau is fixed (every follower has the lag tau)";
+    unused(where, "vehicles.tau_min", v.tau_min_s, d.tau_min_s, "vehicles.tau = uniform", mode);
+    unused(where, "vehicles.tau_max", v.tau_max_s, d.tau_max_s, "vehicles.tau = uniform", mode);
+  }
+  probability(where, "vehicles.penetration", v.penetration);
+  const std::string mode = fmt::format("vehicles.connected is {}", connectivity_name(v.connected));
+  if (v.connected != Connectivity::penetration)
+    unused(where, "vehicles.penetration", v.penetration, d.penetration,
+           "vehicles.connected = penetration", mode);
+  if (v.connected != Connectivity::list && !v.connected_list.empty())
+    fail(where, "vehicles.connected_list", fmt::format("a list of {}", v.connected_list.size()),
+         fmt::format("vehicles.connected_list is used only with vehicles.connected = list, and "
+                     "{}; remove it",
+                     mode));
+  std::vector<int> seen = v.connected_list;
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t j = 0; j < v.connected_list.size(); ++j) {
+    const int p = v.connected_list[j];
+    if (p < 1 || p > s.followers)
+      fail(where, fmt::format("vehicles.connected_list[{}]", j), std::to_string(p),
+           fmt::format("connected positions must be in 1..followers (1..{})", s.followers));
+  }
+  for (std::size_t j = 1; j < seen.size(); ++j)
+    if (seen[j] == seen[j - 1])
+      fail(where, "vehicles.connected_list", std::to_string(seen[j]),
+           "vehicles.connected_list lists a position more than once: each at most once");
+}
+
+//! Bounds on what the kernel derives from the fields, so nothing overflows or loses precision.
+void validate_derived(const Experiment& e, const std::string& where) {
+  const Scenario& s = e.scenario;
+  double d0_max = 0, pmf_max = 0;
+  for (double x : e.D0_mps2) d0_max = std::max(d0_max, x);
+  const Pmf pmf(s.decel);
+  for (double x : pmf.values()) pmf_max = std::max(pmf_max, x);
+  const double dmax = std::max(d0_max, pmf_max);
+  const std::string dmax_field = pmf_max > d0_max ? "pmf" : "D0";
+  const double vb = s.v0_mps + dmax * s.T_s;  // |v| <= vb: every |a| <= Dmax
+  if (!(2 * vb <= kMaxSpeedBound_mps)) {
+    // Name the field furthest beyond the paper's values (v0 = 25 m/s, Dmax = 9.75 m/s^2, T = 50 s).
+    const bool from_v0 = s.v0_mps >= dmax * s.T_s;
+    const bool from_T = !from_v0 && s.T_s / 50 >= dmax / 9.75;
+    const std::string field = from_v0 ? "v0" : from_T ? "T" : dmax_field;
+    fail(where, field,
+         from_v0  ? num(s.v0_mps)
+         : from_T ? num(s.T_s)
+                  : fmt::format("a largest deceleration of {} m/s^2", dmax),
+         fmt::format("speeds are bounded by v0 + Dmax T (Dmax = max(D0, pmf values) = {} m/s^2, "
+                     "v0 = {} m/s, T = {} s), and relative speeds by 2 (v0 + Dmax T) = {:g} m/s, "
+                     "which must be at most {:g} m/s so that severities sum exactly; lower v0, "
+                     "T, D0 or the pmf's values",
+                     dmax, s.v0_mps, s.T_s, 2 * vb, kMaxSpeedBound_mps));
+  }
+  const double n = s.followers;
+  const double spacing = s.d_m + s.hw_s * s.v0_mps, travel = vb * s.T_s;
+  const double extent = n * spacing + travel;
+  if (!(extent <= kMaxPosition_m)) {
+    const std::string field =
+        travel >= n * spacing ? "T" : (s.d_m >= s.hw_s * s.v0_mps ? "d" : "hw");
+    const double value = field == "T" ? s.T_s : field == "d" ? s.d_m : s.hw_s;
+    fail(where, field, num(value),
+         fmt::format("positions span up to N (d + hw v0) + (v0 + Dmax T) T = {:g} m (N = {}, d = "
+                     "{} m, hw = {} s, v0 = {} m/s, Dmax = {} m/s^2, T = {} s), which must be at "
+                     "most {:g} m; lower followers, d, hw, v0 or T",
+                     extent, s.followers, s.d_m, s.hw_s, s.v0_mps, dmax, s.T_s, kMaxPosition_m));
+  }
+  if (s.coordination == Coordination::cacc) {
+    // |u| <= r (|ka| Dmax + |kv| (2 vb + noise) + |kp| (spacing errors + noise)), noise at 10
+    // sigma.
+    const double r = s.r;
+    const double ta = r * std::abs(s.ka) * dmax;
+    const double tv = r * std::abs(s.kv) * (2 * vb + 10 * s.sensors.rel_speed_noise_mps);
+    const double tp =
+        r * std::abs(s.kp) * (2 * extent + r * (s.d_m + s.hw_s * vb) + 10 * s.sensors.gap_noise_m);
+    if (!(ta + tv + tp <= kMaxCommandBound_mps2)) {
+      const std::string field = ta >= tv && ta >= tp ? "ka" : tv >= tp ? "kv" : "kp";
+      const double value = field == "ka" ? s.ka : field == "kv" ? s.kv : s.kp;
+      fail(where, field, num(value),
+           fmt::format("the commands the gains produce are bounded by {:g} m/s^2, more than "
+                       "{:g}: they would overflow; lower |ka|, |kv|, |kp|",
+                       ta + tv + tp, kMaxCommandBound_mps2));
+    }
+  }
+}
+
 }  // namespace
 
 void validate(const Experiment& e, const std::string& where) {
@@ -139,6 +313,22 @@ void validate(const Experiment& e, const std::string& where) {
   if (e.samples < 1 || e.samples > kMaxSamples)
     fail(where, "samples", fmt::format("{}", e.samples),
          fmt::format("samples (n) must be in 1..2^40 ({})", kMaxSamples));
+  validate_comms(s, where);
+  validate_sensors(s, where);
+  validate_vehicles(s, where);
+  if (s.precision == Precision::single_precision) {
+    const char* field = !(s.comms == CommsSpec{})        ? "comms"
+                        : !(s.sensors == SensorSpec{})   ? "sensors"
+                        : !(s.vehicles == VehicleSpec{}) ? "vehicles"
+                                                         : nullptr;
+    if (field)
+      fail(where, "precision", "\"single\"",
+           fmt::format("single precision supports the ideal channel only: {} must keep its "
+                       "defaults (use precision \"double\" for loss, delay, noise, lags or mixed "
+                       "platoons)",
+                       field));
+  }
+  validate_derived(e, where);
 }
 
 std::vector<std::string> warnings(const Experiment& e) {

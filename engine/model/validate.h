@@ -35,8 +35,23 @@ inline constexpr std::int64_t kMaxSamples = std::int64_t{1} << 40;
 inline constexpr double kMaxSteps = 1e9;
 //! Largest platoon.
 inline constexpr int kMaxFollowers = 100000;
+//! Largest number of values a pmf may have (the sampler searches them linearly).
+inline constexpr int kMaxPmfValues = 100000;
+//! Largest bound on relative speeds: with every acceleration saturated at Dmax = max(D0, the pmf's
+//! values), |v| <= v0 + Dmax T, so |RV| <= 2 (v0 + Dmax T); that must not exceed this, so that a
+//! severity, its square and their sums stay inside ExactSum's terms (core/exact_sum.h).
+inline constexpr double kMaxSpeedBound_mps = 4e6;
+//! Largest extent of the platoon: N (d + hw v0) + (v0 + Dmax T) T must not exceed this, so that
+//! positions keep a spacing resolution far below a millimetre.
+inline constexpr double kMaxPosition_m = 1e12;
+//! Largest standard deviation of the radar's noise (m and m/s).
+inline constexpr double kMaxNoiseSigma = 1e6;
+//! Largest bound on a follower's command before saturation, so that it stays finite.
+inline constexpr double kMaxCommandBound_mps2 = 1e300;
 
-//! Throws FieldError for the first rule the experiment breaks; `where` names its origin.
+//! Throws FieldError for the first rule the experiment breaks; `where` names its origin. Besides
+//! each field's range it bounds what the kernel derives from them (speeds, positions, commands:
+//! see the constants above), so no NaN or infinity can reach a result.
 void validate(const Experiment& e, const std::string& where);
 
 //! Legal but unwise choices, one readable sentence each (empty when there is nothing to say).

@@ -29,6 +29,8 @@ struct VehicleSpec {
 
   //! True when some follower may be unconnected in some sample.
   bool mixed() const;
+  //! Member-wise: validation compares a spec with its defaults.
+  bool operator==(const VehicleSpec&) const = default;
 };
 
 const char* lag_model_name(LagModel m);

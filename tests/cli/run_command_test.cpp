@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli/platoon_process.h"
 #include "io/csv_table.h"
 #include "io/experiment_json.h"
 #include "io/json_text.h"
@@ -23,25 +24,8 @@ namespace {
 
 using TempDir = platoon::test::TempDir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-//! Runs `platoon <args>` in a shell from folder `dir`; returns the exit status, fills out/err.
-int run_platoon(const fs::path& dir, const std::string& args, std::string& out, std::string& err) {
-  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(PLATOON_BINARY) + "' " +
-                          args + " >'" + (dir / "stdout.txt").string() + "' 2>'" +
-                          (dir / "stderr.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  out = slurp(dir / "stdout.txt");
-  err = slurp(dir / "stderr.txt");
-  fs::remove(dir / "stdout.txt");
-  fs::remove(dir / "stderr.txt");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using platoon::test::run_platoon;
+using platoon::test::slurp;
 
 struct BadInput {
   const char* args;  //!< after "platoon run"; cfg.json / pmf.json in the folder hold `file`
@@ -71,17 +55,17 @@ TEST_CASE("platoon run: bad inputs exit 2, name the field and the allowed range,
       {"--hw=-0.5", nullptr, {"hw = -0.5", ">= 0"}},
       {"--D0 0", nullptr, {"D0 = 0", "> 0"}},
       {"--D0 5,-1", nullptr, {"D0[1] = -1", "> 0"}},
-      {"--D0 5 0", nullptr, {"D0[1] = 0", "> 0"}},
+      {"--D0 5,0", nullptr, {"D0[1] = 0", "> 0"}},
       {"--samples 0", nullptr, {"samples", "1..2^40"}},
       {"--samples 1e20", nullptr, {"samples", "1..2^40"}},
       {"--samples 2.5", nullptr, {"samples", "1..2^40"}},
       {"--seed=-1", nullptr, {"seed", "0..2^64-1"}},
-      {"--threads 0", nullptr, {"threads", "1..4096"}},
+      {"--threads=-1", nullptr, {"threads", "0..4096"}},
       {"--coordination foo", nullptr, {"coordination", "none | cacc"}},
       {"--integrator rk4", nullptr, {"integrator", "paper | exact"}},
       {"--kv nan", nullptr, {"kv"}},
       {"--pmf-sigma 0", nullptr, {"pmf.sigma = 0", "> 0"}},
-      {"--pmf-count 0", nullptr, {"pmf.count = 0", "1..100000"}},
+      {"--pmf-count 0", nullptr, {"--pmf-count = 0", "1..100000"}},
       {"--pmf-lower 8 --pmf-upper 6", nullptr, {"pmf.upper = 6", ">= pmf.lower"}},
       {"--pmf-values 5,6 --pmf-probabilities 0.5,0.4",
        nullptr,

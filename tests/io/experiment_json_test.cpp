@@ -148,7 +148,8 @@ TEST_CASE("experiment: wrong types name the field and the expected type", "[io]"
 
 TEST_CASE("edit distance and nearest key", "[io]") {
   CHECK(edit_distance("tau", "tau") == 0);
-  CHECK(edit_distance("tua", "tau") == 2);
+  CHECK(edit_distance("tua", "tau") == 1);  // a transposition
+  CHECK(edit_distance("kitten", "sitting") == 3);
   CHECK(edit_distance("Tau", "tau") == 0);
   CHECK(edit_distance("", "abc") == 3);
   CHECK(nearest_key("folowers", {"r", "followers", "seed"}) == "followers");

@@ -137,6 +137,191 @@ TEST_CASE("validate: each rule names the field, the value and what is allowed", 
   }
 }
 
+TEST_CASE("validate: the information extensions' rules", "[validate]") {
+  struct Case {
+    const char* name;
+    std::function<void(Experiment&)> edit;
+    std::vector<std::string> words;
+  };
+  using L = LossModel;
+  const std::vector<Case> cases = {
+      {"latency not a multiple",
+       [](Experiment& e) { e.scenario.comms.latency_s = 0.015; },
+       {"comms.latency = 0.015", "multiple of h"}},
+      {"latency < 0",
+       [](Experiment& e) { e.scenario.comms.latency_s = -0.01; },
+       {"comms.latency", ">= 0"}},
+      {"latency > T",
+       [](Experiment& e) { e.scenario.comms.latency_s = 60; },
+       {"comms.latency = 60", "at most T"}},
+      {"beacon not a multiple",
+       [](Experiment& e) { e.scenario.comms.beacon_s = 0.013; },
+       {"comms.beacon = 0.013", "multiple of h"}},
+      {"loss_p > 1",
+       [](Experiment& e) {
+         e.scenario.comms.loss = L::bernoulli;
+         e.scenario.comms.loss_p = 1.5;
+       },
+       {"comms.loss_p = 1.5", "[0, 1]"}},
+      {"loss_p with none",
+       [](Experiment& e) { e.scenario.comms.loss_p = 0.2; },
+       {"comms.loss_p = 0.2", "used only with comms.loss = bernoulli"}},
+      {"e_good with bernoulli",
+       [](Experiment& e) {
+         e.scenario.comms.loss = L::bernoulli;
+         e.scenario.comms.e_good = 0.1;
+       },
+       {"comms.e_good", "gilbert_elliott"}},
+      {"loss_p with gilbert_elliott",
+       [](Experiment& e) {
+         e.scenario.comms.loss = L::gilbert_elliott;
+         e.scenario.comms.loss_p = 0.1;
+       },
+       {"comms.loss_p", "bernoulli"}},
+      {"p_gb + p_bg = 0",
+       [](Experiment& e) {
+         e.scenario.comms.loss = L::gilbert_elliott;
+         e.scenario.comms.p_bg = 0;
+       },
+       {"comms.p_gb + comms.p_bg", "> 0"}},
+      {"e_bad nan",
+       [](Experiment& e) {
+         e.scenario.comms.loss = L::gilbert_elliott;
+         e.scenario.comms.e_bad = std::nan("");
+       },
+       {"comms.e_bad", "finite"}},
+      {"max_age with hold",
+       [](Experiment& e) { e.scenario.comms.max_age_s = 1; },
+       {"comms.max_age = 1", "comms.on_loss = degrade"}},
+      {"max_age < 0",
+       [](Experiment& e) {
+         e.scenario.comms.on_loss = OnLoss::degrade;
+         e.scenario.comms.max_age_s = -1;
+       },
+       {"comms.max_age = -1", ">= 0"}},
+      {"gap noise < 0",
+       [](Experiment& e) { e.scenario.sensors.gap_noise_m = -1; },
+       {"sensors.gap_noise = -1", ">= 0"}},
+      {"speed noise inf",
+       [](Experiment& e) {
+         e.scenario.sensors.rel_speed_noise_mps = std::numeric_limits<double>::infinity();
+       },
+       {"sensors.rel_speed_noise", "finite"}},
+      {"tau_min > tau_max",
+       [](Experiment& e) {
+         e.scenario.vehicles.lag = LagModel::uniform;
+         e.scenario.vehicles.tau_min_s = 0.5;
+         e.scenario.vehicles.tau_max_s = 0.2;
+       },
+       {"vehicles.tau_min = 0.5", "<= vehicles.tau_max = 0.2"}},
+      {"tau_min = 0",
+       [](Experiment& e) {
+         e.scenario.vehicles.lag = LagModel::uniform;
+         e.scenario.vehicles.tau_max_s = 0.2;
+       },
+       {"vehicles.tau_min = 0", "> 0"}},
+      {"h against tau_min",
+       [](Experiment& e) {
+         e.scenario.vehicles.lag = LagModel::uniform;
+         e.scenario.vehicles.tau_min_s = 0.03;
+         e.scenario.vehicles.tau_max_s = 0.5;
+       },
+       {"h = 0.01", "vehicles.tau_min/5"}},
+      {"tau_max with fixed",
+       [](Experiment& e) { e.scenario.vehicles.tau_max_s = 0.3; },
+       {"vehicles.tau_max = 0.3", "vehicles.tau = uniform"}},
+      {"penetration > 1",
+       [](Experiment& e) {
+         e.scenario.vehicles.connected = Connectivity::penetration;
+         e.scenario.vehicles.penetration = 1.1;
+       },
+       {"vehicles.penetration = 1.1", "[0, 1]"}},
+      {"penetration with all",
+       [](Experiment& e) { e.scenario.vehicles.penetration = 0.5; },
+       {"vehicles.penetration = 0.5", "vehicles.connected = penetration"}},
+      {"list out of range",
+       [](Experiment& e) {
+         e.scenario.vehicles.connected = Connectivity::list;
+         e.scenario.vehicles.connected_list = {2, 11};
+       },
+       {"vehicles.connected_list[1] = 11", "1..followers (1..10)"}},
+      {"list repeats",
+       [](Experiment& e) {
+         e.scenario.vehicles.connected = Connectivity::list;
+         e.scenario.vehicles.connected_list = {3, 2, 3};
+       },
+       {"vehicles.connected_list = 3", "more than once"}},
+      {"list with all",
+       [](Experiment& e) { e.scenario.vehicles.connected_list = {1}; },
+       {"vehicles.connected_list", "vehicles.connected = list"}},
+      {"single with loss",
+       [](Experiment& e) {
+         e.scenario.precision = Precision::single_precision;
+         e.scenario.comms.latency_s = 0.1;
+       },
+       {"precision", "ideal channel only", "comms"}},
+      {"single with lags",
+       [](Experiment& e) {
+         e.scenario.precision = Precision::single_precision;
+         e.scenario.vehicles.lag = LagModel::uniform;
+         e.scenario.vehicles.tau_min_s = 0.1;
+         e.scenario.vehicles.tau_max_s = 0.5;
+       },
+       {"precision", "vehicles"}},
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const std::string msg = error_after(c.edit);
+    REQUIRE(msg != "");
+    for (const auto& w : c.words) CHECK_THAT(msg, Catch::Contains(w));
+  }
+  // Legal uses of each extension pass.
+  CHECK(error_after([](Experiment& e) {
+          auto& c = e.scenario.comms;
+          c.beacon_s = 0.1, c.latency_s = 0.05, c.loss = L::gilbert_elliott, c.p_gb = 0.1;
+          c.p_bg = 0.4, c.e_good = 0.01, c.e_bad = 0.9, c.on_loss = OnLoss::degrade;
+          c.max_age_s = 0.3, c.compensation = Compensation::kinematic;
+          e.scenario.sensors = {0.2, 0.05};
+          auto& v = e.scenario.vehicles;
+          v.lag = LagModel::uniform, v.tau_min_s = 0.1, v.tau_max_s = 0.5;
+          v.connected = Connectivity::list, v.connected_list = {1, 5, 10};
+        }) == "");
+  CHECK(error_after([](Experiment& e) { e.scenario.precision = Precision::single_precision; }) ==
+        "");
+}
+
+TEST_CASE("validate: derived quantities that would overflow are refused", "[validate]") {
+  CHECK_THAT(error_after([](Experiment& e) {
+               e.scenario.d_m = 1e307;
+               e.scenario.followers = 30;
+             }),
+             Catch::StartsWith("d | ") && Catch::Contains("positions span"));
+  CHECK_THAT(error_after([](Experiment& e) { e.scenario.v0_mps = 1e7; }),
+             Catch::StartsWith("v0 | ") && Catch::Contains("4e+06 m/s"));
+  CHECK_THAT(error_after([](Experiment& e) { e.scenario.T_s = 3e5; }),
+             Catch::StartsWith("T | ") && Catch::Contains("2 (v0 + Dmax T)"));
+  CHECK_THAT(error_after([](Experiment& e) {
+               e.scenario.coordination = Coordination::none;
+               e.scenario.decel = {PmfSpec::Shape::table, {5, 1e9}, {0.5, 0.5}};
+             }),
+             Catch::StartsWith("pmf | ") && Catch::Contains("1000000000 m/s^2"));
+  CHECK_THAT(error_after([](Experiment& e) { e.D0_mps2 = {5, 1e6}; }), Catch::StartsWith("D0 | "));
+  CHECK_THAT(error_after([](Experiment& e) { e.scenario.kv = 1e300; }),
+             Catch::StartsWith("kv | ") && Catch::Contains("overflow"));
+  // The bound itself: 2 (v0 + Dmax T) just under and just over kMaxSpeedBound_mps.
+  CHECK(error_after([](Experiment& e) {
+          e.scenario.v0_mps = kMaxSpeedBound_mps / 2 - 9.75 * 50 - 1;
+          e.scenario.T_s = 50;
+          e.scenario.followers = 1;
+          e.scenario.hw_s = 0;
+        }) == "");
+  CHECK(error_after([](Experiment& e) {
+          e.scenario.v0_mps = kMaxSpeedBound_mps / 2 - 9.75 * 50 + 1;
+          e.scenario.followers = 1;
+          e.scenario.hw_s = 0;
+        }) != "");
+}
+
 TEST_CASE("validate: T/h within 1e-9 relative counts as whole", "[validate]") {
   CHECK(error_after([](Experiment& e) {
           e.scenario.T_s = 0.3;

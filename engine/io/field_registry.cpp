@@ -1,0 +1,546 @@
+#include "io/field_registry.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <type_traits>
+
+#include "io/csv_table.h"
+#include "io/json_fields.h"
+#include "model/validate.h"
+
+namespace platoon {
+
+namespace {
+
+using nlohmann::json;
+constexpr std::uint64_t kMaxU64 = std::numeric_limits<std::uint64_t>::max();
+
+//! Read access through a mutable accessor: the accessors only return references, they never
+//! change the experiment.
+template <class Acc>
+decltype(auto) read(const Acc& acc, const Experiment& e) {
+  return acc(const_cast<Experiment&>(e));
+}
+
+template <class Acc>
+FieldSpec number(std::string key, std::string flag, std::string column, std::string unit,
+                 std::string help, Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag), f.column = std::move(column);
+  f.kind = FieldKind::number, f.unit = std::move(unit), f.help = std::move(help);
+  f.get = [acc](const Experiment& e) { return json(read(acc, e)); };
+  f.set = [acc](Experiment& e, const json& v) { acc(e) = v.get<double>(); };
+  return f;
+}
+
+template <class Acc>
+FieldSpec integer(std::string key, std::string flag, std::string column, std::string help,
+                  std::int64_t lo, std::uint64_t hi, Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag), f.column = std::move(column);
+  using T = std::remove_reference_t<decltype(acc(std::declval<Experiment&>()))>;
+  f.kind = std::is_unsigned_v<T> ? FieldKind::unsigned_integer : FieldKind::integer;
+  f.help = std::move(help), f.min_integer = lo, f.max_integer = hi;
+  f.get = [acc](const Experiment& e) { return json(read(acc, e)); };
+  f.set = [acc](Experiment& e, const json& v) { acc(e) = v.get<T>(); };
+  return f;
+}
+
+template <class Acc>
+FieldSpec boolean(std::string key, std::string flag, std::string column, std::string help,
+                  Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag), f.column = std::move(column);
+  f.kind = FieldKind::boolean, f.help = std::move(help);
+  f.get = [acc](const Experiment& e) { return json(read(acc, e)); };
+  f.set = [acc](Experiment& e, const json& v) { acc(e) = v.get<bool>(); };
+  return f;
+}
+
+//! An enum field whose values are 0..n-1 in the order of `names`.
+template <class Acc>
+FieldSpec choice(std::string key, std::string flag, std::string column, std::string help,
+                 std::vector<std::string> names, Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag), f.column = std::move(column);
+  f.kind = FieldKind::choice, f.help = std::move(help), f.choices = names;
+  using E = std::remove_reference_t<decltype(acc(std::declval<Experiment&>()))>;
+  f.get = [acc, names](const Experiment& e) {
+    return json(names.at(static_cast<std::size_t>(read(acc, e))));
+  };
+  f.set = [acc, names](Experiment& e, const json& v) {
+    const auto it = std::find(names.begin(), names.end(), v.get<std::string>());
+    acc(e) = static_cast<E>(it - names.begin());
+  };
+  return f;
+}
+
+template <class Acc>
+FieldSpec number_list(std::string key, std::string flag, std::string column, std::string unit,
+                      std::string help, Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag), f.column = std::move(column);
+  f.kind = FieldKind::number_list, f.unit = std::move(unit), f.help = std::move(help);
+  f.get = [acc](const Experiment& e) { return json(read(acc, e)); };
+  f.set = [acc](Experiment& e, const json& v) { acc(e) = v.get<std::vector<double>>(); };
+  return f;
+}
+
+//! A CSV column computed from the experiment, not an input.
+FieldSpec derived(std::string column, FieldKind kind, std::string unit, std::string help,
+                  std::function<json(const Experiment&)> get) {
+  FieldSpec f;
+  f.column = std::move(column), f.kind = kind, f.unit = std::move(unit), f.help = std::move(help);
+  f.get = std::move(get);
+  return f;
+}
+
+FieldSpec with_present(FieldSpec f, std::function<bool(const Experiment&)> present,
+                       std::string mode) {
+  f.present = std::move(present);
+  f.present_mode = std::move(mode);
+  return f;
+}
+
+FieldSpec with_implies(FieldSpec f, std::string key, json value) {
+  f.implies.emplace_back(std::move(key), std::move(value));
+  return f;
+}
+
+bool pmf_grid(const Experiment& e) {
+  return e.scenario.decel.shape != PmfSpec::Shape::table;
+}
+bool pmf_table(const Experiment& e) {
+  return e.scenario.decel.shape == PmfSpec::Shape::table;
+}
+bool pmf_normal(const Experiment& e) {
+  return e.scenario.decel.shape == PmfSpec::Shape::normal;
+}
+
+std::vector<FieldSpec> build_fields() {
+  using E = Experiment;
+  std::vector<FieldSpec> v;
+  // The paper's parameters, in the order of the CSV columns they had before the registry.
+  v.push_back(choice(
+      "coordination", "coordination", "coordination",
+      "none: every follower brakes at once (Table I); cacc: the CACC / CACC+ law", {"none", "cacc"},
+      [](E & e) -> auto& { return e.scenario.coordination; }));
+  v.push_back(integer(
+      "r", "r", "r", "predecessors each follower listens to: 1 CACC, >= 2 CACC+ (<= followers)", 0,
+      kMaxFollowers, [](E & e) -> auto& { return e.scenario.r; }));
+  v.push_back(number(
+      "d", "d", "d", "m", "standstill spacing", [](E & e) -> auto& { return e.scenario.d_m; }));
+  v.push_back(integer(
+      "followers", "followers", "followers", "N, followers behind the leader", 1, kMaxFollowers,
+      [](E & e) -> auto& { return e.scenario.followers; }));
+  v.push_back(number(
+      "tau", "tau", "tau", "s", "actuator lag of every follower (vehicles.tau fixed)",
+      [](E & e) -> auto& { return e.scenario.tau_s; }));
+  v.push_back(number(
+      "tau0", "tau0", "tau0", "s", "lag bound of the string-stability region",
+      [](E & e) -> auto& { return e.scenario.tau0_s; }));
+  v.push_back(number(
+      "ka", "ka", "ka", "1", "gain on each predecessor's acceleration",
+      [](E & e) -> auto& { return e.scenario.ka; }));
+  v.push_back(number(
+      "kv", "kv", "kv", "1/s", "gain on each relative velocity",
+      [](E & e) -> auto& { return e.scenario.kv; }));
+  v.push_back(number(
+      "kp", "kp", "kp", "1/s^2", "gain on each spacing error",
+      [](E & e) -> auto& { return e.scenario.kp; }));
+  v.push_back(number(
+      "hw", "hw", "hw", "s", "time headway", [](E & e) -> auto& { return e.scenario.hw_s; }));
+  v.push_back(number(
+      "v0", "v0", "v0", "m/s", "initial speed of every vehicle",
+      [](E & e) -> auto& { return e.scenario.v0_mps; }));
+  v.push_back(number(
+      "T", "T", "T", "s", "horizon (a whole number of steps h)",
+      [](E & e) -> auto& { return e.scenario.T_s; }));
+  v.push_back(number(
+      "h", "h", "h", "s", "time step (<= tau/5)", [](E & e) -> auto& { return e.scenario.h_s; }));
+  {
+    FieldSpec d0 = number_list(
+        "D0", "D0", "", "m/s^2",
+        "the leader's maximum decelerations: one value or a list (a CSV row "
+        "each)",
+        [](E & e) -> auto& { return e.D0_mps2; });
+    d0.allow_scalar = true;
+    v.push_back(std::move(d0));
+  }
+  // The followers' deceleration pmf: the fields of its shape only.
+  v.push_back(choice(
+      "pmf.shape", "pmf-shape", "pmf_shape",
+      "distribution of the followers' D_i: a table, or a normal / uniform grid",
+      {"table", "normal", "uniform"}, [](E & e) -> auto& { return e.scenario.decel.shape; }));
+  v.push_back(
+      with_present(number(
+                       "pmf.lower", "pmf-lower", "pmf_lower", "m/s^2", "lowest value of the grid",
+                       [](E & e) -> auto& { return e.scenario.decel.lower_mps2; }),
+                   pmf_grid, "pmf.shape"));
+  v.push_back(
+      with_present(number(
+                       "pmf.upper", "pmf-upper", "pmf_upper", "m/s^2", "highest value of the grid",
+                       [](E & e) -> auto& { return e.scenario.decel.upper_mps2; }),
+                   pmf_grid, "pmf.shape"));
+  v.push_back(
+      with_present(integer(
+                       "pmf.count", "pmf-count", "pmf_count", "values on the grid", 1,
+                       kMaxPmfValues, [](E & e) -> auto& { return e.scenario.decel.count; }),
+                   pmf_grid, "pmf.shape"));
+  v.push_back(with_present(number(
+                               "pmf.mean", "pmf-mean", "pmf_mean", "m/s^2", "normal shape's mean",
+                               [](E & e) -> auto& { return e.scenario.decel.mean_mps2; }),
+                           pmf_normal, "pmf.shape"));
+  v.push_back(with_present(
+      number(
+          "pmf.sigma", "pmf-sigma", "pmf_sigma", "m/s^2", "normal shape's standard deviation",
+          [](E & e) -> auto& { return e.scenario.decel.sigma_mps2; }),
+      pmf_normal, "pmf.shape"));
+  v.push_back(with_implies(
+      with_present(number_list(
+                       "pmf.values", "pmf-values", "pmf_values", "m/s^2", "table shape's values",
+                       [](E & e) -> auto& { return e.scenario.decel.values_mps2; }),
+                   pmf_table, "pmf.shape"),
+      "pmf.shape", "table"));
+  v.push_back(
+      with_implies(with_present(number_list(
+                                    "pmf.probabilities", "pmf-probabilities", "pmf_probabilities",
+                                    "1", "table shape's probabilities (summing to 1)",
+                                    [](E & e) -> auto& { return e.scenario.decel.probabilities; }),
+                                pmf_table, "pmf.shape"),
+                   "pmf.shape", "table"));
+  // Options beyond the paper's semantics.
+  v.push_back(choice(
+      "options.integrator", "integrator", "integrator",
+      "paper: the paper's scheme (eq. 9); exact: the zero-order-hold solution", {"paper", "exact"},
+      [](E & e) -> auto& { return e.scenario.options.integrator; }));
+  v.push_back(boolean(
+      "options.followers_stop_at_rest", "followers-stop-at-rest", "followers_stop_at_rest",
+      "brakes never drive a follower backwards",
+      [](E & e) -> auto& { return e.scenario.options.followers_stop_at_rest; }));
+  v.push_back(boolean(
+      "options.leader_lag", "leader-lag", "leader_lag",
+      "the leader's command -D0 passes through the lag tau",
+      [](E & e) -> auto& { return e.scenario.options.leader_lag; }));
+  v.push_back(derived("semantics", FieldKind::choice, "", "the semantics in one word",
+                      [](const E& e) { return json(semantics_name(e.scenario.options)); }));
+  v.push_back(integer(
+      "seed", "seed", "seed", "key of the counter-based generator", 0, kMaxU64,
+      [](E & e) -> auto& { return e.seed; }));
+  v.push_back(integer(
+      "samples", "samples", "samples", "n, Monte Carlo samples per D0", 1,
+      static_cast<std::uint64_t>(kMaxSamples), [](E & e) -> auto& { return e.samples; }));
+
+  // What a follower knows (MODEL.md, "Beyond the paper"): the V2V channel.
+  v.push_back(number(
+      "comms.beacon", "beacon", "comms_beacon", "s",
+      "time between V2V broadcasts, a multiple of h; 0 = every step",
+      [](E & e) -> auto& { return e.scenario.comms.beacon_s; }));
+  v.push_back(number(
+      "comms.latency", "latency", "comms_latency", "s",
+      "delay from sending to receiving, a multiple of h",
+      [](E & e) -> auto& { return e.scenario.comms.latency_s; }));
+  v.push_back(choice(
+      "comms.loss", "loss", "comms_loss", "how messages are lost on each link",
+      {"none", "bernoulli", "gilbert_elliott"},
+      [](E & e) -> auto& { return e.scenario.comms.loss; }));
+  v.push_back(with_implies(number(
+                               "comms.loss_p", "loss-p", "comms_loss_p", "1",
+                               "bernoulli: probability that a message is lost",
+                               [](E & e) -> auto& { return e.scenario.comms.loss_p; }),
+                           "comms.loss", "bernoulli"));
+  v.push_back(with_implies(
+      number(
+          "comms.p_gb", "p-gb", "comms_p_gb", "1", "gilbert_elliott: P(Good -> Bad) per message",
+          [](E & e) -> auto& { return e.scenario.comms.p_gb; }),
+      "comms.loss", "gilbert_elliott"));
+  v.push_back(with_implies(number(
+                               "comms.p_bg", "p-bg", "comms_p_bg", "1",
+                               "gilbert_elliott: P(Bad -> Good) per message (mean burst 1/p_bg)",
+                               [](E & e) -> auto& { return e.scenario.comms.p_bg; }),
+                           "comms.loss", "gilbert_elliott"));
+  v.push_back(with_implies(number(
+                               "comms.e_good", "e-good", "comms_e_good", "1",
+                               "gilbert_elliott: loss probability in Good",
+                               [](E & e) -> auto& { return e.scenario.comms.e_good; }),
+                           "comms.loss", "gilbert_elliott"));
+  v.push_back(with_implies(
+      number(
+          "comms.e_bad", "e-bad", "comms_e_bad", "1", "gilbert_elliott: loss probability in Bad",
+          [](E & e) -> auto& { return e.scenario.comms.e_bad; }),
+      "comms.loss", "gilbert_elliott"));
+  v.push_back(derived("comms_mean_loss", FieldKind::number, "1",
+                      "long-run fraction of messages lost",
+                      [](const E& e) { return json(e.scenario.comms.mean_loss()); }));
+  v.push_back(choice(
+      "comms.on_loss", "on-loss", "comms_on_loss",
+      "hold: use the newest message; degrade: drop a term older than max_age", {"hold", "degrade"},
+      [](E & e) -> auto& { return e.scenario.comms.on_loss; }));
+  v.push_back(with_implies(number(
+                               "comms.max_age", "max-age", "comms_max_age", "s",
+                               "degrade: a message older than this is not used",
+                               [](E & e) -> auto& { return e.scenario.comms.max_age_s; }),
+                           "comms.on_loss", "degrade"));
+  v.push_back(choice(
+      "comms.compensation", "compensation", "comms_compensation",
+      "none: use a held message as received; kinematic: advance it by its age",
+      {"none", "kinematic"}, [](E & e) -> auto& { return e.scenario.comms.compensation; }));
+  // The radar.
+  v.push_back(number(
+      "sensors.gap_noise", "gap-noise", "sensors_gap_noise", "m",
+      "standard deviation of the radar gap's white Gaussian noise",
+      [](E & e) -> auto& { return e.scenario.sensors.gap_noise_m; }));
+  v.push_back(number(
+      "sensors.rel_speed_noise", "rel-speed-noise", "sensors_rel_speed_noise", "m/s",
+      "standard deviation of the radar relative speed's white Gaussian noise",
+      [](E & e) -> auto& { return e.scenario.sensors.rel_speed_noise_mps; }));
+  // Per-vehicle lag and connectivity.
+  v.push_back(choice(
+      "vehicles.tau", "tau-model", "vehicles_tau",
+      "fixed: every follower has the lag tau; uniform: tau_i ~ U[tau_min, tau_max]",
+      {"fixed", "uniform"}, [](E & e) -> auto& { return e.scenario.vehicles.lag; }));
+  v.push_back(with_implies(
+      number(
+          "vehicles.tau_min", "tau-min", "vehicles_tau_min", "s", "uniform: the smallest lag",
+          [](E & e) -> auto& { return e.scenario.vehicles.tau_min_s; }),
+      "vehicles.tau", "uniform"));
+  v.push_back(with_implies(
+      number(
+          "vehicles.tau_max", "tau-max", "vehicles_tau_max", "s", "uniform: the largest lag",
+          [](E & e) -> auto& { return e.scenario.vehicles.tau_max_s; }),
+      "vehicles.tau", "uniform"));
+  {
+    // --tau-range MIN MAX: both bounds of the uniform lag in one flag.
+    FieldSpec range;
+    range.flag = "tau-range";
+    range.kind = FieldKind::number_list;
+    range.list_size = 2;
+    range.unit = "s";
+    range.help = "uniform lag: --tau-range TAU_MIN TAU_MAX (sets vehicles.tau = uniform)";
+    range.also_sets = {"vehicles.tau_min", "vehicles.tau_max"};
+    range.implies = {{"vehicles.tau", "uniform"}};
+    range.get = [](const E& e) {
+      return json::array({e.scenario.vehicles.tau_min_s, e.scenario.vehicles.tau_max_s});
+    };
+    range.set = [](E& e, const json& val) {
+      e.scenario.vehicles.tau_min_s = val.at(0).get<double>();
+      e.scenario.vehicles.tau_max_s = val.at(1).get<double>();
+    };
+    v.push_back(std::move(range));
+  }
+  v.push_back(choice(
+      "vehicles.connected", "connected", "vehicles_connected",
+      "which followers are connected: all, a list of positions, or each with "
+      "probability penetration",
+      {"all", "list", "penetration"},
+      [](E & e) -> auto& { return e.scenario.vehicles.connected; }));
+  {
+    FieldSpec list;
+    list.key = "vehicles.connected_list", list.flag = "connected-list";
+    list.column = "vehicles_connected_list";
+    list.kind = FieldKind::integer_list;
+    list.help = "list: positions 1..N of the connected followers (a set: read sorted)";
+    list.min_integer = 1, list.max_integer = kMaxFollowers;
+    list.implies = {{"vehicles.connected", "list"}};
+    list.get = [](const E& e) { return json(e.scenario.vehicles.connected_list); };
+    list.set = [](E& e, const json& val) {
+      e.scenario.vehicles.connected_list = val.get<std::vector<int>>();
+    };
+    v.push_back(std::move(list));
+  }
+  v.push_back(with_implies(number(
+                               "vehicles.penetration", "penetration", "vehicles_penetration", "1",
+                               "penetration: probability that a follower is connected",
+                               [](E & e) -> auto& { return e.scenario.vehicles.penetration; }),
+                           "vehicles.connected", "penetration"));
+  v.push_back(choice(
+      "precision", "precision", "precision",
+      "arithmetic of the kernel: double (the reference's bits) or single (ideal "
+      "channel only)",
+      {"double", "single"}, [](E & e) -> auto& { return e.scenario.precision; }));
+  return v;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep, const char* quote = "") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + std::string(quote) + x + quote;
+  return s;
+}
+
+//! The short form of what a field takes, for "_doc" and --list-fields.
+std::string short_allowed(const FieldSpec& f) {
+  switch (f.kind) {
+    case FieldKind::number:
+      return f.unit.empty() || f.unit == "1" ? "number" : f.unit;
+    case FieldKind::integer:
+    case FieldKind::unsigned_integer:
+      return "integer " + integer_range_phrase(f.min_integer, f.max_integer);
+    case FieldKind::boolean:
+      return "true | false";
+    case FieldKind::choice:
+      return join(f.choices, " | ");
+    case FieldKind::number_list:
+      return (f.allow_scalar ? "number or list of " : "list of ") +
+             (f.unit.empty() || f.unit == "1" ? std::string("numbers") : f.unit);
+    case FieldKind::integer_list:
+      return "list of integers " + integer_range_phrase(f.min_integer, f.max_integer);
+  }
+  return "";
+}
+
+std::string number_cell(const json& v) {
+  return CsvTable::number(v.get<double>());
+}
+
+}  // namespace
+
+std::string FieldSpec::allowed_phrase() const {
+  const std::string u = unit.empty() || unit == "1" ? "" : " (" + unit + ")";
+  switch (kind) {
+    case FieldKind::number:
+      return "a number" + u;
+    case FieldKind::integer:
+    case FieldKind::unsigned_integer:
+      return "an integer in " + integer_range_phrase(min_integer, max_integer);
+    case FieldKind::boolean:
+      return "true or false";
+    case FieldKind::choice:
+      return "one of " + join(choices, " | ", "\"");
+    case FieldKind::number_list:
+      if (list_size) return fmt::format("a list of {} numbers{}", list_size, u);
+      return (allow_scalar ? "a number or a list of numbers" : std::string("a list of numbers")) +
+             u;
+    case FieldKind::integer_list:
+      return "a list of integers in " + integer_range_phrase(min_integer, max_integer);
+  }
+  return "";
+}
+
+const std::vector<FieldSpec>& experiment_fields() {
+  static const std::vector<FieldSpec> fields = build_fields();
+  return fields;
+}
+
+const FieldSpec* find_field(const std::string& key) {
+  if (key.empty()) return nullptr;
+  for (const auto& f : experiment_fields())
+    if (f.key == key) return &f;
+  return nullptr;
+}
+
+const FieldSpec* find_field_by_flag(const std::string& flag) {
+  if (flag.empty()) return nullptr;
+  for (const auto& f : experiment_fields())
+    if (f.flag == flag) return &f;
+  return nullptr;
+}
+
+json check_field_value(const FieldSpec& f, const json& v, const std::string& where,
+                       const std::string& field) {
+  const auto number_at = [&](const json& x, const std::string& name) {
+    double d = json_number(x, where, name);
+    if (d == 0) d = 0;  // -0.0 and 0 are one experiment
+    return d;
+  };
+  const auto integer_at = [&](const json& x, const std::string& name) -> json {
+    if (f.kind == FieldKind::unsigned_integer)
+      return json_unsigned(x, where, name, static_cast<std::uint64_t>(f.min_integer),
+                           f.max_integer);
+    return json_integer(x, where, name, f.min_integer,
+                        static_cast<std::int64_t>(std::min<std::uint64_t>(
+                            f.max_integer, std::numeric_limits<std::int64_t>::max())));
+  };
+  switch (f.kind) {
+    case FieldKind::number:
+      return number_at(v, field);
+    case FieldKind::integer:
+    case FieldKind::unsigned_integer:
+      return integer_at(v, field);
+    case FieldKind::boolean:
+      if (!v.is_boolean()) json_type_error(where, field, v, "true or false");
+      return v;
+    case FieldKind::choice:
+      return f.choices.at(static_cast<std::size_t>(json_choice(v, where, field, f.choices)));
+    case FieldKind::number_list:
+    case FieldKind::integer_list: {
+      if (f.allow_scalar && v.is_number()) return json::array({number_at(v, field)});
+      if (!v.is_array()) json_type_error(where, field, v, f.allowed_phrase());
+      if (f.list_size && v.size() != f.list_size)
+        throw FieldError(field, where,
+                         fmt::format("{} = {} is not allowed: expected {}", field, json_excerpt(v),
+                                     f.allowed_phrase()));
+      json out = json::array();
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const std::string item = fmt::format("{}[{}]", field, i);
+        if (f.kind == FieldKind::number_list)
+          out.push_back(number_at(v[i], item));
+        else
+          out.push_back(integer_at(v[i], item));
+      }
+      if (f.kind == FieldKind::integer_list) std::sort(out.begin(), out.end());
+      return out;
+    }
+  }
+  return v;
+}
+
+std::string field_csv_cell(const FieldSpec& f, const Experiment& e) {
+  if (!f.is_present(e)) return "";
+  const json v = f.get(e);
+  switch (f.kind) {
+    case FieldKind::number:
+      return number_cell(v);
+    case FieldKind::integer:
+    case FieldKind::unsigned_integer:
+      return v.dump();
+    case FieldKind::boolean:
+      return v.get<bool>() ? "true" : "false";
+    case FieldKind::choice:
+      return v.get<std::string>();
+    case FieldKind::number_list:
+    case FieldKind::integer_list: {
+      std::string s;
+      for (const auto& x : v)
+        s +=
+            (s.empty() ? "" : ";") + (f.kind == FieldKind::number_list ? number_cell(x) : x.dump());
+      return s;
+    }
+  }
+  return "";
+}
+
+json field_docs() {
+  json doc = json::object();
+  for (const auto& f : experiment_fields())
+    if (f.is_input()) doc[f.key] = short_allowed(f) + " - " + f.help;
+  return doc;
+}
+
+std::string field_table_text() {
+  const Experiment d;
+  struct Row {
+    std::string key, flag, allowed, def, help;
+  };
+  std::vector<Row> rows = {{"key", "flag", "takes", "default", "meaning"}};
+  for (const auto& f : experiment_fields()) {
+    if (!f.is_input() && f.flag.empty()) continue;
+    std::string def = f.is_present(d) ? f.get(d).dump() : "-";
+    if (def.size() > 24) def = def.substr(0, 21) + "...";
+    rows.push_back({f.key.empty() ? "(" + join(f.also_sets, ", ") + ")" : f.key,
+                    f.flag.empty() ? "" : "--" + f.flag, short_allowed(f), def, f.help});
+  }
+  std::size_t w[4] = {};
+  for (const auto& r : rows) {
+    w[0] = std::max(w[0], r.key.size()), w[1] = std::max(w[1], r.flag.size());
+    w[2] = std::max(w[2], r.allowed.size()), w[3] = std::max(w[3], r.def.size());
+  }
+  std::string out;
+  for (const auto& r : rows)
+    out += fmt::format("{:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", r.key, w[0], r.flag, w[1], r.allowed,
+                       w[2], r.def, w[3], r.help);
+  return out;
+}
+
+}  // namespace platoon
