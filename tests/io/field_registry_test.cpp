@@ -4,6 +4,8 @@
 #include "io/field_registry.h"
 
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -314,4 +316,16 @@ TEST_CASE("registry: --dump-default's _doc describes every field and reads back"
   for (const char* w :
        {"comms.loss_p", "--loss-p", "--tau-range", "vehicles.connected_list", "0..2^64-1"})
     CHECK_THAT(table, Catch::Contains(w));
+}
+
+TEST_CASE("registry: docs/INPUTS.md lists every field's key and flag", "[io][docs]") {
+  std::ifstream in(std::string(PLATOON_SOURCE_DIR) + "/docs/INPUTS.md");
+  REQUIRE(in.good());
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& f : experiment_fields()) {
+    if (f.is_input()) CHECK_THAT(doc, Catch::Contains("`" + f.key + "`"));
+    if (!f.flag.empty())
+      CHECK_THAT(doc,
+                 Catch::Contains("`--" + f.flag + "`") || Catch::Contains("`--" + f.flag + " "));
+  }
 }
