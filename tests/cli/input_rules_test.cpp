@@ -301,7 +301,8 @@ TEST_CASE("new fields: bad values get the same clear errors", "[cli][rules]") {
   });
 }
 
-TEST_CASE("--out is checked before any work, and unknown subcommands are named", "[cli][rules]") {
+TEST_CASE("run --out is checked before any work, and unknown subcommands are named",
+          "[cli][rules]") {
   const std::string long_name(300, 'a');
   check_cases({
       {"run --samples 10 --out out/res",
@@ -318,7 +319,7 @@ TEST_CASE("--out is checked before any work, and unknown subcommands are named",
   });
 }
 
-TEST_CASE("--out DIR writes DIR/result.json and DIR/result.csv; --threads 0 is all cores",
+TEST_CASE("run --out DIR writes DIR/result.json and DIR/result.csv, and --threads 0 is all cores",
           "[cli][rules]") {
   TempDir dir("rules");
   fs::create_directory(dir.path / "res");
