@@ -339,6 +339,17 @@ std::vector<std::string> warnings(const Experiment& e) {
         "h = {} s is close to tau = {} s (more than tau/20 = {} s): the lag dynamics are "
         "stepped coarsely",
         s.h_s, s.tau_s, s.tau_s / 20));
+  if (s.vehicles.lag == LagModel::uniform && s.vehicles.tau_max_s > s.tau0_s)
+    w.push_back(fmt::format(
+        "vehicles.tau_max = {} s exceeds tau0 = {} s: the string-stability region, computed for "
+        "lags up to tau0, does not cover the largest lags",
+        s.vehicles.tau_max_s, s.tau0_s));
+  if (s.coordination == Coordination::none &&
+      !(s.comms == CommsSpec{} && s.sensors == SensorSpec{} &&
+        s.vehicles.connected == Connectivity::all))
+    w.push_back(
+        "coordination = none: followers brake on their own, so comms, sensors and connectivity "
+        "have no effect");
   if (s.tau_s > s.tau0_s)
     w.push_back(fmt::format(
         "tau = {} s exceeds tau0 = {} s: the string-stability region, computed for lags up "

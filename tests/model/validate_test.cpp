@@ -347,4 +347,13 @@ TEST_CASE("warnings: legal but unwise choices", "[validate]") {
   Experiment lag;
   lag.scenario.tau_s = 0.6;
   CHECK(has_warning(lag, "tau0"));
+  Experiment lags;
+  lags.scenario.vehicles = {LagModel::uniform, 0.1, 0.7};
+  CHECK(has_warning(lags, "vehicles.tau_max = 0.7"));
+  Experiment deaf;
+  deaf.scenario.coordination = Coordination::none;
+  deaf.scenario.comms.latency_s = 0.1;
+  CHECK(has_warning(deaf, "no effect"));
+  deaf.scenario.comms.latency_s = 0;
+  CHECK(warnings(deaf).empty());
 }
