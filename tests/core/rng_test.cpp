@@ -16,7 +16,7 @@ TEST_CASE("uniform01 is a pure function of (seed, sample, vehicle, stream)", "[r
   CHECK(seen.size() == 27);  // the high halves of seed and sample matter too
 }
 
-TEST_CASE("uniform01 lies in [0, 1) with mean 1/2 and variance 1/12", "[rng]") {
+TEST_CASE("uniform01 lies in the unit interval with mean 1/2 and variance 1/12", "[rng]") {
   const int n = 200000;
   double sum = 0, sum_sq = 0;
   for (int i = 0; i < n; ++i) {

@@ -153,7 +153,7 @@ TEST_CASE("registry: ranges are stated as they are, the seed's full range is rea
       Catch::Contains("did you mean \"gilbert_elliott\""));
 }
 
-TEST_CASE("registry: the JSON holds every field; -0.0 and 0 are one experiment", "[io]") {
+TEST_CASE("registry: the JSON holds every field, and -0.0 and 0 are one experiment", "[io]") {
   const json j = experiment_to_json(Experiment{});
   for (const auto& f : experiment_fields()) {
     if (!f.is_input() || !f.is_present(Experiment{})) continue;
