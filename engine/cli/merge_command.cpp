@@ -1,24 +1,26 @@
-//! `platoon merge DIR... --into results/<sweep> --sweep sweeps/<sweep>.json`: gathers the job
-//! files written by shards (`platoon sweep FILE --shard i/K`, e.g. the tasks of a job array) into
-//! one sweep folder and writes the same table.csv, summary.json, comparisons and figures as a
-//! single run of the sweep (docs/CLUSTER.md).
+//! `platoon merge DIR... --into results/<sweep> --sweep sweeps/<sweep>.json`: gathers the blocks
+//! written by shards (`platoon sweep FILE --shard i/K`, e.g. the tasks of a job array) into the
+//! cache beside the sweep folder and writes the same table.csv, summary.json, job files,
+//! comparisons and figures as a single run of the sweep (docs/CLUSTER.md).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
-#include "cli/sweep_figures.h"
 #include "cli/logging.h"
+#include "cli/sweep_figures.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
 #include "sweep/aggregator.h"
 #include "sweep/figure_script.h"
+#include "sweep/result_layout.h"
 #include "sweep/shard_merge.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_spec.h"
@@ -35,16 +37,20 @@ struct MergeFlags {
   std::vector<std::string> dirs;
   std::string into;
   std::string sweep_file;
-  bool no_figures = false;
+  bool no_figures = false, force = false;
 };
 
 int run(const MergeFlags& f) {
   auto log = spdlog::get(kLoggerName);
-  const nlohmann::json j = parse_json_text(read_text_file(f.sweep_file), f.sweep_file);
+  if (f.sweep_file == "-")
+    throw FieldError("sweep", "command line",
+                     "--sweep -: pass the sweep file the shards ran (the folder records it)");
+  const std::string text = read_text_file(f.sweep_file);
+  const nlohmann::json j = parse_json_text(text, f.sweep_file);
   if (sweep_kind(j, f.sweep_file) == "stability")
     throw FieldError("sweep", f.sweep_file,
                      fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
-  const SweepPlan plan = plan_sweep(load_sweep_file(f.sweep_file));
+  const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file));
   for (const auto& d : f.dirs)
     if (!fs::is_directory(d))
       throw FieldError("dirs", "command line", fmt::format("{} is not a folder", d));
@@ -54,31 +60,42 @@ int run(const MergeFlags& f) {
   } catch (const std::invalid_argument& e) {
     throw FieldError("into", "command line", e.what());
   }
+  AggregateOptions agg;
+  agg.sweep_file = f.sweep_file;
+  agg.reference = load_table1_reference(plan, agg);
+  layout.prepare(true, sweep_owner_name(f.sweep_file), f.force);
+
   std::vector<fs::path> dirs(f.dirs.begin(), f.dirs.end());
   const ShardMergeResult m = merge_shard_outputs(plan, dirs, layout);
   if (!m.missing.empty()) {
+    std::vector<MissingBlocks> missing = m.missing;
+    std::stable_sort(missing.begin(), missing.end(),
+                     [](const MissingBlocks& a, const MissingBlocks& b) { return a.job < b.job; });
     std::string list;
-    for (std::size_t k = 0; k < m.missing.size() && k < kMissingListed; ++k) {
-      const SweepJob& job = plan.jobs[m.missing[k]];
-      list += fmt::format("\n  job {} ({}, {})", job.index, job.label(), job.id);
+    std::int64_t blocks = 0;
+    for (std::size_t k = 0; k < missing.size(); ++k) {
+      blocks += missing[k].blocks;
+      if (k >= kMissingListed) continue;
+      const SweepJob& job = plan.jobs[missing[k].job];
+      list += fmt::format("\n  job {} ({}, {}) at D0 = {}: {} block(s)", job.index, job.label(),
+                          job.id, missing[k].D0_mps2, missing[k].blocks);
     }
-    if (m.missing.size() > kMissingListed)
-      list += fmt::format("\n  ... and {} more", m.missing.size() - kMissingListed);
+    if (missing.size() > kMissingListed)
+      list += fmt::format("\n  ... and {} more (job, D0) pairs", missing.size() - kMissingListed);
     log->error(
-        "{} of {} job(s) of sweep {} have no trustworthy result in the folders given or in {}:{}\n"
+        "{} block(s) of sweep {} have no trustworthy copy in the folders given or in {}:{}\n"
         "run their shards again (or `platoon sweep {} --results {}`, which computes only those)",
-        m.missing.size(), plan.jobs.size(), plan.spec.name, layout.sweep_dir().string(), list,
-        f.sweep_file, layout.results_dir.string());
+        blocks, plan.spec.name, layout.blocks_dir().string(), list, f.sweep_file,
+        layout.results_dir.string());
     return 1;
   }
-  log->info("merge {}: {} job(s), {} copied from {} folder(s), {} already in {}", plan.spec.name,
-            plan.jobs.size(), m.copied, dirs.size(), m.already_there, layout.sweep_dir().string());
+  log->info("merge {}: {} job(s), {} block(s) imported from {} folder(s), {} already in {}",
+            plan.spec.name, plan.jobs.size(), m.imported, dirs.size(), m.already_there,
+            layout.blocks_dir().string());
   if (layout.sweep != plan.spec.name)
     log->warn("--into {} is not named after the sweep ({}): `platoon sweep` would write results/{}",
               f.into, plan.spec.name, plan.spec.name);
-  AggregateOptions agg;
-  agg.sweep_file = f.sweep_file;
-  const AggregateResult out = write_sweep_outputs(plan, m.records, layout, agg);
+  const AggregateResult out = write_sweep_outputs(plan, m.summary.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
   return f.no_figures ? 0 : draw_sweep_figures(f.sweep_file, layout.sweep_dir());
 }
@@ -86,11 +103,11 @@ int run(const MergeFlags& f) {
 RegisterCommand reg{
     "merge", 25, [](CLI::App& app) -> std::function<int()> {
       auto* cmd = app.add_subcommand(
-          "merge", "gather the job files of shards (sweep --shard i/K) into one table and summary");
+          "merge", "gather the blocks of shards (sweep --shard i/K) into one table and summary");
       auto f = std::make_shared<MergeFlags>();
-      cmd->add_option(
-             "dirs", f->dirs,
-             "shard outputs: results folders (with <sweep>/jobs/), sweep folders or jobs folders")
+      cmd->add_option("dirs", f->dirs,
+                      "shard outputs: results folders (with .cache/blocks), .cache folders or "
+                      "blocks folders")
           ->required();
       cmd->add_option("--into", f->into, "the sweep folder to write, e.g. results/<sweep>")
           ->required();
@@ -98,6 +115,8 @@ RegisterCommand reg{
                       "the sweep file the shards ran (sweeps/<sweep>.json)")
           ->required();
       cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
+      cmd->add_flag("--force", f->force,
+                    "take over a sweep folder that belongs to another sweep file");
       return [f] { return run(*f); };
     }};
 

@@ -1,21 +1,24 @@
-//! `platoon sweep FILE`: expands a sweep file into jobs, runs those without a result yet (all
-//! cores each), writes every job as soon as it is done, then the table, the summary, the asked-for
-//! comparisons and the figures under <results>/<name>/ (docs/SWEEPS.md).
+//! `platoon sweep FILE`: expands a sweep file into jobs, computes the blocks of samples the cache
+//! does not hold yet (all cores, or all ranks under mpirun), stores each block as soon as it is
+//! done, then writes the job files, the table, the summary, the asked-for comparisons and the
+//! figures under <results>/<name>/ (docs/SWEEPS.md). Everything that can be checked is checked
+//! before anything is written or computed.
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
-#include "cli/sweep_figures.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
+#include "cli/sweep_figures.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
@@ -24,6 +27,7 @@
 #include "sweep/figure_script.h"
 #include "sweep/mpi_launch.h"
 #include "sweep/mpi_sweep.h"
+#include "sweep/result_layout.h"
 #include "sweep/stability_sweep.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
@@ -49,22 +53,15 @@ struct SweepFlags {
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
 class CommandProgress : public SweepProgress {
  public:
-  void begin(std::size_t jobs, std::int64_t samples) override {
-    if (jobs > 0) bar_ = std::make_unique<Progress>("sweep", samples, "samples");
-  }
-  void job_begin(const SweepJob& job, std::size_t k, std::size_t n) override {
-    spdlog::get(kLoggerName)->debug("job {}/{} starts: {} ({})", k + 1, n, job.label(), job.id);
+  void begin(std::size_t blocks, std::int64_t samples) override {
+    if (blocks > 0) bar_ = std::make_unique<Progress>("sweep", samples, "samples");
   }
   void samples_done(std::int64_t samples) override {
     if (bar_) bar_->add(samples);
   }
   void job_end(const SweepJob& job, std::size_t k, std::size_t n, double wall_s) override {
-    const double rate =
-        static_cast<double>(job.experiment.samples * job.experiment.D0_mps2.size()) /
-        std::max(wall_s, 1e-9);
     spdlog::get(kLoggerName)
-        ->info("job {}/{} done: {} ({}) in {:.2f} s, {} samples/s", k + 1, n, job.label(), job.id,
-               wall_s, Progress::short_count(rate));
+        ->info("job {}/{} done: {} ({}) in {:.2f} s", k + 1, n, job.label(), job.id, wall_s);
   }
   void end() override {
     if (bar_) bar_->finish();
@@ -94,24 +91,38 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {i, k};
 }
 
-int run_stability_kind(const SweepFlags& f, const nlohmann::json& j) {
-  std::string name = fs::path(f.file).stem().string();
+int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::string& where) {
+  std::string name = f.file == "-" ? "stability" : fs::path(f.file).stem().string();
   if (j.is_object() && j.contains("name") && j["name"].is_string())
     name = j["name"].get<std::string>();
   StabilitySweepOptions options;
   options.plot = !f.no_figures;
   options.python = kFigurePython;
+  options.cancel = &interrupt_flag();
   if (f.dry_run) {
     std::cout << fmt::format(
         "stability sweep {}: closed-form regions and their numerical check, no jobs\n", name);
     return 0;
   }
+  // The sweep is read and checked before its folder is made (run_stability_sweep).
   const fs::path out = fs::path(f.results) / name;
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  run_stability_sweep(j, f.file, out, options);
+  run_stability_sweep(j, where, out, options);
   spdlog::get(kLoggerName)->info("stability sweep {} written to {}", name, out.string());
   return 0;
+}
+
+void log_run(const SweepPlan& plan, const SweepRunSummary& run) {
+  auto log = spdlog::get(kLoggerName);
+  const BlockCounts& b = run.blocks;
+  if (b.computed + b.extended > 0)
+    log->info("sweep {}: {} block(s) computed, {} extended, {} reused ({} samples in {:.1f} s)",
+              plan.spec.name, b.computed, b.extended, b.reused, b.samples_computed, run.wall_s);
+  else
+    log->info("sweep {}: nothing to compute, all {} block(s) reused", plan.spec.name, b.reused);
+  for (const JobFailure& fail : run.failures) {
+    const SweepJob& job = plan.jobs.at(fail.index);
+    log->error("job {} ({}, {}) failed: {}", job.index, job.label(), job.id, fail.message);
+  }
 }
 
 int run(const SweepFlags& f) {
@@ -123,22 +134,23 @@ int run(const SweepFlags& f) {
                                  f.threads, kMaxThreads));
   std::optional<std::pair<int, int>> shard;
   if (!f.shard.empty()) shard = parse_shard(f.shard);
+  if (f.file == "-" && detect_mpi_launch().distributed())
+    throw FieldError("file", "command line",
+                     "sweep -: under MPI only rank 0 could read standard input; pass a sweep file");
 
-  const nlohmann::json j = parse_json_text(read_text_file(f.file), f.file);
-  if (sweep_kind(j, f.file) == "stability")
-    return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j);
+  // Read once (standard input cannot be read twice), then checked whole before anything else.
+  const std::string where = f.file == "-" ? kStandardInputName : f.file;
+  const std::string text = read_text_file(f.file);
+  const nlohmann::json j = parse_json_text(text, where);
+  if (sweep_kind(j, where) == "stability")
+    return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j, where);
 
-  const SweepSpec spec = load_sweep_file(f.file);
+  const SweepSpec spec = sweep_from_text(text, where);
   const SweepPlan plan = plan_sweep(spec);
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
     return 0;
-  }
-  {
-    std::error_code ec;
-    fs::create_directories(f.results, ec);
-    ensure_writable_directory(f.results);
   }
 
   CommandProgress progress;
@@ -148,48 +160,70 @@ int run(const SweepFlags& f) {
   options.threads = f.threads_opt->count() > 0 ? f.threads : 0;
   options.cancel = &interrupt_flag();
   options.progress = &progress;
+  // A hook for the fault tests (tests/faults): computing the job with this id throws, so that a
+  // failing job can be watched through the real binary (no valid input makes one fail today).
+  if (const char* id = std::getenv("PLATOON_TEST_FAIL_JOB"); id && *id)
+    options.compute = [id = std::string(id)](const SweepPlan& p, const BlockTask& t,
+                                             const RunControl& c) {
+      if (p.jobs.at(t.job).id == id)
+        throw std::runtime_error("injected fault (PLATOON_TEST_FAIL_JOB)");
+      return compute_block_task(p, t, c);
+    };
+  const bool sweep_outputs = !shard || shard->second == 1;
   if (shard) {
     options.only = shard_jobs(plan, shard->first, shard->second);
     if (options.only.empty()) {  // an empty `only` would mean every job
-      log->info("shard {}/{}: no jobs (the sweep has {})", shard->first, shard->second, plan.jobs.size());
+      log->info("shard {}/{}: no jobs (the sweep has {})", shard->first, shard->second,
+                plan.jobs.size());
       return 0;
     }
   }
-  // Under mpirun the ranks share the work; only rank 0 gets the summary and writes the outputs.
+  // Outputs are checked (and the reference of a comparison read) before any work: bad input or an
+  // unusable folder fails now, with nothing written. Under mpirun only rank 0 writes.
+  const ResultLayout layout{f.results, spec.name};
+  AggregateOptions agg;
+  agg.sweep_file = f.file == "-" ? fs::path("sweep.json") : fs::path(f.file);
+  if (!is_secondary_mpi_rank()) {
+    if (sweep_outputs) agg.reference = load_table1_reference(plan, agg);
+    layout.prepare(sweep_outputs, sweep_owner_name(f.file), f.force);
+  }
+
   const std::optional<SweepRunSummary> distributed = run_sweep_distributed(plan, options);
   if (!distributed) return 0;
   const SweepRunSummary& run = *distributed;
-  const ResultLayout layout{f.results, spec.name};
-  if (run.computed > 0)
-    log->info("sweep {}: {} job(s) computed ({} samples, {:.1f} s), {} reused", spec.name,
-              run.computed, run.samples_computed, run.wall_s, run.reused);
-  else
-    log->info("sweep {}: nothing to compute, all {} job(s) reused", spec.name, run.reused);
-
-  if (shard && shard->second > 1) {
-    log->info("shard {}/{}: {} job(s) in {}; run the sweep without --shard to write the table",
-              shard->first, shard->second, run.records.size(), layout.jobs_dir().string());
-    return 0;
+  log_run(plan, run);
+  const int failed = run.failures.empty() ? 0 : 1;
+  if (!sweep_outputs) {
+    log->info("shard {}/{}: {} job(s) done, blocks in {}; `platoon merge` (or the sweep without "
+              "--shard on the same --results) writes the table",
+              shard->first, shard->second, run.records.size(), layout.blocks_dir().string());
+    return failed;
   }
-  AggregateOptions agg;
-  agg.sweep_file = f.file;
+  agg.failures = run.failures;
   const AggregateResult out = write_sweep_outputs(plan, run.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
   int rc = 0;
-  if (!f.no_figures) rc = draw_sweep_figures(f.file, layout.sweep_dir());
+  if (!f.no_figures) rc = draw_sweep_figures(agg.sweep_file, layout.sweep_dir());
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  return rc;
+  if (failed)
+    log->error("sweep {}: {} of {} job(s) failed (named above and in {}); the table holds the "
+               "others; a rerun computes only what is missing",
+               spec.name, run.failures.size(), plan.jobs.size(), out.summary_json.string());
+  return failed ? 1 : rc;
 }
 
 RegisterCommand reg{
     "sweep", 20, [](CLI::App& app) -> std::function<int()> {
       auto* cmd = app.add_subcommand("sweep", "run a sweep file: jobs, table, summary, figures");
       auto f = std::make_shared<SweepFlags>();
-      cmd->add_option("file", f->file, "the sweep file (sweeps/<name>.json)")->required();
+      cmd->add_option("file", f->file, "the sweep file (sweeps/<name>.json), or - for stdin")
+          ->required();
       cmd->add_option("--results", f->results, "results folder (results/<name>/ is written)");
       cmd->add_flag("--dry-run", f->dry_run, "list the jobs (id and varying fields), run nothing");
-      cmd->add_flag("--force", f->force, "rerun every job even when its result exists");
+      cmd->add_flag("--force", f->force,
+                    "compute every block again, and take over a results folder of another sweep "
+                    "file with the same name");
       f->threads_opt = cmd->add_option("--threads", f->threads, "threads (default: all cores)");
       cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
       cmd->add_option("--shard", f->shard,

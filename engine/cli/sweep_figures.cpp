@@ -22,11 +22,13 @@ int draw_sweep_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
     log->warn("{} not found: no figures drawn (install python3-matplotlib)", kFigurePython);
     return 0;
   }
-  const int rc = run_figure_script(kFigurePython, *script, sweep_dir);
-  if (interrupt_flag().load()) throw Cancelled();
+  // On SIGINT/SIGTERM the script is stopped at once (not waited for) and the sweep ends
+  // interrupted; its data files are written already.
+  const int rc = run_figure_script(kFigurePython, *script, sweep_dir, &interrupt_flag());
+  if (rc == kProgramCancelled || interrupt_flag().load()) throw Cancelled();
   if (rc != 0) {
-    log->error("{} {} {} failed with exit status {}", kFigurePython, script->string(), sweep_dir.string(),
-               rc);
+    log->error("{} {} {} failed with exit status {}", kFigurePython, script->string(),
+               sweep_dir.string(), rc);
     return 1;
   }
   log->info("figures in {}", (sweep_dir / "figures").string());

@@ -10,7 +10,8 @@ inline constexpr const char* kFigurePython = "/usr/bin/python3";
 
 //! Runs the figure script on results/<sweep>/ (found from the sweep file's repository); 0 when
 //! done or skipped with a warning (no script, no interpreter), 1 when the script failed; throws
-//! Cancelled when interrupted meanwhile.
-int draw_sweep_figures(const std::filesystem::path& sweep_file, const std::filesystem::path& sweep_dir);
+//! Cancelled when interrupted meanwhile (the script is stopped, not waited for).
+int draw_sweep_figures(const std::filesystem::path& sweep_file,
+                       const std::filesystem::path& sweep_dir);
 
 }  // namespace platoon::cli

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include "core/version.h"
+#include "sweep/cache_layout.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
+#include "sweep/job_file.h"
+#include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -71,48 +74,68 @@ nlohmann::json table_json(const CsvTable& t, const std::string& file) {
 
 }  // namespace
 
+Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOptions& options) {
+  Table1Reference out;
+  if (!plan.spec.wants("table1_comparison")) return out;
+  std::optional<fs::path> ref = options.reference_file;
+  if (!ref) ref = find_reference_file(options.sweep_file, "paper_table1.json");
+  if (!ref) {
+    sweep_log().warn(
+        "table1_comparison: reference/paper_table1.json not found (set PLATOON_REFERENCE_DIR); "
+        "the comparison with the paper is skipped");
+    return out;
+  }
+  out.file = ref->string();
+  std::string why;
+  const auto text = read_regular_file(*ref, std::size_t{1} << 24, &why);
+  if (!text) {
+    sweep_log().warn("table1_comparison: {} {}; the comparison with the paper is skipped",
+                     out.file, why);
+    return out;
+  }
+  out.document = parse_json_text(*text, out.file);
+  return out;
+}
+
 AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<JobRecord>& records,
                                     const ResultLayout& layout, const AggregateOptions& options) {
   AggregateResult out;
   const fs::path dir = layout.sweep_dir();
+  RunInfo info;
+  if (options.run) {
+    info = *options.run;
+  } else {
+    info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), 0);
+    finish_run(info);
+  }
+  write_job_files(plan, records, layout, info);
   const CsvTable table = sweep_table(plan, records);
   out.table_csv = dir / "table.csv";
   write_file_atomically(out.table_csv.string(), table.to_string());
 
   nlohmann::json tables = {{"table", table_json(table, "table.csv")}};
-  if (plan.spec.wants("table1_comparison")) {
-    std::optional<fs::path> ref = options.reference_file;
-    if (!ref) ref = find_reference_file(options.sweep_file, "paper_table1.json");
+  const Table1Reference reference =
+      options.reference ? *options.reference : load_table1_reference(plan, options);
+  if (reference.document) {
     std::string why;
-    if (!ref) {
-      sweep_log().warn(
-          "table1_comparison: reference/paper_table1.json not found (set PLATOON_REFERENCE_DIR); "
-          "the comparison with the paper is skipped");
-    } else if (!fs::is_regular_file(*ref)) {
-      sweep_log().warn("table1_comparison: {} not found; the comparison with the paper is skipped",
-                       ref->string());
+    out.table1 = compare_table1(plan, records, *reference.document, reference.file, &why);
+    if (!out.table1) {
+      sweep_log().warn("table1_comparison skipped: {}", why);
     } else {
-      const nlohmann::json reference =
-          parse_json_text(read_text_file(ref->string()), ref->string());
-      out.table1 = compare_table1(plan, records, reference, ref->string(), &why);
-      if (!out.table1) {
-        sweep_log().warn("table1_comparison skipped: {}", why);
-      } else {
-        const CsvTable ct = comparison_table(*out.table1);
-        write_file_atomically((dir / "comparison.csv").string(), ct.to_string());
-        write_file_atomically((dir / "comparison.md").string(), comparison_markdown(*out.table1));
-        nlohmann::json cj = comparison_to_json(*out.table1);
-        cj["file"] = "comparison.csv";
-        tables["table1_comparison"] = cj;
-        const auto& t1 = *out.table1;
-        if (t1.all_pass())
-          sweep_log().info("table1_comparison: all {} values within {} combined se of the paper's",
-                           t1.entries.size(), kTable1Tolerance);
-        else
-          sweep_log().warn(
-              "table1_comparison: {} of {} values within {} combined se of the paper's (see {})",
-              t1.passed(), t1.entries.size(), kTable1Tolerance, (dir / "comparison.md").string());
-      }
+      const CsvTable ct = comparison_table(*out.table1);
+      write_file_atomically((dir / "comparison.csv").string(), ct.to_string());
+      write_file_atomically((dir / "comparison.md").string(), comparison_markdown(*out.table1));
+      nlohmann::json cj = comparison_to_json(*out.table1);
+      cj["file"] = "comparison.csv";
+      tables["table1_comparison"] = cj;
+      const auto& t1 = *out.table1;
+      if (t1.all_pass())
+        sweep_log().info("table1_comparison: all {} values within {} combined se of the paper's",
+                         t1.entries.size(), kTable1Tolerance);
+      else
+        sweep_log().warn(
+            "table1_comparison: {} of {} values within {} combined se of the paper's (see {})",
+            t1.passed(), t1.entries.size(), kTable1Tolerance, (dir / "comparison.md").string());
     }
   }
 
@@ -125,13 +148,24 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                     {"varying", job.varying},
                     {"file", fmt::format("jobs/{}.json", job.id)},
                     {"reused", rec.reused},
+                    {"blocks",
+                     {{"reused", rec.blocks.reused},
+                      {"computed", rec.blocks.computed},
+                      {"extended", rec.blocks.extended}}},
                     {"experiment", job.canonical},
                     {"semantics", semantics_name(job.experiment.scenario.options)},
                     {"stability", job_stability_to_json(rec.stability, job.experiment)},
                     {"provenance", rec.provenance}});
   }
-  RunInfo info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), 0);
-  finish_run(info);
+  nlohmann::json failed = nlohmann::json::array();
+  for (const JobFailure& f : options.failures) {
+    const SweepJob& job = plan.jobs.at(f.index);
+    failed.push_back({{"index", job.index},
+                      {"id", job.id},
+                      {"label", job.label()},
+                      {"error", f.message},
+                      {"experiment", job.canonical}});
+  }
   const nlohmann::json summary = {{"schema_version", kSchemaVersion},
                                   {"model_version", kModelVersion},
                                   {"provenance", provenance_to_json(info)},
@@ -142,7 +176,9 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                                   {"varying_fields", plan.spec.varying_fields()},
                                   {"sweep", plan.spec.source},
                                   {"complete", records.size() == plan.jobs.size()},
+                                  {"block_samples", kBlockSamples},
                                   {"jobs", jobs},
+                                  {"failed", failed},
                                   {"tables", tables}};
   out.summary_json = dir / "summary.json";
   write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");

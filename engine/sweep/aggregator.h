@@ -1,9 +1,10 @@
 #pragma once
 //! The aggregator: a sweep's job results turned into results/<sweep>/table.csv (tidy: one row per
 //! job and D0, every parameter, every metric with _se, _lo and _hi, the job id and whether its
-//! gains lie in the string-stability region), results/<sweep>/summary.json (provenance, the sweep
-//! echoed back, the jobs, the tables) and, when the sweep asks for "table1_comparison",
-//! comparison.md / comparison.csv beside them. All written atomically.
+//! gains lie in the string-stability region), results/<sweep>/jobs/<id>.json (job_file.h),
+//! results/<sweep>/summary.json (provenance, the sweep echoed back, the jobs, the jobs that failed,
+//! the tables) and, when the sweep asks for "table1_comparison", comparison.md / comparison.csv
+//! beside them. All written atomically; jobs/ holds exactly the jobs done.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,7 +13,9 @@
 #include <vector>
 
 #include "io/csv_table.h"
-#include "sweep/job_store.h"
+#include "io/provenance.h"
+#include "sweep/job_assembly.h"
+#include "sweep/result_layout.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/table1_comparison.h"
 
@@ -25,17 +28,31 @@ std::vector<std::string> sweep_table_columns();
 //! The tidy table of the records (plan order, then the experiment's D0 order).
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records);
 
+//! The paper's Table I, found and read before any work starts (so a malformed file fails first).
+struct Table1Reference {
+  std::optional<nlohmann::json> document;  //!< nullopt: not found (the comparison is skipped)
+  std::string file;                        //!< where it was read, for messages
+};
+
 struct AggregateOptions {
   std::filesystem::path sweep_file;  //!< to find ../shared/reference from the repository
   std::optional<std::filesystem::path> reference_file;  //!< overrides find_reference_file
+  std::optional<Table1Reference> reference;  //!< read already (load_table1_reference)
+  std::vector<JobFailure> failures;          //!< jobs that failed, recorded in summary.json
+  std::optional<RunInfo> run;                //!< the run's facts; stamped now when absent
 };
+
+//! Finds and reads the reference the sweep's table1_comparison needs (none when it asks for no
+//! comparison): a missing file is a warning, a malformed one a ValidationError.
+Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOptions& options);
 
 struct AggregateResult {
   std::filesystem::path table_csv, summary_json;
   std::optional<Table1Comparison> table1;  //!< when asked for and the reference was found
 };
 
-//! Writes table.csv, summary.json and the asked-for comparisons into layout.sweep_dir().
+//! Writes the job files, table.csv, summary.json and the asked-for comparisons into
+//! layout.sweep_dir() (which must exist).
 AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<JobRecord>& records,
                                     const ResultLayout& layout, const AggregateOptions& options);
 

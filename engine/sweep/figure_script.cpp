@@ -1,11 +1,13 @@
 #include "sweep/figure_script.h"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
-#include <vector>
+#include <thread>
 
 extern char** environ;
 
@@ -30,20 +32,46 @@ std::optional<fs::path> find_source_file(const fs::path& start, const fs::path& 
   return std::nullopt;
 }
 
-int run_figure_script(const std::string& python, const fs::path& script,
-                      const fs::path& sweep_dir) {
-  std::vector<std::string> args = {python, script.string(), sweep_dir.string()};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 127;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
+namespace {
+
+int status_code(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 1;
+}
+
+}  // namespace
+
+int run_program(const std::vector<std::string>& args, const std::atomic<bool>* cancel) {
+  if (args.empty()) return 127;
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> terminated;
+  for (;;) {
+    int status = 0;
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) return terminated ? kProgramCancelled : status_code(status);
+    if (r < 0 && errno != EINTR) return 127;
+    if (cancel && cancel->load()) {
+      if (!terminated) {
+        ::kill(pid, SIGTERM);
+        terminated = Clock::now();
+      } else if (Clock::now() - *terminated > std::chrono::seconds(1)) {
+        ::kill(pid, SIGKILL);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+int run_figure_script(const std::string& python, const fs::path& script, const fs::path& sweep_dir,
+                      const std::atomic<bool>* cancel) {
+  return run_program({python, script.string(), sweep_dir.string()}, cancel);
 }
 
 }  // namespace platoon

@@ -1,10 +1,12 @@
 #pragma once
 //! Runs scripts/plot_figures.py on a sweep's results folder (matplotlib from Debian, through
-//! /usr/bin/python3), as `make figures SWEEP=...` does.
+//! /usr/bin/python3), as `make figures SWEEP=...` does, and stops it promptly when asked to.
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace platoon {
 
@@ -13,9 +15,18 @@ namespace platoon {
 std::optional<std::filesystem::path> find_source_file(const std::filesystem::path& start,
                                                       const std::filesystem::path& relative);
 
-//! Runs `python script sweep_dir` (no shell) and waits; returns its exit status (127 when it
-//! could not be started, 128 + signal when a signal ended it).
+//! Exit status of run_program when it was stopped by `cancel`.
+inline constexpr int kProgramCancelled = -2;
+
+//! Runs argv (no shell, argv[0] a path) and waits; returns its exit status (127 when it could not
+//! be started, 128 + signal when a signal ended it). When `cancel` is set meanwhile, the child is
+//! sent SIGTERM (SIGKILL after a second) and reaped, and kProgramCancelled is returned: an
+//! interrupted sweep does not wait for its plots.
+int run_program(const std::vector<std::string>& argv, const std::atomic<bool>* cancel = nullptr);
+
+//! run_program({python, script, sweep_dir}, cancel).
 int run_figure_script(const std::string& python, const std::filesystem::path& script,
-                      const std::filesystem::path& sweep_dir);
+                      const std::filesystem::path& sweep_dir,
+                      const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace platoon

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "core/version.h"
 #include "io/experiment_json.h"
+#include "sweep/cache_layout.h"
 
 namespace platoon {
 
@@ -20,13 +23,26 @@ std::string hex64(std::uint64_t x) {
   return fmt::format("{:016x}", x);
 }
 
-std::string job_identity_text(const Experiment& e) {
-  return fmt::format("platoon-job\nschema_version={}\nmodel_version={}\n{}", kSchemaVersion,
-                     kModelVersion, canonical_experiment_text(e));
+nlohmann::json without_negative_zeros(const nlohmann::json& j) {
+  if (j.is_number_float()) {
+    const double x = j.get<double>();
+    return x == 0 ? nlohmann::json(0.0) : j;
+  }
+  if (j.is_array() || j.is_object()) {
+    nlohmann::json out = j;
+    for (auto it = out.begin(); it != out.end(); ++it) *it = without_negative_zeros(*it);
+    return out;
+  }
+  return j;
 }
 
-std::string job_id(const Experiment& e) {
-  return hex64(fnv1a_64(job_identity_text(e)));
+std::string unit_identity_text(const Experiment& e) {
+  return fmt::format("platoon-unit\nlayout_version={}\nmodel_version={}\n{}", kCacheLayoutVersion,
+                     kModelVersion, without_negative_zeros(unit_identity_json(e)).dump());
+}
+
+std::string unit_id(const Experiment& e) {
+  return hex64(fnv1a_64(unit_identity_text(e)));
 }
 
 }  // namespace platoon

@@ -2,18 +2,22 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <system_error>
 
+#include "sweep/cache_layout.h"
+#include "sweep/sample_policy.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> shard_job_candidates(const fs::path& dir, const std::string& sweep,
-                                           const std::string& id) {
-  const std::string file = id + ".json";
-  return {dir / sweep / "jobs" / file, dir / "jobs" / file, dir / file};
+BlockStore shard_block_store(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::path& p : {dir / ".cache" / "blocks", dir / "blocks"})
+    if (fs::is_directory(p, ec)) return BlockStore(p);
+  return BlockStore(dir);
 }
 
 ResultLayout layout_for_sweep_dir(const fs::path& into) {
@@ -29,50 +33,64 @@ ResultLayout layout_for_sweep_dir(const fs::path& into) {
 
 ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs::path>& dirs,
                                      const ResultLayout& target) {
-  target.prepare();
+  const BlockStore into = BlockStore::of_results(target.results_dir);
+  std::vector<BlockStore> shards;
+  for (const fs::path& d : dirs) shards.push_back(shard_block_store(d));
   ShardMergeResult out;
   for (const SweepJob& job : plan.jobs) {
-    std::optional<JobRecord> kept = find_job_result(target, job);
-    fs::path kept_file = target.job_file(job.id);
-    const bool there = kept.has_value();
-    for (const fs::path& dir : dirs)
-      for (const fs::path& file : shard_job_candidates(dir, plan.spec.name, job.id)) {
-        std::error_code ec;
-        if (!fs::exists(file, ec) ||
-            (fs::exists(kept_file, ec) && fs::equivalent(file, kept_file, ec)))
-          continue;
+    const std::int64_t n = job.experiment.samples;
+    for (const double D0 : job.experiment.D0_mps2) {
+      for (std::int64_t b = 0; b < blocks_for(n); ++b) {
+        const std::int64_t need = block_count_within(b, n);
         std::string why;
-        std::optional<JobRecord> rec = read_job_file(file, job, &why);
-        if (!rec) {
-          sweep_log().warn("{} {}: ignored", file.string(), why);
-          continue;
+        std::optional<Block> kept = into.find(job.id, job.unit, D0, b, &why);
+        fs::path kept_file = into.file(job.id, D0, b);
+        bool from_shard = false;
+        for (const BlockStore& s : shards) {
+          const fs::path f = s.file(job.id, D0, b);
+          std::error_code ec;
+          if (!fs::exists(f, ec) || (fs::exists(kept_file, ec) && fs::equivalent(f, kept_file, ec)))
+            continue;
+          std::optional<Block> other = s.find(job.id, job.unit, D0, b, &why);
+          if (!other) {
+            sweep_log().warn("{} {}: ignored", f.string(), why);
+            continue;
+          }
+          if (kept && other->count == kept->count && !(other->tally == kept->tally))
+            throw std::runtime_error(fmt::format(
+                "{} and {} hold different tallies for block {} of job {} ({}) at D0 = {}: the "
+                "same samples computed twice must agree",
+                kept_file.string(), f.string(), b, job.index, job.id, D0));
+          if (!kept || (kept->count < need && other->count > kept->count)) {
+            kept = std::move(other);
+            kept_file = f;
+            from_shard = true;
+          }
         }
-        if (!kept) {
-          kept = std::move(rec);
-          kept_file = file;
-        } else if (rec->tallies != kept->tallies) {
-          throw std::runtime_error(
-              fmt::format("{} and {} hold different tallies for job {} ({}): the same job computed "
-                          "twice must agree",
-                          kept_file.string(), file.string(), job.index, job.id));
+        if (!kept || kept->count < need) continue;  // the work list lists it as missing
+        if (from_shard) {
+          into.import_file(kept_file, *kept);
+          ++out.imported;
+        } else {
+          ++out.already_there;
         }
       }
-    if (!kept) {
-      out.missing.push_back(job.index);
-      continue;
     }
-    if (there) {
-      ++out.already_there;
-    } else {
-      publish_file(kept_file, target.job_file(job.id));
-      std::error_code ec;
-      if (!fs::exists(target.cache_file(job.id), ec))
-        publish_file(target.job_file(job.id), target.cache_file(job.id));
-      ++out.copied;
-    }
-    out.records.push_back(std::move(*kept));
   }
-  if (!out.missing.empty()) out.records.clear();
+  // The life cycle, computing nothing: what it would compute is what is missing.
+  const FixedSamples fixed;
+  WorkList work(plan, selected_jobs(plan, {}), into, fixed, false, nullptr);
+  if (work.plan_round() > 0) {
+    while (const std::optional<BlockTask> t = work.take()) {
+      const double D0 = plan.jobs[t->job].experiment.D0_mps2[t->point];
+      if (out.missing.empty() || out.missing.back().job != t->job ||
+          out.missing.back().D0_mps2 != D0)
+        out.missing.push_back({t->job, D0, 0});
+      ++out.missing.back().blocks;
+    }
+    return out;
+  }
+  out.summary = work.summary();
   return out;
 }
 

@@ -1,36 +1,45 @@
 #pragma once
-//! Gathering the job files of shards (`platoon sweep FILE --shard i/K`, one per job-array task,
-//! possibly each with its own --results folder) into one sweep folder, so the aggregator writes
-//! the same table.csv and summary.json as a single run. Job files are checked as the cache checks
-//! them (read_job_file) and copied (hard link, else copy) unchanged, never rewritten.
+//! Gathering the blocks written by shards (`platoon sweep FILE --shard i/K`, one per job-array
+//! task, each perhaps with its own --results folder) into one results folder's cache, so the job
+//! life cycle (work_list.h) finds every block there and the aggregator writes the same table.csv
+//! and summary.json as a single run. Block files are checked as the cache checks them
+//! (block_store.h) and copied (hard link, else copy) unchanged, never rewritten.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "sweep/job_store.h"
+#include "sweep/block_store.h"
+#include "sweep/result_layout.h"
 #include "sweep/sweep_plan.h"
+#include "sweep/work_list.h"
 
 namespace platoon {
 
-struct ShardMergeResult {
-  std::vector<JobRecord> records;  //!< every job of the plan, in plan order (when none is missing)
-  std::vector<std::size_t> missing;  //!< indices of the jobs no folder holds a trustworthy file for
-  std::size_t already_there = 0;     //!< jobs the target (or its cache) held already
-  std::size_t copied = 0;            //!< jobs copied from a shard folder
+//! Blocks of one (job, D0) that no folder holds.
+struct MissingBlocks {
+  std::size_t job = 0;    //!< into SweepPlan::jobs
+  double D0_mps2 = 0;
+  std::int64_t blocks = 0;  //!< how many
 };
 
-//! The files that may hold job `id` of sweep `sweep` in a shard folder `dir`, which may be a
-//! results folder (dir/<sweep>/jobs/), a sweep folder (dir/jobs/) or a jobs folder (dir/).
-std::vector<std::filesystem::path> shard_job_candidates(const std::filesystem::path& dir,
-                                                        const std::string& sweep,
-                                                        const std::string& id);
+struct ShardMergeResult {
+  SweepRunSummary summary;             //!< every job of the plan (when nothing is missing)
+  std::vector<MissingBlocks> missing;  //!< per (job, D0), in plan order
+  std::size_t already_there = 0;       //!< blocks the target's cache held already
+  std::size_t imported = 0;            //!< blocks copied from a shard folder
+};
 
-//! Finds every job of the plan in `target` (its own folder and cache), else in the shard folders
-//! (in the order given) and publishes it into `target`. Two trustworthy copies of one job with
-//! different tallies are an error (std::runtime_error naming both files): they cannot both be
-//! right. Missing jobs are listed, not an error: the caller decides.
+//! The block store in a shard folder: a results folder (dir/.cache/blocks), a cache folder
+//! (dir/blocks) or a blocks folder itself (dir), whichever exists first.
+BlockStore shard_block_store(const std::filesystem::path& dir);
+
+//! Finds every block of the plan in `target`'s cache, else in the shard folders (in the order
+//! given), and imports it. Two trustworthy copies of one block with the same samples but different
+//! tallies are an error (std::runtime_error naming both files): they cannot both be right. Missing
+//! blocks are listed, not an error: the caller decides.
 ShardMergeResult merge_shard_outputs(const SweepPlan& plan,
                                      const std::vector<std::filesystem::path>& dirs,
                                      const ResultLayout& target);

@@ -1,9 +1,7 @@
 #include "sweep/stability_sweep.h"
 
 #include <fmt/format.h>
-#include <spawn.h>
 #include <spdlog/spdlog.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,13 +15,14 @@
 
 #include "core/version.h"
 #include "io/atomic_file.h"
+#include "kernel/simulate.h"
+#include "sweep/figure_script.h"
 #include "io/stability_json.h"
 #include "io/provenance.h"
 #include "model/validation_error.h"
 #include "stability/string_stability_region.h"
 #include "stability/transfer_function.h"
 
-extern char** environ;
 
 namespace platoon {
 
@@ -255,19 +254,6 @@ fs::path find_plot_script(const StabilitySweepOptions& o, const std::string& swe
   return {};
 }
 
-// Runs argv without a shell; returns the exit status (or -1 when it could not be started).
-int run_program(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 }  // namespace
 
 void run_stability_sweep(const json& sweep, const std::string& sweep_file, const fs::path& out_dir,
@@ -358,7 +344,9 @@ void run_stability_sweep(const json& sweep, const std::string& sweep_file, const
           "scripts/plot_fig4.py not found (set StabilitySweepOptions::source_dir or "
           "$PLATOON_SOURCE_DIR)";
     } else {
-      const int rc = run_program({options.python, script.string(), out_dir.string()});
+      const int rc = run_program({options.python, script.string(), out_dir.string()},
+                                 options.cancel);
+      if (rc == kProgramCancelled) throw Cancelled();
       if (rc != 0)
         plot_error = fmt::format("{} {} {} exited with status {}", options.python, script.string(),
                                  out_dir.string(), rc);

@@ -15,6 +15,7 @@
 //!                        constants and the paper point's margins, the check counts,
 //! then runs scripts/plot_fig4.py for out_dir/figures/fig4_stability_region.{png,svg}.
 
+#include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -27,6 +28,8 @@ struct StabilitySweepOptions {
   std::filesystem::path source_dir;  //!< repository root holding scripts/; empty: search upwards
                                      //!< from the sweep file, then $PLATOON_SOURCE_DIR, then cwd
   std::string python = "/usr/bin/python3";  //!< interpreter for the figure script
+  const std::atomic<bool>* cancel = nullptr;  //!< when set, the figure script is stopped and
+                                              //!< Cancelled thrown
 };
 
 //! Runs the sweep; throws ValidationError (naming the file and field) on a bad sweep, and

@@ -101,15 +101,15 @@ SweepPlan plan_sweep(const SweepSpec& spec) {
                        fmt::format("{} sets {}: {}", origin, e.field(), e.detail()));
     }
     job.canonical = experiment_to_json(job.experiment);
-    job.id = job_id(job.experiment);
+    job.unit = without_negative_zeros(unit_identity_json(job.experiment));
+    job.id = unit_id(job.experiment);
     job.varying = nlohmann::json::object();
     for (const auto& a : spec.axes)
       for (const auto& f : a.fields) job.varying[f] = *find_path(job.canonical, f);
     if (const auto it = seen.find(job.id); it != seen.end())
       throw ValidationError(fmt::format(
           "{}: duplicate jobs: job {} ({}) and job {} ({}) are the same experiment (id {}); remove "
-          "the "
-          "repeated value from the axes or groups",
+          "the repeated value from the axes or groups (0 and -0.0 are the same value)",
           spec.where, it->second, plan.jobs[it->second].label(), n, job.label(), job.id));
     seen.emplace(job.id, n);
     plan.jobs.push_back(std::move(job));

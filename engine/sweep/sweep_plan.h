@@ -1,6 +1,7 @@
 #pragma once
 //! The planner: a sweep expanded into jobs, each one experiment over the sweep's D0 list, with a
-//! stable id (job_id.h). The job list is the unit a runner, a shard or an MPI rank divides.
+//! stable id (job_id.h: the id of the job's cache unit, the same whatever n and the D0 list). The
+//! job list is what a runner, a shard or an MPI rank divides.
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
@@ -14,9 +15,10 @@ namespace platoon {
 
 struct SweepJob {
   std::size_t index = 0;  //!< position in the plan (the product's order, first axis slowest)
-  std::string id;         //!< job_id(experiment)
+  std::string id;         //!< unit_id(experiment): the job id of tables, the cache unit's key
   Experiment experiment;
   nlohmann::json canonical;  //!< experiment_to_json(experiment)
+  nlohmann::json unit;  //!< the unit's identity (unit_identity_json, negative zeros made positive)
   nlohmann::json
       varying;  //!< {field: value} of the axes and groups (D0 excluded), canonical values
   //! "r=2 d=4" (the varying fields), or "base" for a sweep without axes.
@@ -36,7 +38,8 @@ struct SweepPlan {
 inline constexpr std::size_t kMaxSweepJobs = 100000;
 
 //! Expands the sweep; every job's experiment is read and validated (errors name the axis or group
-//! that set the bad value and the file); two jobs with the same id are a ValidationError.
+//! that set the bad value and the file); two jobs that are the same experiment (the same id: the
+//! sweep's jobs share n and the D0 list) are a ValidationError naming both.
 SweepPlan plan_sweep(const SweepSpec& spec);
 
 //! The jobs of shard i of K (0 <= i < K): those with index % K == i.

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
-#include <numeric>
 
-#include "io/provenance.h"
+#include "core/parallel.h"
 #include "model/validate.h"
+#include "sweep/block_store.h"
+#include "sweep/cache_layout.h"
+#include "sweep/job_stability.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -18,12 +21,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::int64_t job_samples(const SweepJob& job) {
-  return job.experiment.samples * static_cast<std::int64_t>(job.experiment.D0_mps2.size());
-}
-
-bool cancelled(const SweepRunOptions& o) {
-  return o.cancel && o.cancel->load();
+bool cancelled(const std::atomic<bool>* cancel) {
+  return cancel && cancel->load();
 }
 
 //! One warning per distinct sentence of validate.h's warnings(), with the number of jobs it
@@ -45,13 +44,46 @@ void log_stability(const SweepPlan& plan, const std::vector<std::size_t>& select
     const Scenario& s = job.experiment.scenario;
     sweep_log().warn(
         "job {} ({}, {}): gains (ka, kv, kp) = ({}, {}, {}) lie outside the string-stability "
-        "region for r = "
-        "{} (hw = {} s, tau0 = {} s; {:.4f} <= 1 and {:.4f} >= 1 needed{}); running anyway: the "
-        "region is "
-        "a sufficient condition",
+        "region for r = {} (hw = {} s, tau0 = {} s; {:.4f} <= 1 and {:.4f} >= 1 needed{}); running "
+        "anyway: the region is a sufficient condition",
         job.index, job.label(), job.id, s.ka, s.kv, s.kp, s.r, s.hw_s, s.tau0_s, st.lhs1, st.lhs2,
         st.region_nonempty ? "" : ", and the region is empty");
   }
+}
+
+//! One round: workers pull tasks until none is left, each computed on its thread.
+void compute_round(const SweepPlan& plan, WorkList& work, const SweepRunOptions& options,
+                   std::size_t tasks) {
+  RunControl control;
+  control.threads = 1;
+  control.cancel = options.cancel;
+  const BlockCompute compute = options.compute ? options.compute : compute_block_task;
+  const int threads = options.threads > 0 ? options.threads : hardware_threads();
+  const auto workers = std::min<std::int64_t>(threads, static_cast<std::int64_t>(tasks));
+  parallel_for(
+      workers, threads,
+      [&](std::int64_t) {
+        while (const std::optional<BlockTask> task = work.take()) {
+          if (cancelled(options.cancel)) return;
+          ComputedBlock block;
+          try {
+            block = compute(plan, *task, control);
+          } catch (const Cancelled&) {
+            return;
+          } catch (const std::exception& e) {
+            work.fail(*task, e.what());  // this job only: the others go on
+            continue;
+          }
+          try {
+            work.complete(*task, std::move(block));
+          } catch (...) {
+            work.abort();  // a block that cannot be stored stops the run
+            throw;
+          }
+        }
+      },
+      options.cancel);
+  if (cancelled(options.cancel)) throw Cancelled();
 }
 
 }  // namespace
@@ -61,70 +93,45 @@ void log_sweep_warnings(const SweepPlan& plan, const std::vector<std::size_t>& s
   log_stability(plan, selected);
 }
 
-std::vector<Tally> run_job_range(const SweepJob& job, std::int64_t first, std::int64_t count,
-                                 const RunControl& control) {
-  return simulate_range(job.experiment, first, count, control);
+void log_work_plan(const SweepPlan& plan, std::size_t jobs, const WorkList& work, bool force,
+                   const std::string& suffix) {
+  const WorkList::Queued q = work.queued();
+  const std::size_t D0 = plan.jobs.empty() ? 0 : plan.jobs[0].experiment.D0_mps2.size();
+  sweep_log().info(
+      "sweep {}: {} job(s) x {} D0 value(s), blocks of {} samples: {} reused, {} to extend, {} to "
+      "compute ({} samples){}{}",
+      plan.spec.name, jobs, D0, kBlockSamples, work.counts().reused, q.extensions,
+      q.tasks - q.extensions, q.samples, force ? " (--force: the cache is not read)" : "", suffix);
+}
+
+void stamp_records(SweepRunSummary& summary, const RunInfo& info, const nlohmann::json& extra) {
+  nlohmann::json base = provenance_to_json(info);
+  for (auto it = extra.begin(); it != extra.end(); ++it) base[it.key()] = *it;
+  for (JobRecord& rec : summary.records) rec.provenance = base;
 }
 
 SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::size_t> selected = options.only;
-  if (selected.empty()) {
-    selected.resize(plan.jobs.size());
-    std::iota(selected.begin(), selected.end(), std::size_t{0});
-  }
-  const ResultLayout layout{options.results_dir, plan.spec.name};
-  layout.prepare();
+  const std::vector<std::size_t> selected = selected_jobs(plan, options.only);
   log_sweep_warnings(plan, selected);
-
-  // Look up every selected job first, so progress knows the work left.
-  SweepRunSummary summary;
-  std::vector<std::optional<JobRecord>> found(selected.size());
-  std::vector<std::size_t> to_run;
-  std::int64_t samples_to_run = 0;
-  for (std::size_t k = 0; k < selected.size(); ++k) {
-    const SweepJob& job = plan.jobs.at(selected[k]);
-    if (!options.force) found[k] = find_job_result(layout, job);
-    if (!found[k]) {
-      to_run.push_back(k);
-      samples_to_run += job_samples(job);
+  const BlockStore store = BlockStore::of_results(options.results_dir);
+  const FixedSamples fixed;
+  const SamplePolicy& policy = options.policy ? *options.policy : fixed;
+  RunInfo info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), options.threads);
+  WorkList work(plan, selected, store, policy, options.force, options.progress);
+  for (bool first = true;; first = false) {
+    const std::size_t tasks = work.plan_round();
+    if (first) {
+      log_work_plan(plan, selected.size(), work, options.force);
+      if (options.progress) options.progress->begin(tasks, work.queued().samples);
     }
-  }
-  const std::size_t reused = selected.size() - to_run.size();
-  sweep_log().info("sweep {}: {} job(s), {} to run, {} already done{}", plan.spec.name,
-                   selected.size(), to_run.size(), reused,
-                   options.force ? " (--force: all rerun)" : "");
-
-  if (options.progress) options.progress->begin(to_run.size(), samples_to_run);
-  RunControl control;
-  control.threads = options.threads;
-  control.cancel = options.cancel;
-  if (options.progress)
-    control.on_samples_done = [p = options.progress](std::int64_t n) { p->samples_done(n); };
-  for (std::size_t r = 0; r < to_run.size(); ++r) {
-    if (cancelled(options)) throw Cancelled();
-    const std::size_t k = to_run[r];
-    const SweepJob& job = plan.jobs[selected[k]];
-    if (options.progress) options.progress->job_begin(job, r, to_run.size());
-    const auto tj = std::chrono::steady_clock::now();
-    RunInfo info = start_run(job.experiment.seed, options.threads);
-    std::vector<Tally> tallies = simulate(job.experiment, control);
-    finish_run(info);
-    const nlohmann::json doc = job_document(job, tallies, info);
-    store_job_result(layout, job, doc);
-    JobRecord rec;
-    rec.index = job.index;
-    rec.tallies = std::move(tallies);
-    rec.stability = job_stability(job.experiment);
-    rec.provenance = doc.at("provenance");
-    found[k] = std::move(rec);
-    summary.samples_computed += job_samples(job);
-    if (options.progress) options.progress->job_end(job, r, to_run.size(), seconds_since(tj));
+    if (tasks == 0) break;
+    compute_round(plan, work, options, tasks);
   }
   if (options.progress) options.progress->end();
-  for (auto& f : found) summary.records.push_back(std::move(*f));
-  summary.computed = to_run.size();
-  summary.reused = reused;
+  finish_run(info);
+  SweepRunSummary summary = work.summary();
+  stamp_records(summary, info);
   summary.wall_s = seconds_since(t0);
   return summary;
 }

@@ -1,64 +1,58 @@
 #pragma once
-//! The runner: a plan's jobs one after another, each on all cores through the kernel's own pool
-//! (simulate), each written as soon as it is done (job_store.h), jobs with a trustworthy file
-//! skipped. Cancellation (SIGINT/SIGTERM via RunControl::cancel) stops it promptly with every
-//! finished job kept; the Cancelled exception then propagates to the command.
-//!
-//! The unit of work is (job, sample range): run_job_range computes any range of a job's samples
-//! and tallies of disjoint ranges merge exactly (stats/tally.h), so ranks or shards can split one
-//! job in fixed chunks and finish it with store_job_result; `only` restricts a run to some jobs
-//! (shard_jobs in sweep_plan.h).
+//! The local runner: the job life cycle of work_list.h on the cores of one process. Blocks are
+//! spread over threads (core/parallel.h), each computed on one thread and stored the moment it is
+//! done, so an interrupt (SIGINT/SIGTERM via RunControl::cancel, seen inside the step loop) or
+//! even kill -9 loses only the blocks in flight; the same command resumes with the rest. A job
+//! that fails while computing is reported at the end and the others finish.
 
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
+#include "io/provenance.h"
 #include "kernel/simulate.h"
-#include "sweep/job_store.h"
+#include "sweep/sample_policy.h"
 #include "sweep/sweep_plan.h"
+#include "sweep/sweep_progress.h"
+#include "sweep/work_list.h"
 
 namespace platoon {
 
-//! What a runner reports while it works; every method may be left as is. samples_done is called
-//! from worker threads, serialised by the kernel.
-struct SweepProgress {
-  virtual ~SweepProgress() = default;
-  //! Before the first job: how many jobs and samples will be computed (reused ones excluded).
-  virtual void begin(std::size_t /*jobs_to_run*/, std::int64_t /*samples_to_run*/) {}
-  virtual void job_begin(const SweepJob& /*job*/, std::size_t /*k*/, std::size_t /*jobs_to_run*/) {}
-  virtual void samples_done(std::int64_t /*samples*/) {}
-  virtual void job_end(const SweepJob& /*job*/, std::size_t /*k*/, std::size_t /*jobs_to_run*/,
-                       double /*wall_s*/) {}
-  virtual void end() {}
-};
+//! How a task is computed; compute_block_task unless a test injects a fault.
+using BlockCompute =
+    std::function<ComputedBlock(const SweepPlan&, const BlockTask&, const RunControl&)>;
 
 struct SweepRunOptions {
   std::filesystem::path results_dir = "results";
-  bool force = false;  //!< recompute jobs even when a trustworthy file exists
+  bool force = false;  //!< compute every block again, even when the cache holds it
   int threads = 0;     //!< 0 = all cores
   const std::atomic<bool>* cancel = nullptr;
   SweepProgress* progress = nullptr;
-  std::vector<std::size_t> only;  //!< job indices to run, in plan order; empty = all
-};
-
-struct SweepRunSummary {
-  std::vector<JobRecord> records;  //!< of the jobs run or reused, in plan order
-  std::size_t computed = 0, reused = 0;
-  std::int64_t samples_computed = 0;
-  double wall_s = 0;
+  std::vector<std::size_t> only;         //!< job indices to run, in plan order; empty = all
+  const SamplePolicy* policy = nullptr;  //!< null: FixedSamples (the experiment's n)
+  BlockCompute compute;                  //!< null: compute_block_task
 };
 
 //! Logs, once, the legal-but-unwise choices of the selected jobs (validate.h's warnings, counted)
 //! and every job whose gains lie outside the string-stability region for its r.
 void log_sweep_warnings(const SweepPlan& plan, const std::vector<std::size_t>& selected);
 
-//! Tallies of samples [first, first + count) of every D0 of a job.
-std::vector<Tally> run_job_range(const SweepJob& job, std::int64_t first, std::int64_t count,
-                                 const RunControl& control);
+//! The line that says what the cache held and what is left, after the first round:
+//! "sweep NAME: J job(s) x D D0 value(s), blocks of 500 samples: R reused, E to extend, C to
+//! compute (S samples)" and `suffix`.
+void log_work_plan(const SweepPlan& plan, std::size_t jobs, const WorkList& work, bool force,
+                   const std::string& suffix = "");
 
-//! Runs (or reuses) the selected jobs; throws Cancelled when interrupted (finished jobs are on
-//! disk).
+//! Stamps every record with the run's provenance and its block counts (what job files show).
+void stamp_records(SweepRunSummary& summary, const RunInfo& info,
+                   const nlohmann::json& extra = nlohmann::json::object());
+
+//! Runs (or reuses) the selected jobs; throws Cancelled when interrupted (the blocks done are on
+//! disk). Jobs that failed are in the summary's failures, not thrown.
 SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options);
 
 }  // namespace platoon

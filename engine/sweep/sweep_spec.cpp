@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "io/experiment_json.h"
@@ -39,6 +40,13 @@ bool overlaps(const std::string& a, const std::string& b) {
 //! Checks a field path against the experiment's paths, suggesting the nearest one.
 void check_field(const std::string& path, const std::vector<std::string>& known,
                  const std::string& where, const std::string& origin) {
+  if (path == "samples")
+    throw FieldError(
+        origin, where,
+        fmt::format("{} = \"samples\": n cannot vary within a sweep (jobs that differ only in n "
+                    "are one cache unit); set the sweep's \"samples\" and run it again with "
+                    "another n: only the new samples are computed",
+                    origin));
   if (std::find(known.begin(), known.end(), path) != known.end()) return;
   throw FieldError(
       origin, where,
@@ -55,6 +63,52 @@ const nlohmann::json& require_array(const JsonObjectReader& in, const std::strin
     throw FieldError(in.field(key), in.where(),
                      fmt::format("{} is empty: expected at least one value", in.field(key)));
   return v;
+}
+
+//! The sweep's n: a whole number in 1..2^40 (validate.h's kMaxSamples).
+std::int64_t read_samples(const JsonObjectReader& in) {
+  const auto& v = in.at("samples");
+  const auto fail = [&](const std::string& what) {
+    throw FieldError("samples", in.where(),
+                     fmt::format("samples = {} {}: expected a whole number in 1..2^40 ({})",
+                                 json_excerpt(v), what, kMaxSamples));
+  };
+  if (!v.is_number()) fail(fmt::format("has the wrong type ({})", json_type_phrase(v)));
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxSamples)) fail("is too large");
+    return v.get<std::int64_t>();
+  }
+  if (v.is_number_integer()) {
+    if (v.get<std::int64_t>() < 1) fail("is too small");
+    return v.get<std::int64_t>();
+  }
+  const double d = v.get<double>();
+  if (d != std::floor(d)) fail("is not a whole number");
+  if (d < 1) fail("is too small");
+  if (d > static_cast<double>(kMaxSamples)) fail("is too large");
+  return static_cast<std::int64_t>(d);
+}
+
+//! The generator's key: a whole number in 0..2^64 - 1, as `platoon run --seed` takes it.
+std::uint64_t read_seed(const JsonObjectReader& in) {
+  const auto& v = in.at("seed");
+  const auto fail = [&](const std::string& what) {
+    throw FieldError("seed", in.where(),
+                     fmt::format("seed = {} {}: expected a whole number in 0..2^64 - 1 "
+                                 "(18446744073709551615)",
+                                 json_excerpt(v), what));
+  };
+  if (!v.is_number()) fail(fmt::format("has the wrong type ({})", json_type_phrase(v)));
+  if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+  if (v.is_number_integer()) {
+    if (v.get<std::int64_t>() < 0) fail("is negative");
+    return static_cast<std::uint64_t>(v.get<std::int64_t>());
+  }
+  const double d = v.get<double>();
+  if (d != std::floor(d)) fail("is not a whole number");
+  if (d < 0) fail("is negative");
+  if (!(d < 0x1.0p64)) fail("is too large");
+  return static_cast<std::uint64_t>(d);
 }
 
 std::string read_field_name(const JsonObjectReader& in, const std::string& key) {
@@ -118,8 +172,8 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
   } catch (const FieldError& e) {
     throw FieldError("base." + e.field(), where, "base." + e.detail());
   }
-  if (in.has("samples")) in.read("samples", base.samples);
-  if (in.has("seed")) in.read("seed", base.seed);
+  if (in.has("samples")) base.samples = read_samples(in);
+  if (in.has("seed")) base.seed = read_seed(in);
   spec.base = experiment_to_json(base);
   const std::vector<std::string> known = all_paths(spec.base);
 
@@ -236,6 +290,10 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
 SweepSpec load_sweep_file(const std::filesystem::path& file) {
   const std::string where = file.string();
   const std::string text = read_text_file(where);
+  return sweep_from_text(text, where);
+}
+
+SweepSpec sweep_from_text(const std::string& text, const std::string& where) {
   const nlohmann::json j = parse_json_text(text, where);
   SweepSpec spec;
   try {
@@ -243,7 +301,8 @@ SweepSpec load_sweep_file(const std::filesystem::path& file) {
   } catch (const FieldError& e) {
     throw with_line(e, text);
   }
-  if (file.stem().string() != spec.name)
+  const std::filesystem::path file(where);
+  if (where != "-" && where != kStandardInputName && file.stem().string() != spec.name)
     sweep_log().warn("{}: name = \"{}\" differs from the file's name: results go to <results>/{}/",
                      where, spec.name, spec.name);
   return spec;

@@ -8,6 +8,9 @@
 //!    "groups": [{"fields": ["r", "kv", "kp"], "values": [[1, 0.92, 0.03], [2, 0.5, 0.02]]}],
 //!    "outputs": ["paper_figs_5_13"], "samples": 2000, "seed": 1}
 //!
+//! "samples" is a whole number in 1..2^40, "seed" one in 0..2^64 - 1 (both override the base's).
+//! n is the same for every job: an axis or group over "samples" is an error (see cache_layout.h).
+//!
 //! Fields are dotted paths into the experiment ("pmf.sigma", "options.integrator"). D0 is special:
 //! an axis over D0 does not multiply jobs, it sets the D0 list every job runs over (one job = one
 //! experiment over a list of D0 values), so results are per job and D0. An optional "kind" is
@@ -60,5 +63,12 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where);
 
 //! Reads a sweep file (malformed JSON with line and column; field errors with their line).
 SweepSpec load_sweep_file(const std::filesystem::path& file);
+
+//! How messages name a sweep read from standard input (`platoon sweep -`).
+inline constexpr const char* kStandardInputName = "(standard input)";
+
+//! The same from the file's text, read once by the caller (`where` names it in messages; the
+//! warning about a name that differs from the file's is left out for standard input).
+SweepSpec sweep_from_text(const std::string& text, const std::string& where);
 
 }  // namespace platoon

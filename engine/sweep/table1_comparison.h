@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "io/csv_table.h"
-#include "sweep/job_store.h"
+#include "sweep/job_assembly.h"
 #include "sweep/sweep_plan.h"
 
 namespace platoon {

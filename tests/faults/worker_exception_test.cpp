@@ -1,6 +1,7 @@
 // An exception thrown inside one OpenMP worker, on the path `platoon sweep` takes (run_sweep ->
-// simulate -> parallel_for), is caught in its worker and rethrown to the caller with its message:
-// no crash, no std::terminate, finished jobs kept on disk and nothing half-written (issue 4).
+// parallel_for -> a block task), is caught in its worker: a fault while computing fails that job
+// alone (reported with its message, the others finished and stored), a fault while storing stops
+// the run with its message; no crash, no std::terminate, nothing half-written (issue 4, issue 9).
 
 #include <stdlib.h>
 
@@ -11,7 +12,7 @@
 #include <string>
 
 #include "io/json_text.h"
-#include "sweep/job_store.h"
+#include "sweep/block_store.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
@@ -24,56 +25,71 @@ namespace {
 
 using TempDir = platoon::test::TempDir;
 
-//! Throws from a worker thread once `after` progress reports arrived (of the third job onwards).
-struct ThrowingProgress : SweepProgress {
-  std::atomic<int> jobs_started{0}, reports{0};
-  void job_begin(const SweepJob&, std::size_t, std::size_t) override { ++jobs_started; }
-  void samples_done(std::int64_t) override {
-    ++reports;
-    if (jobs_started.load() >= 3) throw std::runtime_error("injected fault in a worker");
-  }
-};
-
 SweepPlan small_plan() {
   const auto j =
       parse_json_text(R"({"name": "faults", "base": {"coordination": "cacc", "followers": 4,
-      "T": 5, "D0": [6.25, 8.25]}, "axes": [{"field": "d", "values": [2, 4, 6, 8]}], "samples": 4096})",
+      "T": 5, "D0": [6.25, 8.25]}, "axes": [{"field": "d", "values": [2, 4, 6, 8]}], "samples": 2048})",
                       "faults.json");
   return plan_sweep(sweep_from_json(j, "faults.json"));
 }
 
+void no_temporaries(const fs::path& dir) {
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
 }  // namespace
 
-TEST_CASE("an exception in one OpenMP worker of a sweep is reported, not a crash", "[faults]") {
+TEST_CASE("an exception while computing one job fails that job only", "[faults]") {
   TempDir dir;
   const SweepPlan plan = small_plan();
   REQUIRE(plan.jobs.size() == 4);
-  ThrowingProgress progress;
+  SweepRunOptions options;
+  options.results_dir = dir.path;
+  options.threads = 2;
+  options.compute = [](const SweepPlan& p, const BlockTask& t, const RunControl& c) {
+    if (t.job == 2 && t.block == 3) throw std::runtime_error("injected fault in a worker");
+    return compute_block_task(p, t, c);
+  };
+  const SweepRunSummary r = run_sweep(plan, options);
+  REQUIRE(r.failures.size() == 1);
+  CHECK(r.failures[0].index == 2);
+  CHECK_THAT(r.failures[0].message, Catch::Contains("injected fault in a worker"));
+  CHECK(r.records.size() == 3);
+  no_temporaries(dir.path);
+
+  // A run without the fault afterwards computes only what the failing job lacks.
+  SweepRunOptions again;
+  again.results_dir = dir.path;
+  again.threads = 2;
+  const SweepRunSummary fixed = run_sweep(plan, again);
+  CHECK(fixed.failures.empty());
+  CHECK(fixed.jobs_computed == 1);
+  CHECK(fixed.jobs_reused == 3);
+}
+
+TEST_CASE("an exception while storing stops the sweep with its message", "[faults]") {
+  TempDir dir;
+  const SweepPlan plan = small_plan();
+  struct ThrowingProgress : SweepProgress {
+    std::atomic<int> blocks{0};
+    void samples_done(std::int64_t) override {
+      if (++blocks == 5) throw std::runtime_error("injected fault after a store");
+    }
+  } progress;
   SweepRunOptions options;
   options.results_dir = dir.path;
   options.threads = 2;
   options.progress = &progress;
-  CHECK_THROWS_WITH(run_sweep(plan, options), "injected fault in a worker");
-  CHECK(progress.jobs_started.load() == 3);
-
-  // The two jobs finished before the fault are on disk and trusted; the failing one is not there.
-  const ResultLayout layout{dir.path, "faults"};
-  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
-    std::string why;
-    const auto rec = read_job_file(layout.job_file(plan.jobs[k].id), plan.jobs[k], &why);
-    INFO("job " << k << ": " << why);
-    CHECK(rec.has_value() == (k < 2));
-  }
-  for (const auto& entry : fs::recursive_directory_iterator(dir.path))
-    CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
-
-  // A run without the fault afterwards reuses the two and computes the rest.
+  CHECK_THROWS_WITH(run_sweep(plan, options), "injected fault after a store");
+  no_temporaries(dir.path);
+  // Every block stored before is whole and trusted by the next run.
   SweepRunOptions again;
   again.results_dir = dir.path;
   again.threads = 2;
-  const SweepRunSummary summary = run_sweep(plan, again);
-  CHECK(summary.reused == 2);
-  CHECK(summary.computed == 2);
+  const SweepRunSummary r = run_sweep(plan, again);
+  CHECK(r.blocks.reused >= 5);
+  CHECK(r.failures.empty());
 }
 
 TEST_CASE("an exception in a worker of a single run (simulate) is rethrown with its message",

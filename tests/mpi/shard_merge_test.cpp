@@ -1,15 +1,12 @@
-// Merging shard outputs: every job found once, copied unchanged, disagreeing copies refused.
+// Merging shard outputs: every block found once, copied unchanged, disagreeing copies refused.
 #include "sweep/shard_merge.h"
-
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "io/provenance.h"
-#include "sweep/job_store.h"
+#include "sweep/block_store.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
@@ -25,19 +22,18 @@ SweepPlan plan_of_three() {
       {"name", "merge_me"},
       {"base", {{"coordination", "cacc"}, {"followers", 5}, {"T", 16}, {"h", 0.01}}},
       {"axes", {{{"field", "d"}, {"values", {2, 4, 6}}}, {{"field", "D0"}, {"values", {7.25}}}}},
-      {"samples", 20},
+      {"samples", 620},
       {"seed", 5}};
   return plan_sweep(sweep_from_json(j, "shard_merge_test"));
 }
 
-void store(const ResultLayout& layout, const SweepJob& job, std::int64_t first = 0) {
-  layout.prepare();
-  RunControl control;
-  control.threads = 1;
-  RunInfo info = start_run(job.experiment.seed, 1);
-  const auto tallies = run_job_range(job, first, job.experiment.samples, control);
-  finish_run(info);
-  store_job_result(layout, job, job_document(job, tallies, info));
+SweepRunSummary run_jobs(const SweepPlan& plan, const fs::path& results,
+                         std::vector<std::size_t> only) {
+  SweepRunOptions o;
+  o.results_dir = results;
+  o.threads = 1;
+  o.only = std::move(only);
+  return run_sweep(plan, o);
 }
 
 std::string slurp(const fs::path& p) {
@@ -61,40 +57,51 @@ TEST_CASE("layout_for_sweep_dir splits results/<sweep>") {
 TEST_CASE("merge_shard_outputs gathers shards written in different folders") {
   TempDir tmp;
   const SweepPlan plan = plan_of_three();
-  const ResultLayout a{tmp.path / "a", plan.spec.name}, b{tmp.path / "b", plan.spec.name};
-  store(a, plan.jobs[0]);
-  store(a, plan.jobs[2]);
-  store(b, plan.jobs[1]);
+  const fs::path a = tmp.path / "a", b = tmp.path / "b";
+  run_jobs(plan, a, {0, 2});
+  run_jobs(plan, b, {1});
   const ResultLayout into = layout_for_sweep_dir(tmp.path / "merged" / plan.spec.name);
+  const SweepRunSummary whole = run_jobs(plan, tmp.path / "whole", {});
 
-  SECTION("all found, files copied unchanged") {
-    // the three spellings of a shard folder: results folder, sweep folder, jobs folder
-    for (const auto& dirs : {std::vector<fs::path>{a.results_dir, b.results_dir},
-                             std::vector<fs::path>{a.sweep_dir(), b.jobs_dir()}}) {
+  SECTION("all found, files copied unchanged, tallies those of one run") {
+    // the spellings of a shard folder: results folder, cache folder, blocks folder
+    for (const auto& dirs : {std::vector<fs::path>{a, b},
+                             std::vector<fs::path>{a / ".cache", b / ".cache" / "blocks"}}) {
       const ShardMergeResult m = merge_shard_outputs(plan, dirs, into);
       REQUIRE(m.missing.empty());
-      REQUIRE(m.records.size() == 3);
-      for (std::size_t k = 0; k < 3; ++k) CHECK(m.records[k].index == k);
-      CHECK(slurp(into.job_file(plan.jobs[1].id)) == slurp(b.job_file(plan.jobs[1].id)));
-      CHECK(fs::exists(into.cache_file(plan.jobs[1].id)));
+      REQUIRE(m.summary.records.size() == 3);
+      for (std::size_t k = 0; k < 3; ++k) {
+        CHECK(m.summary.records[k].index == k);
+        CHECK(m.summary.records[k].tallies == whole.records[k].tallies);
+      }
+      const BlockStore mine = BlockStore::of_results(into.results_dir);
+      const BlockStore theirs = BlockStore::of_results(b);
+      CHECK(slurp(mine.file(plan.jobs[1].id, 7.25, 1)) ==
+            slurp(theirs.file(plan.jobs[1].id, 7.25, 1)));
     }
-    const ShardMergeResult again = merge_shard_outputs(plan, {a.results_dir, b.results_dir}, into);
-    CHECK(again.already_there == 3);
-    CHECK(again.copied == 0);
+    const ShardMergeResult again = merge_shard_outputs(plan, {a, b}, into);
+    CHECK(again.already_there == 3 * 2);  // 3 jobs x 2 blocks (500 + 120)
+    CHECK(again.imported == 0);
   }
   SECTION("a missing shard is reported, not papered over") {
-    const ShardMergeResult m = merge_shard_outputs(plan, {a.results_dir}, into);
-    CHECK(m.missing == std::vector<std::size_t>{1});
-    CHECK(m.records.empty());
+    const ShardMergeResult m = merge_shard_outputs(plan, {a}, into);
+    REQUIRE(m.missing.size() == 1);
+    CHECK(m.missing[0].job == 1);
+    CHECK(m.missing[0].blocks == 2);
+    CHECK(m.summary.records.empty());
   }
-  SECTION("two copies of a job with different tallies are refused") {
-    const ResultLayout c{tmp.path / "c", plan.spec.name};
-    store(c, plan.jobs[1], /*first=*/1000);  // other samples: another tally under the same id
+  SECTION("two copies of a block with different tallies are refused") {
+    // Another seed's block copied under job 1's name, its checksum and identity kept consistent
+    // by rewriting it as a block of job 1: the same samples with other numbers.
+    const BlockStore theirs = BlockStore::of_results(b);
     std::string why;
-    REQUIRE(read_job_file(c.job_file(plan.jobs[1].id), plan.jobs[1], &why)->tallies !=
-            read_job_file(b.job_file(plan.jobs[1].id), plan.jobs[1], &why)->tallies);
-    CHECK_THROWS_WITH(
-        merge_shard_outputs(plan, {a.results_dir, b.results_dir, c.results_dir}, into),
-        Catch::Contains("different tallies"));
+    Block other = *BlockStore::of_results(a).find(plan.jobs[0].id, plan.jobs[0].unit, 7.25, 0, &why);
+    other.unit_id = plan.jobs[1].id;
+    other.unit = plan.jobs[1].unit;
+    const fs::path c = tmp.path / "c";
+    BlockStore::of_results(c).store(other);
+    REQUIRE(other.tally != theirs.find(plan.jobs[1].id, plan.jobs[1].unit, 7.25, 0, &why)->tally);
+    CHECK_THROWS_WITH(merge_shard_outputs(plan, {a, b, c}, into),
+                      Catch::Contains("different tallies"));
   }
 }

@@ -161,7 +161,7 @@ TEST_CASE("write_sweep_outputs writes the table, the summary and the comparison"
       ref,
       R"({"d": 6, "D0": [4.75, 5.25], "P": [0.5, 0.5], "N": [0.75, 0.75], "S": [1.375, 1.375]})");
   const ResultLayout layout{dir.path(), "agg"};
-  layout.prepare();
+  layout.prepare(true, "agg.json");
   AggregateOptions opt;
   opt.sweep_file = "agg.json";
   opt.reference_file = ref;
@@ -181,9 +181,26 @@ TEST_CASE("write_sweep_outputs writes the table, the summary and the comparison"
   CHECK(summary.at("provenance").contains("git_commit"));
   CHECK(summary.at("tables").at("table").at("rows").size() == 2);
   CHECK(summary.at("tables").at("table1_comparison").at("all_pass") == true);
+  CHECK(summary.at("failed").empty());
+  // jobs/ holds exactly the jobs done: a stale file of an earlier version of the sweep goes.
+  CHECK(fs::exists(layout.job_file(plan.jobs[0].id)));
+  const json job = json::parse(sweep_test::read_file(layout.job_file(plan.jobs[0].id)));
+  CHECK(job.at("job_id") == plan.jobs[0].id);
+  CHECK(job.at("results").size() == 2);
+  CHECK(job.at("blocks").at("block_samples") == 500);
+  sweep_test::write_file(layout.job_file("00000000deadbeef"), "{}");
+  sweep_test::write_file(layout.jobs_dir() / "notes.txt", "mine");
 
   // Without a reference the comparison is skipped, the rest still written.
   opt.reference_file = dir.path() / "missing.json";
-  const AggregateResult skipped = write_sweep_outputs(plan, records, layout, opt);
+  opt.failures = {{0, "injected"}};
+  const AggregateResult skipped = write_sweep_outputs(plan, {}, layout, opt);
   CHECK_FALSE(skipped.table1);
+  CHECK_FALSE(fs::exists(layout.job_file("00000000deadbeef")));
+  CHECK_FALSE(fs::exists(layout.job_file(plan.jobs[0].id)));  // the job failed this time
+  CHECK(fs::exists(layout.jobs_dir() / "notes.txt"));         // not ours: left alone
+  const json again = json::parse(sweep_test::read_file(skipped.summary_json));
+  CHECK(again.at("complete") == false);
+  REQUIRE(again.at("failed").size() == 1);
+  CHECK(again.at("failed")[0].at("error") == "injected");
 }

@@ -1,10 +1,10 @@
-// The runner's cache: jobs written once, reused by later runs and by other sweeps, damaged files
-// recomputed.
+// The block cache through the runner: blocks written once, reused by later runs and by other
+// sweeps, damaged or foreign block files computed again.
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "sweep/job_store.h"
+#include "sweep/block_store.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
@@ -34,25 +34,33 @@ SweepRunSummary run(const json& sweep, const fs::path& results, bool force = fal
   return run_sweep(plan_sweep(sweep_from_json(sweep, "tiny.json")), o);
 }
 
+std::size_t block_files(const fs::path& results) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(results / ".cache" / "blocks"))
+    n += e.is_regular_file() && e.path().extension() == ".json";
+  return n;
+}
+
 }  // namespace
 
-TEST_CASE("a second run of a sweep runs nothing and gives the same tallies", "[sweep][cache]") {
+TEST_CASE("a second run of a sweep computes nothing and gives the same tallies", "[sweep][cache]") {
   sweep_test::TempDir dir("cache");
   const auto first = run(tiny_sweep("tiny"), dir.path());
-  CHECK(first.computed == 4);
-  CHECK(first.reused == 0);
-  CHECK(sweep_test::job_files(dir.path() / "tiny" / "jobs").size() == 4);
-  CHECK(sweep_test::job_files(dir.path() / ".cache" / "jobs").size() == 4);
+  CHECK(first.jobs_computed == 4);
+  CHECK(first.blocks.computed == 8);  // 4 jobs x 2 D0 x 1 block
+  CHECK(block_files(dir.path()) == 8);
   const auto second = run(tiny_sweep("tiny"), dir.path());
-  CHECK(second.computed == 0);
-  CHECK(second.reused == 4);
+  CHECK(second.jobs_computed == 0);
+  CHECK(second.jobs_reused == 4);
+  CHECK(second.blocks.reused == 8);
   REQUIRE(second.records.size() == 4);
   for (std::size_t k = 0; k < 4; ++k) {
     CHECK(second.records[k].reused);
     CHECK(second.records[k].tallies == first.records[k].tallies);
   }
   const auto forced = run(tiny_sweep("tiny"), dir.path(), /*force=*/true);
-  CHECK(forced.computed == 4);
+  CHECK(forced.blocks.computed == 8);
+  CHECK(forced.blocks.reused == 0);
   for (std::size_t k = 0; k < 4; ++k) CHECK(forced.records[k].tallies == first.records[k].tallies);
 }
 
@@ -65,8 +73,8 @@ TEST_CASE("changing one field reruns exactly one job", "[sweep][cache]") {
   changed["axes"].push_back({{"field", "kp"}, {"values", {0.03}}});
   const auto r = run(changed, dir.path());
   CHECK(r.records.size() == 2);
-  CHECK(r.computed == 1);
-  CHECK(r.reused == 1);
+  CHECK(r.jobs_computed == 1);
+  CHECK(r.jobs_reused == 1);
 }
 
 TEST_CASE("a sweep sharing jobs with another costs nothing for them", "[sweep][cache]") {
@@ -77,83 +85,48 @@ TEST_CASE("a sweep sharing jobs with another costs nothing for them", "[sweep][c
   subset["axes"] = {{{"field", "D0"}, {"values", {6.25, 9.25}}}};
   subset["groups"] = {{{"fields", {"r", "d"}}, {"values", {{1, 6}, {2, 2}}}}};
   const auto r = run(subset, dir.path());
-  CHECK(r.computed == 0);
-  CHECK(r.reused == 2);
-  CHECK(sweep_test::job_files(dir.path() / "subset" / "jobs").size() == 2);
-  // Published by hard link: the same file as the cache's.
-  for (const auto& f : sweep_test::job_files(dir.path() / "subset" / "jobs"))
-    CHECK(fs::equivalent(f, dir.path() / ".cache" / "jobs" / f.filename()));
+  CHECK(r.blocks.computed == 0);
+  CHECK(r.jobs_reused == 2);
 }
 
-TEST_CASE("truncated, damaged or foreign job files are recomputed", "[sweep][cache]") {
+TEST_CASE("truncated, damaged or foreign block files are computed again", "[sweep][cache]") {
   sweep_test::TempDir dir("cache");
   const auto first = run(tiny_sweep("tiny"), dir.path());
   const SweepPlan plan = plan_sweep(sweep_from_json(tiny_sweep("tiny"), "tiny.json"));
-  const ResultLayout layout{dir.path(), "tiny"};
+  const BlockStore store = BlockStore::of_results(dir.path());
+  const fs::path f = store.file(plan.jobs[1].id, 9.25, 0);
+  const std::string text = sweep_test::read_file(f);
+  std::string expect;
 
-  SECTION("truncated in place (the cache shares the inode)") {
-    const fs::path f = layout.job_file(plan.jobs[1].id);
-    const std::string text = sweep_test::read_file(f);
+  SECTION("truncated") {
     fs::resize_file(f, text.size() / 2);
-    std::string why;
-    CHECK_FALSE(read_job_file(f, plan.jobs[1], &why));
-    CHECK_THAT(why, Catch::Contains("does not parse"));
+    expect = "does not parse";
   }
   SECTION("emptied") {
-    sweep_test::write_file(layout.cache_file(plan.jobs[1].id), "");
+    sweep_test::write_file(f, "");
+    expect = "does not parse";
   }
-  SECTION("another job's file under this id") {
-    fs::remove(layout.job_file(plan.jobs[1].id));
-    fs::copy_file(layout.cache_file(plan.jobs[2].id), layout.cache_file(plan.jobs[1].id),
-                  fs::copy_options::overwrite_existing);
+  SECTION("another D0's block under this name") {
+    fs::copy_file(store.file(plan.jobs[1].id, 6.25, 0), f, fs::copy_options::overwrite_existing);
+    expect = "not block 0 at D0 = 9.25";
   }
-  SECTION("another model version") {
-    json doc = json::parse(sweep_test::read_file(layout.cache_file(plan.jobs[1].id)));
-    doc["model_version"] = 9999;
-    fs::remove(layout.job_file(plan.jobs[1].id));
-    sweep_test::write_file(layout.cache_file(plan.jobs[1].id), doc.dump());
+  SECTION("another job's block under this name") {
+    fs::copy_file(store.file(plan.jobs[2].id, 9.25, 0), f, fs::copy_options::overwrite_existing);
+    expect = "another unit";
   }
-  SECTION("a tally that does not match its experiment") {
-    json doc = json::parse(sweep_test::read_file(layout.cache_file(plan.jobs[1].id)));
-    doc["results"][0]["tally"]["samples"] = 41;
-    fs::remove(layout.job_file(plan.jobs[1].id));
-    sweep_test::write_file(layout.cache_file(plan.jobs[1].id), doc.dump());
+  SECTION("one digit of the tally changed") {
+    std::string t = text;
+    const auto at = t.find("\"collisions\":") + 13;
+    t[at] = t[at] == '9' ? '8' : static_cast<char>(t[at] + 1);
+    sweep_test::write_file(f, t);
+    expect = "checksum";
   }
-  const auto again = run(tiny_sweep("tiny"), dir.path());
-  CHECK(again.computed == 1);
-  CHECK(again.reused == 3);
-  CHECK(again.records[1].tallies == first.records[1].tallies);
   std::string why;
-  CHECK(read_job_file(layout.job_file(plan.jobs[1].id), plan.jobs[1], &why));
-  CHECK(read_job_file(layout.cache_file(plan.jobs[1].id), plan.jobs[1], &why));
-}
-
-TEST_CASE("job ranges merge into the whole job, bit for bit", "[sweep][runner]") {
-  const SweepPlan plan = plan_sweep(sweep_from_json(tiny_sweep("tiny"), "tiny.json"));
-  const SweepJob& job = plan.jobs[3];
-  RunControl c;
-  c.threads = 1;
-  std::vector<Tally> whole = run_job_range(job, 0, job.experiment.samples, c);
-  std::vector<Tally> parts = run_job_range(job, 0, 13, c);
-  const std::vector<Tally> rest = run_job_range(job, 13, job.experiment.samples - 13, c);
-  for (std::size_t k = 0; k < parts.size(); ++k) parts[k].merge(rest[k]);
-  CHECK(parts == whole);
-}
-
-TEST_CASE("a set cancel flag stops the runner with finished jobs kept", "[sweep][runner]") {
-  sweep_test::TempDir dir("cache");
-  std::atomic<bool> cancel{false};
-  struct CancelAfterFirst : SweepProgress {
-    std::atomic<bool>* flag;
-    void job_end(const SweepJob&, std::size_t, std::size_t, double) override { flag->store(true); }
-  } progress;
-  progress.flag = &cancel;
-  SweepRunOptions o;
-  o.results_dir = dir.path();
-  o.threads = 1;
-  o.cancel = &cancel;
-  o.progress = &progress;
-  const SweepPlan plan = plan_sweep(sweep_from_json(tiny_sweep("tiny"), "tiny.json"));
-  CHECK_THROWS_AS(run_sweep(plan, o), Cancelled);
-  CHECK(sweep_test::job_files(dir.path() / "tiny" / "jobs").size() == 1);
+  CHECK_FALSE(store.find(plan.jobs[1].id, plan.jobs[1].unit, 9.25, 0, &why));
+  CHECK_THAT(why, Catch::Contains(expect));
+  const auto again = run(tiny_sweep("tiny"), dir.path());
+  CHECK(again.blocks.computed == 1);
+  CHECK(again.blocks.reused == 7);
+  CHECK(again.records[1].tallies == first.records[1].tallies);
+  CHECK(store.find(plan.jobs[1].id, plan.jobs[1].unit, 9.25, 0, &why));
 }

@@ -1,6 +1,8 @@
-// The real `platoon sweep` binary: dry run, figures on the smoke sweep, and a sweep stopped by a
-// real signal mid-run then resumed, ending with the same table as an uninterrupted run.
+// The real `platoon sweep` binary: dry run, figures on the smoke sweep, a sweep stopped by a real
+// signal mid-run then resumed, ending with the same table as an uninterrupted run, and n raised
+// or a D0 added computing only the new blocks, byte for byte the table of a fresh run.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <thread>
@@ -21,8 +23,12 @@ const char* kSlowSweep = R"({
            {"field": "D0", "values": [6.25, 8.25]}],
   "samples": 1500, "seed": 11})";
 
+//! 6 jobs x 2 D0 values x 3 blocks (1500 samples).
+constexpr std::size_t kSlowBlocks = 36;
+
 std::string fmt_reused(std::size_t kept) {
-  return std::to_string(6 - kept) + " to run, " + std::to_string(kept) + " already done";
+  return ": " + std::to_string(kept) + " reused, 0 to extend, " + std::to_string(kSlowBlocks - kept) +
+         " to compute";
 }
 
 //! table.csv without provenance or time columns: it has none, so the whole text is compared.
@@ -45,10 +51,10 @@ const std::string& uninterrupted_table() {
   return table;
 }
 
-bool wait_for_job_file(const fs::path& jobs, pid_t pid, double timeout_s) {
+bool wait_for_block_file(const fs::path& results, pid_t pid, double timeout_s) {
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
-    if (!job_files(jobs).empty()) return true;
+    if (!block_files(results).empty()) return true;
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) return false;  // it ended before we could stop it
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -68,7 +74,7 @@ void interrupted_run_matches(int sig, int expected_status) {
   const pid_t pid =
       spawn_platoon({"sweep", sweep.string(), "--results", cut.string(), "--no-figures"}, log);
   REQUIRE(pid > 0);
-  REQUIRE(wait_for_job_file(cut / "slow" / "jobs", pid, 120));
+  REQUIRE(wait_for_block_file(cut, pid, 120));
   const auto t_kill = std::chrono::steady_clock::now();
   ::kill(pid, sig);
   const int status = wait_for(pid);
@@ -77,15 +83,17 @@ void interrupted_run_matches(int sig, int expected_status) {
   INFO(read_file(log));
   CHECK(status == expected_status);
   CHECK(stop_s < 5.0);
-  const std::size_t kept = job_files(cut / "slow" / "jobs").size();
+  const std::size_t kept = block_files(cut).size();
   CHECK(kept >= 1);
-  CHECK(kept < 6);
-  if (sig != SIGKILL) CHECK_FALSE(fs::exists(cut / "slow" / "table.csv"));
-  // Every kept file is a whole, valid result: the resumed run reuses all of them.
+  CHECK(kept < kSlowBlocks);
+  CHECK_FALSE(fs::exists(cut / "slow" / "table.csv"));
+  // Every kept block is whole and valid: the resumed run reuses all of them.
+  fs::remove(log);
   REQUIRE(run_platoon({"sweep", sweep.string(), "--results", cut.string(), "--no-figures"}, log) ==
           0);
   CHECK_THAT(read_file(log), Catch::Contains(fmt_reused(kept)));
   CHECK(job_files(cut / "slow" / "jobs").size() == 6);
+  CHECK(block_files(cut).size() == kSlowBlocks);
   CHECK(table_of(cut) == expected);
 }
 
@@ -101,7 +109,7 @@ TEST_CASE("SIGTERM mid-sweep exits 143 with finished jobs kept", "[sweep][signal
   interrupted_run_matches(SIGTERM, 143);
 }
 
-TEST_CASE("SIGKILL mid-sweep loses at most the job in flight", "[sweep][signal]") {
+TEST_CASE("SIGKILL mid-sweep loses at most the blocks in flight", "[sweep][signal]") {
   interrupted_run_matches(SIGKILL, 128 + SIGKILL);
 }
 
@@ -161,4 +169,113 @@ TEST_CASE("the smoke sweep writes its table, summary and figures and a rerun com
                        "--no-figures"},
                       log) == 0);
   CHECK_THAT(read_file(log), Catch::Contains("nothing to compute"));
+}
+
+namespace {
+
+//! A cheap sweep of 2 jobs; n and the D0 list as given.
+std::string growing_sweep(std::int64_t samples, const std::string& D0) {
+  return R"({"name": "grow", "base": {"coordination": "cacc", "followers": 3, "T": 5, "h": 0.02,
+             "d": 2}, "axes": [{"field": "r", "values": [1, 2]}, {"field": "D0", "values": [)" +
+         D0 + R"(]}], "samples": )" + std::to_string(samples) + R"(, "seed": 3})";
+}
+
+//! Runs the sweep text (written to grow.json in `dir`) into `results`; the log's text.
+std::string sweep_into(const fs::path& dir, const std::string& text, const fs::path& results) {
+  write_file(dir / "grow.json", text);
+  const fs::path log = dir / "grow.log";
+  fs::remove(log);
+  const int rc = run_platoon(
+      {"sweep", (dir / "grow.json").string(), "--results", results.string(), "--no-figures"}, log);
+  INFO(read_file(log));
+  REQUIRE(rc == 0);
+  return read_file(log);
+}
+
+}  // namespace
+
+TEST_CASE("raising n from 2000 to 9600 computes only the new blocks, byte for byte a fresh run",
+          "[sweep][command][blocks]") {
+  TempDir dir("grow");
+  const fs::path results = dir.path() / "results";
+  std::string log = sweep_into(dir.path(), growing_sweep(2000, "6.25, 9.25"), results);
+  CHECK_THAT(log, Catch::Contains(": 0 reused, 0 to extend, 16 to compute (8000 samples)"));
+  // 9600 = 19 blocks of 500 and one of 100, per job and D0: 4 reused, 16 new.
+  log = sweep_into(dir.path(), growing_sweep(9600, "6.25, 9.25"), results);
+  CHECK_THAT(log, Catch::Contains(": 16 reused, 0 to extend, 64 to compute (30400 samples)"));
+  CHECK_THAT(log, Catch::Contains("64 block(s) computed, 0 extended, 16 reused"));
+  const fs::path fresh = dir.path() / "fresh";
+  sweep_into(dir.path(), growing_sweep(9600, "6.25, 9.25"), fresh);
+  CHECK(read_file(results / "grow" / "table.csv") == read_file(fresh / "grow" / "table.csv"));
+  // 9600 -> 9700: only the last block of each (job, D0) grows, from 100 to 200 samples.
+  log = sweep_into(dir.path(), growing_sweep(9700, "6.25, 9.25"), results);
+  CHECK_THAT(log, Catch::Contains(": 76 reused, 4 to extend, 0 to compute (400 samples)"));
+  sweep_into(dir.path(), growing_sweep(9700, "6.25, 9.25"), fresh / "again");
+  CHECK(read_file(results / "grow" / "table.csv") ==
+        read_file(fresh / "again" / "grow" / "table.csv"));
+  // A D0 more: only it is computed.
+  log = sweep_into(dir.path(), growing_sweep(9700, "6.25, 7.75, 9.25"), results);
+  CHECK_THAT(log, Catch::Contains(": 80 reused, 0 to extend, 40 to compute (19400 samples)"));
+  sweep_into(dir.path(), growing_sweep(9700, "6.25, 7.75, 9.25"), fresh / "third");
+  CHECK(read_file(results / "grow" / "table.csv") ==
+        read_file(fresh / "third" / "grow" / "table.csv"));
+  // The job ids did not change, and jobs/ holds the two jobs.
+  CHECK(job_files(results / "grow" / "jobs").size() == 2);
+}
+
+TEST_CASE("a sweep read from standard input runs once and is read once", "[sweep][command]") {
+  TempDir dir("stdin");
+  write_file(dir.path() / "in.json", growing_sweep(300, "6.25"));
+  const fs::path log = dir.path() / "log.txt";
+  REQUIRE(run_platoon({"sweep", "-", "--results", (dir.path() / "r").string(), "--no-figures"}, log,
+                      dir.path() / "in.json") == 0);
+  CHECK(fs::exists(dir.path() / "r" / "grow" / "table.csv"));
+  write_file(dir.path() / "bad.json", "{\"name\": \"x\", \"base\": {\"tauu\": 1}}");
+  CHECK(run_platoon({"sweep", "-", "--results", (dir.path() / "r2").string()}, log,
+                    dir.path() / "bad.json") == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("(standard input)"));
+  CHECK_FALSE(fs::exists(dir.path() / "r2"));
+}
+
+TEST_CASE("two sweep files with one name cannot overwrite each other's table",
+          "[sweep][command]") {
+  TempDir dir("owner");
+  const fs::path results = dir.path() / "results";
+  fs::create_directories(dir.path() / "a");
+  fs::create_directories(dir.path() / "b");
+  write_file(dir.path() / "a" / "grow.json", growing_sweep(300, "6.25"));
+  write_file(dir.path() / "b" / "grow.json", growing_sweep(300, "9.25"));
+  const fs::path log = dir.path() / "log.txt";
+  REQUIRE(run_platoon({"sweep", (dir.path() / "a" / "grow.json").string(), "--results",
+                       results.string(), "--no-figures"},
+                      log) == 0);
+  const std::string table = read_file(results / "grow" / "table.csv");
+  fs::remove(log);
+  CHECK(run_platoon({"sweep", (dir.path() / "b" / "grow.json").string(), "--results",
+                     results.string(), "--no-figures"},
+                    log) == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("a/grow.json"));
+  CHECK_THAT(read_file(log), Catch::Contains("b/grow.json"));
+  CHECK(read_file(results / "grow" / "table.csv") == table);
+  CHECK(block_files(results).size() == 2);  // nothing of b's computed
+  REQUIRE(run_platoon({"sweep", (dir.path() / "b" / "grow.json").string(), "--results",
+                       results.string(), "--no-figures", "--force"},
+                      log) == 0);
+  CHECK(read_file(results / "grow" / "table.csv") != table);
+}
+
+TEST_CASE("jobs/ follows the plan: a changed value leaves no stale job file", "[sweep][command]") {
+  TempDir dir("stale");
+  const fs::path results = dir.path() / "results";
+  sweep_into(dir.path(), growing_sweep(300, "6.25"), results);
+  const auto before = job_files(results / "grow" / "jobs");
+  REQUIRE(before.size() == 2);
+  std::string changed = growing_sweep(300, "6.25");
+  changed.replace(changed.find("[1, 2]"), 6, "[1, 3]");
+  sweep_into(dir.path(), changed, results);
+  const auto after = job_files(results / "grow" / "jobs");
+  REQUIRE(after.size() == 2);
+  std::size_t kept = 0;
+  for (const auto& f : after) kept += std::count(before.begin(), before.end(), f);
+  CHECK(kept == 1);  // r = 1 stays, r = 2 went, r = 3 came
 }

@@ -87,25 +87,26 @@ TEST_CASE("job ids are stable and cover everything that changes the numbers", "[
   for (const auto& j : b.jobs) ib.insert(j.id);
   CHECK(ia == ib);  // the same experiments, whatever the file's order, name or description
 
-  // The id is the hash of schema, model version and the canonical experiment.
+  // The id is the hash of the layout and model versions and the unit's identity.
   const SweepJob& j0 = a.jobs[0];
-  CHECK(j0.id == job_id(j0.experiment));
-  CHECK(job_identity_text(j0.experiment).find(canonical_experiment_text(j0.experiment)) !=
-        std::string::npos);
-  CHECK(job_identity_text(j0.experiment).find("model_version=" + std::to_string(kModelVersion)) !=
+  CHECK(j0.id == unit_id(j0.experiment));
+  CHECK(unit_identity_text(j0.experiment).find(j0.unit.dump()) != std::string::npos);
+  CHECK(unit_identity_text(j0.experiment).find("model_version=" + std::to_string(kModelVersion)) !=
         std::string::npos);
   Experiment e = j0.experiment;
   e.seed += 1;
-  CHECK(job_id(e) != j0.id);
+  CHECK(unit_id(e) != j0.id);
   e = j0.experiment;
   e.scenario.options.leader_lag = true;
-  CHECK(job_id(e) != j0.id);
+  CHECK(unit_id(e) != j0.id);
   e = j0.experiment;
   e.scenario.decel.sigma_mps2 = 1.3;
-  CHECK(job_id(e) != j0.id);
+  CHECK(unit_id(e) != j0.id);
+  // ... but not n nor the D0 list: those only say how many blocks of the unit a job uses.
   e = j0.experiment;
   e.D0_mps2.push_back(9.25);
-  CHECK(job_id(e) != j0.id);
+  e.samples *= 3;
+  CHECK(unit_id(e) == j0.id);
 }
 
 TEST_CASE("the paper's Figs. 14-15 jobs are Figs. 5-13 jobs, with the same ids", "[sweep][plan]") {
@@ -133,6 +134,28 @@ TEST_CASE("duplicate jobs are an error naming both", "[sweep][plan]") {
   CHECK_THAT(msg, Catch::Contains("sweeps/bad.json"));
   CHECK_THAT(msg, Catch::Contains("duplicate jobs"));
   CHECK_THAT(msg, Catch::Contains("d=2"));
+}
+
+TEST_CASE("a sweep's seed takes all of 0..2^64 - 1, its samples all of 1..2^40", "[sweep][plan]") {
+  json j = small_sweep();
+  j["seed"] = 18446744073709551615ULL;
+  j["samples"] = 1e3;  // a whole number written as a float
+  const SweepPlan plan = plan_sweep(sweep_from_json(j, "t.json"));
+  CHECK(plan.jobs[0].experiment.seed == 18446744073709551615ULL);
+  CHECK(plan.jobs[0].experiment.samples == 1000);
+  j["seed"] = 0;
+  j["samples"] = 1099511627776LL;
+  CHECK(error_of(j).empty());
+}
+
+TEST_CASE("0 and -0.0 on one axis are one experiment: a duplicate", "[sweep][plan]") {
+  json j = small_sweep();
+  j["axes"][0] = {{"field", "ka"}, {"values", {0.0, -0.0}}};
+  const std::string msg = error_of(j);
+  CHECK_THAT(msg, Catch::Contains("duplicate jobs"));
+  CHECK_THAT(msg, Catch::Contains("ka=0"));
+  j["axes"][0] = {{"field", "ka"}, {"values", {-0.0, 0.1}}};
+  CHECK(error_of(j).empty());
 }
 
 TEST_CASE("bad sweep files are errors naming the field and the file", "[sweep][plan]") {
@@ -197,7 +220,18 @@ TEST_CASE("bad sweep files are errors naming the field and the file", "[sweep][p
        [](json& j) { j["outputs"] = {"paper_figs_5_31"}; },
        {"outputs[0]", "paper_figs_5_13"}},
       {"samples type", [](json& j) { j["samples"] = "many"; }, {"samples"}},
-      {"samples zero", [](json& j) { j["samples"] = 0; }, {"samples"}},
+      {"samples zero", [](json& j) { j["samples"] = 0; }, {"samples", "1..2^40"}},
+      {"samples not whole", [](json& j) { j["samples"] = 16.5; }, {"samples = 16.5", "whole", "1..2^40"}},
+      {"samples too large", [](json& j) { j["samples"] = 1099511627777; }, {"samples", "1..2^40"}},
+      {"seed negative", [](json& j) { j["seed"] = -1; }, {"seed", "0..2^64 - 1"}},
+      {"seed not whole", [](json& j) { j["seed"] = 1.5; }, {"seed", "0..2^64 - 1"}},
+      {"seed too large", [](json& j) { j["seed"] = 2e19; }, {"seed", "0..2^64 - 1"}},
+      {"samples along an axis",
+       [](json& j) { j["axes"][0] = {{"field", "samples"}, {"values", {100, 200}}}; },
+       {"axes[0].field", "samples", "cannot vary"}},
+      {"samples in a group",
+       [](json& j) { j["groups"][0]["fields"] = {"r", "samples", "kp"}; },
+       {"groups[0].fields[1]", "cannot vary"}},
       {"bad group r",
        [](json& j) { j["groups"][0]["values"][1][0] = 9; },
        {"groups[0].values[1][0]", "r"}},

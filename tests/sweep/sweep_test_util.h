@@ -46,8 +46,10 @@ inline void write_file(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-//! Starts PLATOON_BINARY with the arguments; stderr (and stdout) go to `log`.
-inline pid_t spawn_platoon(const std::vector<std::string>& args, const fs::path& log) {
+//! Starts PLATOON_BINARY with the arguments; stderr (and stdout) go to `log`, standard input
+//! comes from `input` when given.
+inline pid_t spawn_platoon(const std::vector<std::string>& args, const fs::path& log,
+                           const fs::path& input = {}) {
   std::vector<std::string> all = {PLATOON_BINARY};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -57,6 +59,7 @@ inline pid_t spawn_platoon(const std::vector<std::string>& args, const fs::path&
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (!input.empty()) posix_spawn_file_actions_addopen(&actions, 0, input.c_str(), O_RDONLY, 0);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, all[0].c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -74,9 +77,25 @@ inline int wait_for(pid_t pid) {
 }
 
 //! Runs the binary to the end; its exit status.
-inline int run_platoon(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = spawn_platoon(args, log);
+inline int run_platoon(const std::vector<std::string>& args, const fs::path& log,
+                       const fs::path& input = {}) {
+  const pid_t pid = spawn_platoon(args, log, input);
   return pid < 0 ? -1 : wait_for(pid);
+}
+
+//! Block files (<b>.json) anywhere under a results folder's cache.
+inline std::vector<fs::path> block_files(const fs::path& results) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  const fs::path root = results / ".cache" / "blocks";
+  if (!fs::is_directory(root, ec)) return out;
+  for (fs::recursive_directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (it->is_regular_file(ec) && name.size() > 5 && name.substr(name.size() - 5) == ".json" &&
+        name.find(".tmp.") == std::string::npos)
+      out.push_back(it->path());
+  }
+  return out;
 }
 
 //! Job result files (<id>.json, not the temporary names) in a jobs folder.

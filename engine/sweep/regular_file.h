@@ -1,0 +1,23 @@
+#pragma once
+//! Reading files that a cache or a shard folder holds, where anything may have been put: only
+//! regular files are read (never a FIFO, a device or a folder, whatever a link points to), never
+//! more than a size bound, and opening never blocks.
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace platoon {
+
+//! What a path is, for messages: "a regular file", "a folder", "a FIFO", "a character device",
+//! "a block device", "a socket", "missing" (links followed).
+std::string file_kind(const std::filesystem::path& path);
+
+//! The content of `path` when it is a regular file (after links) of at most `max_bytes`; nullopt
+//! otherwise, with the reason in `why` ("missing" when it does not exist, so callers can tell an
+//! absent file from a bad one).
+std::optional<std::string> read_regular_file(const std::filesystem::path& path,
+                                             std::size_t max_bytes, std::string* why);
+
+}  // namespace platoon

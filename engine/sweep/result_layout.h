@@ -1,0 +1,47 @@
+#pragma once
+//! The folders of one sweep's results, checked before any work starts:
+//!
+//!   <results>/.cache/blocks/...    the block cache, shared by every sweep (block_store.h)
+//!   <results>/<sweep>/owner.json   which sweep file the folder belongs to
+//!   <results>/<sweep>/jobs/<id>.json, table.csv, summary.json, ...   (aggregator.h)
+//!
+//! A sweep folder belongs to the sweep file that first wrote it (by absolute path): another file
+//! with the same "name" would overwrite its table, so it is refused unless --force takes it over.
+
+#include <filesystem>
+#include <string>
+
+namespace platoon {
+
+//! How a sweep file is named as a folder's owner: its absolute path with links, "." and ".."
+//! resolved, or "(standard input)" for "-".
+std::string sweep_owner_name(const std::string& sweep_file);
+
+struct ResultLayout {
+  std::filesystem::path results_dir;  //!< e.g. "results"
+  std::string sweep;                  //!< the sweep's name
+
+  std::filesystem::path sweep_dir() const { return results_dir / sweep; }
+  std::filesystem::path jobs_dir() const { return sweep_dir() / "jobs"; }
+  std::filesystem::path cache_dir() const { return results_dir / ".cache"; }
+  std::filesystem::path blocks_dir() const { return cache_dir() / "blocks"; }
+  std::filesystem::path owner_file() const { return sweep_dir() / "owner.json"; }
+  std::filesystem::path job_file(const std::string& id) const {
+    return jobs_dir() / (id + ".json");
+  }
+
+  //! Checks, creating nothing, that the cache (and, with `sweep_outputs`, the sweep's folders)
+  //! can be written: each folder, or its nearest existing ancestor, must be a writable folder.
+  //! Throws ValidationError naming the folder.
+  void check_writable(bool sweep_outputs) const;
+
+  //! Throws ValidationError when the sweep folder belongs to another sweep file than `owner`
+  //! (sweep_owner_name), unless `take_over`. Reads only.
+  void check_owner(const std::string& owner, bool take_over) const;
+
+  //! check_writable and (with sweep outputs) check_owner, then creates the folders and records
+  //! the owner. Nothing is written when a check fails.
+  void prepare(bool sweep_outputs, const std::string& owner = "", bool take_over = false) const;
+};
+
+}  // namespace platoon

@@ -1,0 +1,157 @@
+#pragma once
+//! The job life cycle, one for the local runner (sweep_runner.h) and the MPI coordinator
+//! (mpi_coordinator.h): select the jobs, look up the cache for every (job, D0) block the sample
+//! policy asks for, hand out the blocks still to compute, store each computed block at once, and
+//! put the jobs back together (job_assembly.h).
+//!
+//! A task is one block of one (job, D0): samples [block_first(b) + have, block_first(b) + count)
+//! computed on one thread (compute_block_task). `have` > 0 extends a block the cache holds with
+//! fewer samples (a sweep whose n grew): the computed end is appended to it and the block
+//! rewritten, the same bits as computing it at once. Tasks come costliest job first (job_cost), so
+//! the end of a sweep is made of small pieces. Each round asks the policy (sample_policy.h) for
+//! every open (job, D0) how many samples it needs; FixedSamples needs one round.
+//!
+//! take(), complete() and fail() may be called from many threads at once. A task that throws
+//! while computing fails its job only (fail()): its other tasks are dropped, the other jobs go on,
+//! and the failure is reported at the end. An error while storing (disk full, folder gone) stops
+//! everything (abort()).
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "kernel/simulate.h"
+#include "sweep/block_store.h"
+#include "sweep/job_assembly.h"
+#include "sweep/sample_policy.h"
+#include "sweep/sweep_plan.h"
+#include "sweep/sweep_progress.h"
+
+namespace platoon {
+
+struct BlockTask {
+  std::size_t id = 0;       //!< unique within its work list
+  std::size_t job = 0;      //!< index into SweepPlan::jobs
+  std::size_t point = 0;    //!< index into the job's D0 list
+  std::int64_t block = 0;   //!< b
+  std::int64_t have = 0;    //!< samples of the block that are not computed (already stored)
+  std::int64_t count = 0;   //!< samples the block holds when done (1..kBlockSamples)
+  bool store = true;        //!< false: the cache holds a longer block; this one is not written
+
+  std::int64_t begin() const { return block_first(block) + have; }  //!< first sample to compute
+  std::int64_t samples() const { return count - have; }             //!< samples to compute
+};
+
+//! A computed task: the outcome of its samples (records kept) and who computed it.
+struct ComputedBlock {
+  BlockOutcome outcome;
+  nlohmann::json provenance = nlohmann::json::object();
+};
+
+//! Relative cost of one sample of a job at one D0: followers x steps x (terms per follower + 1).
+double sample_cost(const Experiment& e);
+
+//! Computes a task's samples on the calling thread (simulate_block with records), timing it for
+//! the block's provenance; control.cancel is watched inside the step loop.
+ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
+                                 const RunControl& control);
+
+//! Jobs `only` (plan indices, in plan order), or every job when it is empty.
+std::vector<std::size_t> selected_jobs(const SweepPlan& plan, const std::vector<std::size_t>& only);
+
+//! What a run of the life cycle ends with.
+struct SweepRunSummary {
+  std::vector<JobRecord> records;    //!< the jobs done (computed or reused), in plan order
+  std::vector<JobFailure> failures;  //!< the jobs that failed, in plan order
+  BlockCounts blocks;                //!< over all jobs
+  std::size_t jobs_computed = 0;     //!< jobs with at least one block computed in this run
+  std::size_t jobs_reused = 0;       //!< jobs found whole in the cache
+  double wall_s = 0;
+};
+
+class WorkList {
+ public:
+  //! The selected jobs of `plan`, against the cache `store` (ignored, but written, when `force`).
+  //! `progress` may be null; the plan, store, policy and progress must outlive the list.
+  WorkList(const SweepPlan& plan, std::vector<std::size_t> jobs, const BlockStore& store,
+           const SamplePolicy& policy, bool force, SweepProgress* progress);
+
+  //! Asks the policy for every open (job, D0) whose blocks are all in, looks its new blocks up in
+  //! the cache (reusing what is there, logging what cannot be trusted) and queues the rest; returns
+  //! the tasks queued (0: the work is done). Call it when no task is queued or in flight.
+  std::size_t plan_round();
+
+  //! The next task (costliest job first), or nullopt when none is queued or after abort().
+  std::optional<BlockTask> take();
+  //! Stores a computed task (merged into the block it extends) and records it.
+  void complete(const BlockTask& task, ComputedBlock&& computed);
+  //! The task failed while computing: its job is recorded as failed and its queued tasks dropped.
+  void fail(const BlockTask& task, const std::string& what);
+  //! Stops handing out tasks (an error that ends the run).
+  void abort();
+
+  //! Tasks queued and not yet taken: how many, how many of them extend a stored block, and the
+  //! samples they compute.
+  struct Queued {
+    std::size_t tasks = 0, extensions = 0;
+    std::int64_t samples = 0;
+  };
+  Queued queued() const;
+  //! Taken and neither completed nor failed.
+  std::size_t in_flight() const;
+  //! The counts so far.
+  BlockCounts counts() const;
+
+  //! The records of the jobs done and the failures, once every round is over.
+  SweepRunSummary summary() const;
+
+ private:
+  struct Point {
+    PointAssembly assembly;
+    std::int64_t target = 0;  //!< samples asked for so far
+    bool closed = false;      //!< the policy wants no more
+  };
+  struct Job {
+    std::size_t index = 0;
+    std::vector<Point> points;
+    BlockCounts blocks;
+    bool failed = false;
+    std::string error;
+    bool started = false, ended = false;
+    std::chrono::steady_clock::time_point t0{};
+  };
+  //! Consecutive tasks of one (job, D0): blocks [next, end), the first with `have` kept.
+  struct Pending {
+    std::size_t job = 0, point = 0;
+    std::int64_t next = 0, end = 0, target = 0, have = 0;
+    bool store = true;
+    double cost = 0;
+  };
+
+  void plan_point(Job& job, std::size_t p, std::vector<Pending>& out);
+  void maybe_end(Job& job);
+  Job& job_of(std::size_t plan_index);
+
+  const SweepPlan& plan_;
+  const BlockStore& store_;
+  const SamplePolicy& policy_;
+  bool force_;
+  SweepProgress* progress_;
+  mutable std::mutex m_;
+  std::vector<Job> jobs_;
+  std::map<std::size_t, std::size_t> slot_;  //!< plan index -> jobs_ index
+  std::vector<Pending> queue_;               //!< front at the back (popped)
+  //! (job, point, block) -> the stored block an extension task appends to.
+  std::map<std::tuple<std::size_t, std::size_t, std::int64_t>, Block> kept_;
+  std::size_t next_id_ = 0, in_flight_ = 0, jobs_to_compute_ = 0, jobs_ended_ = 0;
+  bool aborted_ = false;
+};
+
+}  // namespace platoon
