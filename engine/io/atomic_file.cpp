@@ -77,7 +77,8 @@ void fsync_directory(const std::string& dir) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+void write_file_atomically(const std::string& path, const std::string& content,
+                           Durability durability) {
   std::string tmp;
   const int fd = open_temporary(path, tmp);
   if (fd < 0) fail("cannot create a temporary file in its folder", path, errno, "", -1);
@@ -95,11 +96,12 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (fsync(fd) != 0) fail("cannot flush to disk", path, errno, tmp, fd);
+  const bool flush = durability == Durability::flushed;
+  if (flush && fsync(fd) != 0) fail("cannot flush to disk", path, errno, tmp, fd);
   if (close(fd) != 0) fail("cannot close", path, errno, tmp, -1);
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     fail("cannot rename the temporary file into place", path, errno, tmp, -1);
-  fsync_directory(parent_directory(path));
+  if (flush) fsync_directory(parent_directory(path));
 }
 
 void publish_file_atomically(const fs::path& source, const fs::path& target) {
@@ -126,7 +128,6 @@ void publish_file_atomically(const fs::path& source, const fs::path& target) {
     throw std::runtime_error(
         fmt::format("cannot rename {} to {}: {}", tmp.string(), target.string(), ec.message()));
   }
-  fsync_directory(target.parent_path().empty() ? "." : target.parent_path().string());
 }
 
 void ensure_writable_directory(const std::string& path) {

@@ -1,6 +1,7 @@
 #pragma once
 //! Result files that are never half-written: written to a temporary name in the same folder,
-//! flushed to disk, then renamed over the target (atomic on POSIX file systems).
+//! flushed to disk (unless Durability::unflushed), then renamed over the target (atomic on POSIX
+//! file systems).
 //!
 //! Temporary names say who wrote them: "<target>.tmp.<host>.<pid>.<unique>", so a later run can
 //! remove the ones a killed writer left (remove_stale_temporaries) without touching those of a
@@ -12,9 +13,17 @@
 
 namespace platoon {
 
+//! Whether a write waits for the disk: `flushed` (fsync of the file and of its folder) makes it
+//! survive a power cut; `unflushed` only guarantees that no reader ever sees a half-written file
+//! while the machine stays up (a killed process loses nothing written), for files that are
+//! checked when read back or rebuilt by the next run (cache blocks, job files), where an fsync
+//! (tens of milliseconds on some disks) would cost more than computing them.
+enum class Durability { flushed, unflushed };
+
 //! Writes `content` to `path` atomically; on any failure (disk full, folder not writable) removes
 //! the temporary file and throws std::runtime_error naming the path and the system's reason.
-void write_file_atomically(const std::string& path, const std::string& content);
+void write_file_atomically(const std::string& path, const std::string& content,
+                           Durability durability = Durability::flushed);
 
 //! Makes `target` the same file as `source` (a hard link, else a copy), replacing it atomically;
 //! throws std::runtime_error naming both on failure.

@@ -92,7 +92,8 @@ void BlockStore::make_room(const fs::path& target) const {
 void BlockStore::store(const Block& b) const {
   const fs::path target = file(b.unit_id, b.D0_mps2, b.index);
   make_room(target);
-  write_file_atomically(target.string(), block_to_text(b));
+  // Not flushed: a block lost or damaged by a power cut fails its checksum and is computed again.
+  write_file_atomically(target.string(), block_to_text(b), Durability::unflushed);
 }
 
 void BlockStore::import_file(const fs::path& source, const Block& b) const {

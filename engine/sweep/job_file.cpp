@@ -47,8 +47,9 @@ void write_job_files(const SweepPlan& plan, const std::vector<JobRecord>& record
   std::set<std::string> keep;
   for (const JobRecord& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
+    // Not flushed: job files are rebuilt from the cache by every run.
     write_file_atomically(layout.job_file(job.id).string(),
-                          job_document(job, rec, info).dump(1) + "\n");
+                          job_document(job, rec, info).dump(1) + "\n", Durability::unflushed);
     keep.insert(job.id + ".json");
   }
   remove_stale_temporaries(layout.jobs_dir());

@@ -72,6 +72,9 @@ void ResultLayout::prepare(bool sweep_outputs, const std::string& owner, bool ta
           fmt::format("{}: cannot create the results folder: {}", dir.string(), ec.message()));
     ensure_writable_directory(dir.string());
   }
+  // What killed writers left where this run writes (the cache's own folders are cleaned as the
+  // work list lists them).
+  for (const fs::path& dir : {blocks_dir(), sweep_dir(), jobs_dir()}) remove_stale_temporaries(dir);
   if (sweep_outputs && !owner.empty()) {
     const nlohmann::json j = {{"sweep_file", owner}, {"name", sweep}};
     write_file_atomically(owner_file().string(), j.dump(1) + "\n");

@@ -39,8 +39,9 @@ struct ResultLayout {
   //! (sweep_owner_name), unless `take_over`. Reads only.
   void check_owner(const std::string& owner, bool take_over) const;
 
-  //! check_writable and (with sweep outputs) check_owner, then creates the folders and records
-  //! the owner. Nothing is written when a check fails.
+  //! check_writable and (with sweep outputs) check_owner, then creates the folders, records the
+  //! owner and removes the temporaries of writers that are gone from them. Nothing is written
+  //! when a check fails.
   void prepare(bool sweep_outputs, const std::string& owner = "", bool take_over = false) const;
 };
 

@@ -1,9 +1,11 @@
-# Fault tests (issue 4): the C++ ones (*_test.cpp -> test_faults) and the real-binary, real-signal
+# Fault tests (issues 4 and 9): the C++ ones (*_test.cpp -> test_faults) and the real-binary, real-signal
 # cases of fault_tests.sh, one CTest test each (exit 77 = skipped, e.g. no tmpfs mount allowed).
 platoon_test_folder(faults)
 
-set(platoon_fault_cases kill9_resume sigint sigterm sigint_in_job truncated_job unwritable_output
-    full_disk readonly_mid_sweep many_jobs_flat_memory)
+set(platoon_fault_cases kill9_resume sigint sigterm sigint_in_job sigint_long_samples
+    damaged_blocks odd_cache_entries tmp_leftovers stale_job_files failing_job sweep_stdin
+    same_name readonly_cache sigterm_figures deep_json unwritable_output full_disk
+    readonly_mid_sweep many_jobs_flat_memory)
 foreach(case ${platoon_fault_cases})
   add_test(NAME faults/${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_tests.sh $<TARGET_FILE:platoon> ${case})

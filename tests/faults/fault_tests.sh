@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Fault tests (issue 4) with real signals and real files, driving the built `platoon` binary.
+# Fault tests (issues 4 and 9) with real signals and real files, driving the built `platoon` binary.
 # Usage: fault_tests.sh PLATOON_BINARY CASE
-# Cases: kill9_resume sigint sigterm sigint_in_job truncated_job unwritable_output full_disk
-#        readonly_mid_sweep many_jobs_flat_memory
+# Cases: kill9_resume sigint sigterm sigint_in_job sigint_long_samples damaged_blocks
+#        odd_cache_entries tmp_leftovers stale_job_files failing_job sweep_stdin same_name
+#        readonly_cache sigterm_figures deep_json unwritable_output full_disk readonly_mid_sweep
+#        many_jobs_flat_memory
 # Exit 0 = pass, 77 = skipped (ctest SKIP_RETURN_CODE), anything else = fail.
 # Environment: FAULT_STOP_LIMIT_S (default 2): how soon a signalled run must exit;
 #              FAULT_MANY_JOBS (default 2000): jobs of the flat-memory sweep (10000 for the full check).
@@ -38,23 +40,44 @@ write_sweep() {  # file name samples
 EOF
 }
 JOBS_TOTAL=30
+# Each job has 2 D0 values and, with n <= 500, one block per D0.
+BLOCKS_TOTAL=60
 
 count_jobs() { find "$1" -maxdepth 1 -name '*.json' ! -name '.*' 2>/dev/null | wc -l; }
+# Block files in a results folder's cache (temporaries not counted).
+count_blocks() { find "$1/.cache/blocks" -name '*.json' ! -name '*.tmp.*' 2>/dev/null | wc -l; }
+block_files() { find "$1/.cache/blocks" -name '*.json' ! -name '*.tmp.*' 2>/dev/null | sort; }
 
-# Waits (up to 120 s) until the folder holds at least one finished job file.
-wait_first_job() {  # jobs_dir pid
+# Waits (up to 120 s) until the results folder's cache holds at least one block.
+wait_first_block() {  # results_dir pid
   local i
   for i in $(seq 1 6000); do
-    [ "$(count_jobs "$1")" -ge 1 ] && return 0
+    [ "$(count_blocks "$1")" -ge 1 ] && return 0
     kill -0 "$2" 2>/dev/null || return 1
     sleep 0.02
   done
   return 1
 }
 
+# Every block file parses as a block file (its checksum is checked by the next run).
+check_blocks_parse() {  # results_dir
+  "$PY" - "$1" <<'PYEOF' || fail "a block file in $1 is not whole"
+import json, os, sys
+root = os.path.join(sys.argv[1], ".cache", "blocks")
+for d, _, files in os.walk(root):
+    for name in files:
+        if ".tmp." in name:
+            continue
+        with open(os.path.join(d, name)) as f:
+            doc = json.load(f)
+        if doc.get("format") != "platoon-block" or "checksum" not in doc:
+            sys.exit(f"{os.path.join(d, name)}: not a block file")
+PYEOF
+}
+
 # Every job file parses, is a result document and carries its own id; no temporary file is left.
 check_job_files_valid() {  # jobs_dir
-  "$PY" - "$1" <<'EOF' || fail "a job file in $1 is not a valid result"
+  "$PY" - "$1" <<'PYEOF' || fail "a job file in $1 is not a valid result"
 import json, os, sys
 d = sys.argv[1]
 for name in sorted(os.listdir(d)):
@@ -65,7 +88,7 @@ for name in sorted(os.listdir(d)):
         doc = json.load(f)
     if doc.get("job_id") + ".json" != name:
         sys.exit(f"{path}: job_id {doc.get('job_id')} does not match the name")
-EOF
+PYEOF
 }
 
 # Runs the sweep uninterrupted into ref/ (the table every interrupted run must end with).
@@ -74,14 +97,12 @@ reference_table() {  # sweep_file
   [ -f ref/"$(basename "$1" .json)"/table.csv ] || fail "reference sweep wrote no table"
 }
 
-# Starts a sweep in the background, waits for its first job, sends a signal; checks promptness
-# and the exit status. Sets STOPPED_PID_RC.
+# Starts a sweep in the background, waits for its first block, sends a signal; checks promptness
+# and the exit status.
 signal_mid_sweep() {  # sweep_file results signal expected_rc
-  local name
-  name=$(basename "$1" .json)
   "$BIN" sweep "$1" --results "$2" --no-figures >run1.log 2>&1 &
   local pid=$!
-  wait_first_job "$2/$name/jobs" "$pid" || { wait "$pid"; fail "the sweep ended (status $?) before its first job was written"; }
+  wait_first_block "$2" "$pid" || { wait "$pid"; fail "the sweep ended (status $?) before its first block was written"; }
   local t0 t1 rc
   t0=$(now_ns)
   kill -s "$3" "$pid"
@@ -89,9 +110,15 @@ signal_mid_sweep() {  # sweep_file results signal expected_rc
   rc=$?
   t1=$(now_ns)
   local ms=$(( (t1 - t0) / 1000000 ))
-  note "SIG$3 -> exit status $rc after ${ms} ms; $(count_jobs "$2/$name/jobs") of $JOBS_TOTAL jobs kept"
+  note "SIG$3 -> exit status $rc after ${ms} ms; $(count_blocks "$2") of $BLOCKS_TOTAL blocks kept"
   [ "$rc" -eq "$4" ] || fail "exit status $rc after SIG$3, expected $4"
   [ "$ms" -le $(( STOP_LIMIT_S * 1000 )) ] || fail "took ${ms} ms to stop after SIG$3 (limit ${STOP_LIMIT_S} s)"
+}
+
+# "R reused, 0 to extend, C to compute": what the log of a run says the cache held.
+expect_plan() {  # log reused to_compute
+  grep -q ": $2 reused, 0 to extend, $3 to compute" "$1" ||
+    fail "$1 does not say $2 blocks reused and $3 to compute: $(grep -m1 'blocks of' "$1")"
 }
 
 case "$CASE" in
@@ -101,45 +128,42 @@ kill9_resume)
   reference_table faults.json
   "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 &
   pid=$!
-  wait_first_job res/faults/jobs "$pid" || fail "the sweep ended before its first job was written"
+  wait_first_block res "$pid" || fail "the sweep ended before its first block was written"
   kill -KILL "$pid"
   { wait "$pid"; } 2>/dev/null  # no "Killed" line from the shell
   rc=$?
   [ "$rc" -eq 137 ] || fail "exit status $rc after SIGKILL, expected 137"
-  # A job is finished once it is in the cache; the kill may land before it is published into
-  # jobs/, so the cache is what a resume reuses.
-  kept=$(count_jobs res/.cache/jobs)
-  published=$(count_jobs res/faults/jobs)
-  note "killed with $kept of $JOBS_TOTAL jobs written ($published published)"
-  [ "$published" -le "$kept" ] || fail "$published jobs published but only $kept in the cache"
-  [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the sweep finished before the kill: make it longer"
+  kept=$(count_blocks res)
+  note "killed with $kept of $BLOCKS_TOTAL blocks written"
+  [ "$kept" -lt "$BLOCKS_TOTAL" ] || fail "the sweep finished before the kill: make it longer"
   [ ! -f res/faults/table.csv ] || fail "a table was written by the killed run"
-  # What the kill left may include temporary files; every finished job file must be whole.
-  find res -name '*.tmp.*' -o -name '.*.link-*' | sed 's/^/  left over: /'
-  "$PY" -c "import json,glob,sys; [json.load(open(p)) for p in glob.glob('res/faults/jobs/*.json')]" ||
-    fail "a job file written before the kill does not parse"
+  # What the kill left may include temporary files; every block written must be whole.
+  find res -name '*.tmp.*' | sed 's/^/  left over: /'
+  check_blocks_parse res
   "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "resume failed"
-  grep -q "$kept already done" run2.log || fail "resume did not reuse the $kept finished jobs"
+  expect_plan run2.log "$kept" $((BLOCKS_TOTAL - kept))
+  ! grep -q "computed again" run2.log || fail "a block written before the kill was not trusted"
   cmp ref/faults/table.csv res/faults/table.csv || fail "resumed table differs from the uninterrupted one"
   check_job_files_valid res/faults/jobs
+  [ -z "$(find res -name '*.tmp.*')" ] || fail "the resume left the killed run's temporaries: $(find res -name '*.tmp.*')"
   ;;
 
 sigint | sigterm)
   if [ "$CASE" = sigint ]; then sig=INT rc_expected=130; else sig=TERM rc_expected=143; fi
   write_sweep faults.json faults 256
   signal_mid_sweep faults.json res "$sig" "$rc_expected"
-  kept=$(count_jobs res/faults/jobs)
-  [ "$kept" -ge 1 ] || fail "no finished job kept"
-  # A signal never stops a job between its cache write and its publication.
-  [ "$(count_jobs res/.cache/jobs)" -eq "$kept" ] || fail "the cache and jobs/ disagree after the signal"
-  [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the sweep finished before the signal: make it longer"
-  check_job_files_valid res/faults/jobs
+  kept=$(count_blocks res)
+  [ "$kept" -ge 1 ] || fail "no finished block kept"
+  [ "$kept" -lt "$BLOCKS_TOTAL" ] || fail "the sweep finished before the signal: make it longer"
+  check_blocks_parse res
+  [ -z "$(find res -name '*.tmp.*')" ] || fail "a signal left temporaries: $(find res -name '*.tmp.*')"
   [ ! -f res/faults/table.csv ] || fail "an interrupted sweep wrote a table"
+  [ "$(count_jobs res/faults/jobs)" -eq 0 ] || fail "an interrupted sweep wrote job files"
   grep -qi "interrupted" run1.log || fail "the log does not say the run was interrupted"
-  # The finished jobs are kept: a rerun reuses them and ends with the uninterrupted table.
+  # The finished blocks are kept: a rerun reuses them and ends with the uninterrupted table.
   reference_table faults.json
   "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "resume failed"
-  grep -q "$kept already done" run2.log || fail "resume did not reuse the $kept finished jobs"
+  expect_plan run2.log "$kept" $((BLOCKS_TOTAL - kept))
   cmp ref/faults/table.csv res/faults/table.csv || fail "resumed table differs from the uninterrupted one"
   ;;
 
@@ -171,29 +195,270 @@ EOF
   ! ls res/run_out* >/dev/null 2>&1 || fail "an interrupted run wrote $(ls res/run_out*)"
   ;;
 
-truncated_job)
+sigint_long_samples)
+  # Samples of 2e8 steps each (T = 200000 s at h = 0.001 s): the signal must be seen inside a
+  # sample, by `platoon sweep` and by `platoon run` alike, whatever the length of a block.
+  cat >long.json <<'EOF'
+{"name": "long", "base": {"coordination": "cacc", "followers": 10, "T": 200000, "h": 0.001,
+ "D0": [6.25]}, "samples": 4, "seed": 1}
+EOF
+  for cmd in sweep run; do
+    for sig in INT TERM; do
+      if [ $cmd = sweep ]; then
+        "$BIN" sweep long.json --results res --no-figures >run_$cmd.log 2>&1 &
+      else
+        "$BIN" run --samples 4 --T 200000 --h 0.001 --D0 6.25 >run_$cmd.log 2>&1 &
+      fi
+      pid=$!
+      sleep 1.5
+      kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "platoon $cmd ended (status $?) before the signal"; }
+      t0=$(now_ns)
+      kill -s $sig "$pid"
+      wait "$pid"
+      rc=$?
+      ms=$(( ($(now_ns) - t0) / 1000000 ))
+      note "platoon $cmd, 2e8-step samples: SIG$sig -> exit status $rc after ${ms} ms"
+      if [ $sig = INT ]; then want=130; else want=143; fi
+      [ "$rc" -eq $want ] || fail "platoon $cmd: exit status $rc after SIG$sig, expected $want"
+      [ "$ms" -le 500 ] || fail "platoon $cmd took ${ms} ms to stop (limit 500 ms)"
+    done
+  done
+  [ "$(count_blocks res)" -eq 0 ] || fail "an interrupted block was written"
+  ;;
+
+damaged_blocks)
+  # Six block files damaged in six ways, the cache's only copies: each is named in the log,
+  # computed again (and only those), and the table is the one before.
   write_sweep faults.json faults 64
   "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 || fail "first run failed"
   cp res/faults/table.csv table_before.csv
-  mapfile -t files < <(find res/faults/jobs -name '*.json' | sort)
-  # One file cut short, one replaced by garbage, one emptied, one with another job's id.
+  mapfile -t files < <(block_files res)
   truncate -s 200 "${files[0]}"
-  printf 'not json at all' >"${files[1]}.new" && mv "${files[1]}.new" "${files[1]}"
-  : >"${files[2]}.new" && mv "${files[2]}.new" "${files[2]}"
-  sed 's/"job_id": "[0-9a-f]*"/"job_id": "0000000000000000"/' "${files[3]}" >"${files[3]}.new" && mv "${files[3]}.new" "${files[3]}"
-  # The cache (hard links of the jobs) must not rescue a damaged file either.
-  for f in "${files[@]:0:4}"; do
-    cache="res/.cache/jobs/$(basename "$f")"
-    [ "$f" -ef "$cache" ] || cp "$f" "$cache"
-  done
+  printf 'not json at all' >"${files[1]}"
+  : >"${files[2]}"
+  cp "${files[10]}" "${files[3]}"  # another block's (valid) file under this name
+  "$PY" - "${files[4]}" "${files[5]}" <<'PYEOF'
+import re, sys
+# One digit flipped: the first digit of the tally's collision count.
+p = sys.argv[1]
+t = open(p).read()
+i = t.index('"collisions":') + len('"collisions":')
+t = t[:i] + ("0" if t[i] == "9" else str(int(t[i]) + 1)) + t[i + 1:]
+open(p, "w").write(t)
+# A consistent edit: the provenance's host changed, which nothing but the checksum covers.
+p = sys.argv[2]
+t = open(p).read()
+t2 = re.sub(r'"host":"[^"]*"', '"host":"elsewhere"', t, count=1)
+assert t2 != t
+open(p, "w").write(t2)
+PYEOF
   "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "rerun failed"
-  for f in "${files[@]:0:4}"; do
-    grep -q "$(basename "$f").*treated as missing" run2.log || fail "the log does not say $(basename "$f") was treated as missing"
+  for f in "${files[@]:0:6}"; do
+    grep -qF "$f" run2.log || fail "the log does not name $f"
   done
-  grep -q "4 to run" run2.log || fail "the rerun did not recompute exactly the 4 damaged jobs"
   grep -q "does not parse" run2.log || fail "the log does not say why (does not parse)"
-  cmp table_before.csv res/faults/table.csv || fail "the table after recomputing differs"
-  check_job_files_valid res/faults/jobs
+  grep -q "another unit\|not block" run2.log || fail "the log does not say a block is another's"
+  [ "$(grep -c 'fails its checksum' run2.log)" -eq 2 ] || fail "the flipped digit and the edit are not both caught by the checksum"
+  expect_plan run2.log 54 6
+  cmp table_before.csv res/faults/table.csv || fail "the table after computing again differs"
+  "$BIN" sweep faults.json --results res --no-figures >run3.log 2>&1 || fail "third run failed"
+  grep -q "nothing to compute" run3.log || fail "the blocks written over are not trusted"
+  ;;
+
+odd_cache_entries)
+  # A FIFO, a link to /dev/zero and a folder where block files belong: no hang, no memory eaten, no
+  # abort; each is reported, computed again and replaced.
+  [ -x /usr/bin/time ] || skip "/usr/bin/time is missing (scripts/install_deps.sh installs package time)"
+  write_sweep faults.json faults 64
+  "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 || fail "first run failed"
+  cp res/faults/table.csv table_before.csv
+  mapfile -t files < <(block_files res)
+  rm "${files[0]}" "${files[1]}" "${files[2]}"
+  mkfifo "${files[0]}"
+  ln -s /dev/zero "${files[1]}"
+  mkdir -p "${files[2]}/inside"
+  timeout 60 /usr/bin/time -f '%M' -o rss.txt "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1
+  rc=$?
+  [ "$rc" -ne 124 ] || fail "the sweep hung on the odd cache entries"
+  [ "$rc" -eq 0 ] || fail "the sweep failed (status $rc) on the odd cache entries"
+  note "peak RSS $(tail -1 rss.txt) KiB"
+  [ "$(tail -1 rss.txt)" -lt 200000 ] || fail "the sweep used $(tail -1 rss.txt) KiB: /dev/zero was read"
+  grep -q "is a FIFO, not a regular file" run2.log || fail "the FIFO is not reported"
+  grep -q "is a character device, not a regular file" run2.log || fail "the link to /dev/zero is not reported"
+  grep -q "is a folder, not a regular file" run2.log || fail "the folder is not reported"
+  expect_plan run2.log 57 3
+  cmp table_before.csv res/faults/table.csv || fail "the table differs"
+  for k in 0 1 2; do
+    { [ -f "${files[$k]}" ] && [ ! -L "${files[$k]}" ]; } || fail "${files[$k]} is not a block file again"
+  done
+  ;;
+
+tmp_leftovers)
+  # Temporaries of writers that are gone are removed; those of a live writer are kept.
+  write_sweep faults.json faults 64
+  "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 || fail "first run failed"
+  host=$(hostname | tr './ ' '___')
+  sleep 0 &
+  dead=$!
+  wait $dead
+  ! kill -0 $dead 2>/dev/null || skip "pid $dead was reused at once"
+  block=$(block_files res | head -1)
+  dead_files=("$block.tmp.$host.$dead.AbCdEf" "res/faults/table.csv.tmp.$host.$dead.XyZ123"
+              "res/faults/jobs/0123456789abcdef.json.tmp.$host.$dead.Q1w2E3")
+  live_file="$block.tmp.$host.$$.LiVe00"
+  old_file="$(dirname "$block")/3.json.tmp.Ab12Cd"  # the naming of earlier versions, 2 hours old
+  for f in "${dead_files[@]}" "$live_file" "$old_file"; do echo partial >"$f"; done
+  touch -d '2 hours ago' "$old_file"
+  "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "rerun failed"
+  for f in "${dead_files[@]}" "$old_file"; do [ ! -e "$f" ] || fail "$f was left"; done
+  [ -e "$live_file" ] || fail "the temporary of a live writer (this shell, pid $$) was removed"
+  grep -q "nothing to compute" run2.log || fail "the rerun computed something"
+  ;;
+
+stale_job_files)
+  # The sweep folder follows the plan: after a value changes, jobs/ holds the new plan's jobs only.
+  write_sweep faults.json faults 16
+  "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 || fail "first run failed"
+  [ "$(count_jobs res/faults/jobs)" -eq "$JOBS_TOTAL" ] || fail "jobs/ does not hold the $JOBS_TOTAL jobs"
+  sed -i 's/"values": \[2, 3, 4, 5, 6\]/"values": [2, 3, 4, 5, 7]/' faults.json
+  "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "second run failed"
+  "$BIN" sweep faults.json --dry-run 2>/dev/null | awk 'NR > 1 {print $2 ".json"}' | sort >planned.txt
+  (cd res/faults/jobs && ls | sort) >present.txt
+  diff planned.txt present.txt || fail "jobs/ is not exactly the plan's jobs"
+  grep -q "removed 6 job file(s)" run2.log || fail "the log does not say 6 stale job files were removed"
+  ;;
+
+failing_job)
+  # One job fails whenever it is computed: it is named, recorded in summary.json, the other 29
+  # finish and are in the table, the exit status is 1; a rerun without the fault computes only it.
+  write_sweep faults.json faults 64
+  reference_table faults.json
+  bad=$("$BIN" sweep faults.json --dry-run 2>/dev/null | awk '$1 == 7 {print $2}')
+  [ -n "$bad" ] || fail "no id for job 7"
+  PLATOON_TEST_FAIL_JOB=$bad "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "exit status $rc with a failing job, expected 1"
+  grep -q "job 7 (.*$bad) failed: injected fault" run1.log || fail "the log does not name the failing job"
+  grep -q "1 of 30 job(s) failed" run1.log || fail "the log does not sum up the failure"
+  rows=$(( $(wc -l <res/faults/table.csv) - 1 ))
+  [ "$rows" -eq 58 ] || fail "the table has $rows rows, expected the other 29 jobs x 2 D0"
+  ! grep -q "^$bad," res/faults/table.csv || fail "the failed job is in the table"
+  "$PY" - "$bad" <<'PYEOF' || fail "summary.json does not record the failure"
+import json, sys
+s = json.load(open("res/faults/summary.json"))
+assert s["complete"] is False
+assert [f["id"] for f in s["failed"]] == [sys.argv[1]], s["failed"]
+assert "injected fault" in s["failed"][0]["error"]
+PYEOF
+  # Every resume fails the same way, without stopping the others ...
+  PLATOON_TEST_FAIL_JOB=$bad "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1
+  [ $? -eq 1 ] || fail "the resume with the fault did not exit 1"
+  expect_plan run2.log 58 2
+  # ... and once the cause is gone, only the failed job is computed.
+  "$BIN" sweep faults.json --results res --no-figures >run3.log 2>&1 || fail "the rerun without the fault failed"
+  expect_plan run3.log 58 2
+  cmp ref/faults/table.csv res/faults/table.csv || fail "the table after the fix differs from the reference"
+  ;;
+
+sweep_stdin)
+  # `platoon sweep -` reads standard input once, from a file or a pipe.
+  write_sweep faults.json faults 16
+  reference_table faults.json
+  "$BIN" sweep - --results res1 --no-figures <faults.json >run1.log 2>&1 || fail "sweep - < file failed"
+  cmp ref/faults/table.csv res1/faults/table.csv || fail "sweep - < file gave another table"
+  cat faults.json | "$BIN" sweep - --results res2 --no-figures >run2.log 2>&1 || fail "cat | sweep - failed"
+  cmp ref/faults/table.csv res2/faults/table.csv || fail "cat | sweep - gave another table"
+  "$BIN" sweep - --dry-run <faults.json >dry.log 2>&1 || fail "sweep - --dry-run failed"
+  grep -q "30 job(s)" dry.log || fail "the dry run from stdin does not list the jobs"
+  printf '{"name": "x", "base": {"tua": 1}}' | "$BIN" sweep - --results res3 >bad.log 2>&1
+  [ $? -eq 2 ] || fail "a bad sweep on stdin did not exit 2"
+  grep -q "(standard input)" bad.log || fail "the error does not name standard input"
+  [ ! -e res3 ] || fail "a bad sweep on stdin wrote something"
+  ;;
+
+same_name)
+  # Two sweep files with one name: the second is refused (naming both) before it writes anything.
+  mkdir a b
+  write_sweep a/faults.json faults 16
+  write_sweep b/faults.json faults 16
+  sed -i 's/"seed": 1}/"seed": 2}/' b/faults.json
+  "$BIN" sweep a/faults.json --results res --no-figures >run1.log 2>&1 || fail "first sweep failed"
+  cp res/faults/table.csv table_a.csv
+  blocks=$(count_blocks res)
+  "$BIN" sweep b/faults.json --results res --no-figures >run2.log 2>&1
+  rc=$?
+  note "a second file with the same name -> exit status $rc: $(grep -m1 error run2.log)"
+  [ "$rc" -eq 2 ] || fail "exit status $rc, expected 2"
+  grep -q "$WORK/a/faults.json" run2.log || fail "the message does not name the owner a/faults.json"
+  grep -q "$WORK/b/faults.json" run2.log || fail "the message does not name b/faults.json"
+  cmp table_a.csv res/faults/table.csv || fail "the table of a/faults.json was touched"
+  [ "$(count_blocks res)" -eq "$blocks" ] || fail "b/faults.json computed blocks before being refused"
+  "$BIN" sweep b/faults.json --results res --no-figures --force >run3.log 2>&1 || fail "--force did not take over"
+  "$BIN" sweep a/faults.json --results res --no-figures >run4.log 2>&1
+  [ $? -eq 2 ] || fail "a/faults.json was not refused after b took the folder over"
+  ;;
+
+readonly_cache)
+  # A cache that cannot be written: the error comes first, before the sweep folder is made.
+  write_sweep faults.json faults 16
+  mkdir -p res/.cache/blocks
+  if [ "$(id -u)" -eq 0 ]; then
+    mount -t tmpfs -o size=1m,ro tmpfs res/.cache/blocks 2>mount.err || skip "cannot mount a read-only tmpfs: $(cat mount.err)"
+    MOUNTED=$WORK/res/.cache/blocks
+  else
+    chmod a-w res/.cache/blocks
+  fi
+  "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1
+  rc=$?
+  note "read-only cache -> exit status $rc: $(grep -m1 error run1.log)"
+  [ "$rc" -eq 2 ] || fail "exit status $rc, expected 2"
+  grep -q "res/.cache/blocks" run1.log || fail "the message does not name the cache"
+  [ ! -e res/faults ] || fail "the sweep folder was made before the cache was found unwritable"
+  ;;
+
+sigterm_figures)
+  # SIGTERM while the figures are drawn stops the plot script at once: a fake repository whose
+  # scripts/plot_figures.py sleeps, so the figure phase is long.
+  [ -x /usr/bin/python3 ] || skip "no /usr/bin/python3 to draw figures with"
+  mkdir -p repo/scripts repo/sweeps
+  cat >repo/scripts/plot_figures.py <<'PYEOF'
+import os, sys, time
+open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").write(str(os.getpid()))
+time.sleep(60)
+PYEOF
+  write_sweep repo/sweeps/faults.json faults 16
+  "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
+  pid=$!
+  for _ in $(seq 1 3000); do [ -s repo/scripts/plot.pid ] && break; sleep 0.02; done
+  [ -s repo/scripts/plot.pid ] || { kill -KILL $pid; fail "the plot script never started"; }
+  plot=$(cat repo/scripts/plot.pid)
+  t0=$(now_ns)
+  kill -TERM "$pid"
+  wait "$pid"
+  rc=$?
+  ms=$(( ($(now_ns) - t0) / 1000000 ))
+  note "SIGTERM during the figures -> exit status $rc after ${ms} ms"
+  [ "$rc" -eq 143 ] || fail "exit status $rc, expected 143"
+  [ "$ms" -le 2000 ] || fail "took ${ms} ms: the plot script was waited for"
+  sleep 0.2
+  ! kill -0 "$plot" 2>/dev/null || { kill -KILL "$plot"; fail "the plot script (pid $plot) still runs"; }
+  [ -f res/faults/table.csv ] || fail "the table, written before the figures, is missing"
+  ;;
+
+deep_json)
+  # A sweep file nested 100000 deep: a clear error (exit 2), no crash, nothing written. The bound
+  # is parse_json_text's (io/json_text.h), which every reader of sweeps, merges and the cache uses.
+  "$PY" -c "print('{\"name\": \"deep\", \"base\": ' + '[' * 100000 + ']' * 100000 + '}')" >deep.json
+  "$BIN" sweep deep.json --results res >run1.log 2>&1
+  rc=$?
+  note "100000-deep sweep file -> exit status $rc: $(grep -m1 -i error run1.log)"
+  [ "$rc" -eq 2 ] || fail "exit status $rc, expected 2"
+  grep -q "deep.json" run1.log || fail "the message does not name the file"
+  [ ! -e res ] || fail "something was written"
+  mkdir shard
+  "$BIN" merge shard --into res/deep --sweep deep.json >run2.log 2>&1
+  [ $? -eq 2 ] || fail "merge --sweep with the deep file did not exit 2"
+  [ ! -e res ] || fail "merge wrote something"
   ;;
 
 unwritable_output)
@@ -228,10 +493,10 @@ full_disk)
   [ "$rc" -eq 1 ] || [ "$rc" -eq 2 ] || fail "exit status $rc on a full disk, expected 1 (or 2)"
   grep -qi "no space left" run1.log || fail "the message does not say the disk is full"
   grep -q "small/" run1.log || fail "the message does not name the file"
-  kept=$(count_jobs small/faults/jobs)
-  note "$kept of $JOBS_TOTAL jobs written before the disk filled"
-  [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the file system did not fill: make it smaller"
-  check_job_files_valid small/faults/jobs
+  kept=$(count_blocks small)
+  note "$kept of $BLOCKS_TOTAL blocks written before the disk filled"
+  [ "$kept" -lt "$BLOCKS_TOTAL" ] || fail "the file system did not fill: make it smaller"
+  check_blocks_parse small
   [ -z "$(find small -name '*.tmp.*')" ] || fail "temporary files left: $(find small -name '*.tmp.*')"
   [ ! -f small/faults/table.csv ] || "$PY" -c "import csv,sys; list(csv.reader(open('small/faults/table.csv')))" ||
     fail "a half-written table"
@@ -239,7 +504,7 @@ full_disk)
 
 readonly_mid_sweep)
   # The results folder becomes unwritable mid-sweep (a tmpfs remounted read-only: chmod does not
-  # stop root): a clear error naming the file, every job written before stays valid, and once the
+  # stop root): a clear error naming the file, every block written before stays valid, and once the
   # folder is writable again the sweep resumes to the uninterrupted table.
   write_sweep faults.json faults 256
   mkdir disk
@@ -247,7 +512,7 @@ readonly_mid_sweep)
   MOUNTED=$WORK/disk
   "$BIN" sweep faults.json --results disk --no-figures >run1.log 2>&1 &
   pid=$!
-  wait_first_job disk/faults/jobs "$pid" || fail "the sweep ended before its first job was written"
+  wait_first_block disk "$pid" || fail "the sweep ended before its first block was written"
   mount -o remount,ro "$MOUNTED" || skip "cannot remount the tmpfs read-only"
   wait "$pid"
   rc=$?
@@ -255,13 +520,13 @@ readonly_mid_sweep)
   [ "$rc" -eq 1 ] || [ "$rc" -eq 2 ] || fail "exit status $rc, expected 1 (or 2)"
   grep -qi "read-only file system" run1.log || fail "the message does not say the folder is read-only"
   grep -q "disk/" run1.log || fail "the message does not name the file"
-  kept=$(count_jobs disk/faults/jobs)
-  [ "$kept" -lt "$JOBS_TOTAL" ] || fail "the sweep finished before the remount: make it longer"
-  check_job_files_valid disk/faults/jobs
+  kept=$(count_blocks disk)
+  [ "$kept" -lt "$BLOCKS_TOTAL" ] || fail "the sweep finished before the remount: make it longer"
+  check_blocks_parse disk
   mount -o remount,rw "$MOUNTED" || fail "cannot remount the tmpfs read-write"
   reference_table faults.json
   "$BIN" sweep faults.json --results disk --no-figures >run2.log 2>&1 || fail "resume failed"
-  grep -q "$kept already done" run2.log || fail "resume did not reuse the $kept finished jobs"
+  expect_plan run2.log "$kept" $((BLOCKS_TOTAL - kept))
   cmp ref/faults/table.csv disk/faults/table.csv || fail "resumed table differs from the uninterrupted one"
   ;;
 

@@ -2,9 +2,10 @@
 # Runs tests/mpi/mpi_tiny.json through the real `platoon` and checks that every way of spreading it
 # writes the same table.csv, byte for byte, as one plain process:
 #   ranks:  mpirun with 1, 2 and 3 ranks; a rerun computes nothing (cache); a sweep half done by a
-#           shard is finished by 3 ranks (resume with another K)
+#           shard is finished by 3 ranks (resume with another K); a job that fails on a rank fails
+#           alone, and the sweep exits 1 with the other jobs in the table
 #   shards: --shard i/3 into three folders, then `platoon merge`; a missing shard is an error
-#   interrupt: SIGTERM to mpirun -np 2 once a job is stored, then resumed by mpirun -np 3
+#   interrupt: SIGTERM to mpirun -np 2 once a block is stored, then resumed by mpirun -np 3
 # Usage: mpi_sweep_test.sh ranks|shards|interrupt PLATOON SOURCE_DIR [MPIRUN]
 set -euo pipefail
 
@@ -18,8 +19,8 @@ name=mpi_tiny
 work=$(mktemp -d "${TMPDIR:-/tmp}/platoon_mpi_test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-# 4 chunks per job, so a job is split across ranks; one thread per process (2 shared cores).
-export PLATOON_CHUNK_SAMPLES=64 OMP_NUM_THREADS=1
+# One thread per process (2 shared cores): each rank computes one block at a time.
+export OMP_NUM_THREADS=1
 # Open MPI in containers: no ptrace-based single copy, no warnings about it.
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
 
@@ -57,8 +58,11 @@ same_table() { # results_dir label
 if [[ $mode == interrupt ]]; then
   sweep=$src/tests/mpi/mpi_interrupt.json
   name=mpi_interrupt
-  export PLATOON_CHUNK_SAMPLES=500
 fi
+
+count_blocks() { # results_dir
+  find "$1/.cache/blocks" -name '*.json' ! -name '*.tmp.*' 2>/dev/null | wc -l
+}
 
 sweep_plain "$work/plain"
 [[ $mode == interrupt || $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] || fail "expected 4 jobs x 2 D0 rows"
@@ -77,12 +81,25 @@ ranks)
   # resume with another K: half the jobs done by one process, the rest by 3 ranks
   sweep_plain "$work/resume" --shard 0/2
   sweep_mpi 3 "$work/resume"
-  grep -q "2 to run, 2 already done" "$work/log" || fail "resume did not reuse the finished jobs: $(cat "$work/log")"
+  grep -q "12 reused, 0 to extend, 12 to compute" "$work/log" ||
+    fail "resume did not reuse the finished blocks: $(cat "$work/log")"
   same_table "$work/resume" "resumed by mpirun -np 3"
+  # a job failing on whichever rank computes it: the others finish, the exit status says so
+  bad=$("$platoon" sweep "$sweep" --dry-run 2>/dev/null | awk '$1 == 2 {print $2}')
+  [[ -n $bad ]] || fail "no id for job 2 in the dry run"
+  if PLATOON_TEST_FAIL_JOB=$bad "$mpirun" --allow-run-as-root --oversubscribe --bind-to none -np 3 \
+    "$platoon" sweep "$sweep" --results "$work/failing" --no-figures 2>"$work/log"; then
+    fail "a sweep with a failing job exited 0"
+  fi
+  grep -q "job 2 .* failed: injected fault" "$work/log" || fail "the failing job is not named: $(cat "$work/log")"
+  [[ $(grep -c "^$bad," "$work/failing/$name/table.csv") -eq 0 ]] || fail "the failed job is in the table"
+  [[ $(wc -l <"$work/failing/$name/table.csv") -eq 7 ]] || fail "the other 3 jobs are not all in the table"
+  echo "ok: a job failing under MPI fails alone"
   ;;
 shards)
   for i in 0 1 2; do sweep_plain "$work/shard$i" --shard "$i/3"; done
-  "$platoon" --log-level error merge "$work/shard0" "$work/shard1/$name" "$work/shard2/$name/jobs" \
+  [[ ! -e $work/shard0/$name ]] || fail "a shard wrote a sweep folder"
+  "$platoon" --log-level error merge "$work/shard0" "$work/shard1/.cache" "$work/shard2/.cache/blocks" \
     --into "$work/merged/$name" --sweep "$sweep" --no-figures
   same_table "$work/merged" "3 shards merged"
   if "$platoon" --log-level off merge "$work/shard0" "$work/shard1" --into "$work/partial/$name" \
@@ -93,24 +110,24 @@ shards)
   echo "ok: merge without a shard fails"
   ;;
 interrupt)
-  jobs=$work/cut/$name/jobs
   "$mpirun" --allow-run-as-root --oversubscribe --bind-to none -np 2 \
     "$platoon" sweep "$sweep" --results "$work/cut" --no-figures 2>"$work/cut.log" &
   pid=$!
-  for _ in $(seq 600); do # up to 60 s for the first job
-    if compgen -G "$jobs/*.json" >/dev/null; then break; fi
+  for _ in $(seq 600); do # up to 60 s for the first blocks
+    (($(count_blocks "$work/cut") >= 4)) && break
     sleep 0.1
   done
   kill -TERM "$pid"
   if wait "$pid"; then fail "mpirun finished before the signal: make the sweep longer"; fi
   [[ ${KEEP_LOG:-} ]] && cp "$work/cut.log" "$KEEP_LOG"
-  done_jobs=$(find "$jobs" -name '*.json' | wc -l)
-  ((done_jobs >= 1 && done_jobs < 6)) || fail "expected some but not all of 6 jobs stored, found $done_jobs"
-  if find "$jobs" "$work/cut/.cache/jobs" -name '.*' | grep -q .; then fail "temporary files left behind"; fi
-  echo "ok: interrupted with $done_jobs of 6 jobs stored"
+  done_blocks=$(count_blocks "$work/cut")
+  ((done_blocks >= 1 && done_blocks < 108)) || fail "expected some but not all of 108 blocks stored, found $done_blocks"
+  [[ ! -e $work/cut/$name/table.csv ]] || fail "the interrupted run wrote a table"
+  echo "ok: interrupted with $done_blocks of 108 blocks stored"
   sweep_mpi 3 "$work/cut"
-  grep -q "$((6 - done_jobs)) to run, $done_jobs already done" "$work/log" ||
-    fail "the resumed run did not reuse the stored jobs: $(cat "$work/log")"
+  grep -q ": $done_blocks reused, 0 to extend, $((108 - done_blocks)) to compute" "$work/log" ||
+    fail "the resumed run did not reuse the stored blocks: $(cat "$work/log")"
+  if find "$work/cut" -name "*.tmp.*" | grep -q .; then fail "temporary files left behind: $(find "$work/cut" -name "*.tmp.*")"; fi
   same_table "$work/cut" "resumed by mpirun -np 3"
   ;;
 *) fail "unknown mode $mode" ;;
