@@ -194,9 +194,10 @@ int run(const SweepFlags& f) {
   log_run(plan, run);
   const int failed = run.failures.empty() ? 0 : 1;
   if (!sweep_outputs) {
-    log->info("shard {}/{}: {} job(s) done, blocks in {}; `platoon merge` (or the sweep without "
-              "--shard on the same --results) writes the table",
-              shard->first, shard->second, run.records.size(), layout.blocks_dir().string());
+    log->info(
+        "shard {}/{}: {} job(s) done, blocks in {}; `platoon merge` (or the sweep without "
+        "--shard on the same --results) writes the table",
+        shard->first, shard->second, run.records.size(), layout.blocks_dir().string());
     return failed;
   }
   agg.failures = run.failures;
@@ -207,9 +208,10 @@ int run(const SweepFlags& f) {
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (failed)
-    log->error("sweep {}: {} of {} job(s) failed (named above and in {}); the table holds the "
-               "others; a rerun computes only what is missing",
-               spec.name, run.failures.size(), plan.jobs.size(), out.summary_json.string());
+    log->error(
+        "sweep {}: {} of {} job(s) failed (named above and in {}); the table holds the "
+        "others; a rerun computes only what is missing",
+        spec.name, run.failures.size(), plan.jobs.size(), out.summary_json.string());
   return failed ? 1 : rc;
 }
 

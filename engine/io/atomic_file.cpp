@@ -159,12 +159,12 @@ void ensure_directory_can_be_made(const fs::path& path) {
         ensure_writable_directory(p.string());
       } catch (const ValidationError& e) {
         if (p == path) throw;
-        throw ValidationError(fmt::format("output folder {} cannot be made: {}", path.string(),
-                                          e.what()));
+        throw ValidationError(
+            fmt::format("output folder {} cannot be made: {}", path.string(), e.what()));
       }
       return;
     }
-    if (errno != ENOENT)
+    if (errno != ENOENT && errno != ENOTDIR)  // ENOTDIR: a file above it, found further up
       throw ValidationError(fmt::format("output folder {} cannot be used: {}: {}", path.string(),
                                         p.string(), std::strerror(errno)));
     const fs::path parent = p.has_relative_path() ? p.parent_path() : p;

@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include "core/version.h"
-#include "sweep/cache_layout.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
+#include "sweep/cache_layout.h"
 #include "sweep/job_file.h"
 #include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
@@ -89,8 +89,8 @@ Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOpti
   std::string why;
   const auto text = read_regular_file(*ref, std::size_t{1} << 24, &why);
   if (!text) {
-    sweep_log().warn("table1_comparison: {} {}; the comparison with the paper is skipped",
-                     out.file, why);
+    sweep_log().warn("table1_comparison: {} {}; the comparison with the paper is skipped", out.file,
+                     why);
     return out;
   }
   out.document = parse_json_text(*text, out.file);

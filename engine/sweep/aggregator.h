@@ -37,9 +37,9 @@ struct Table1Reference {
 struct AggregateOptions {
   std::filesystem::path sweep_file;  //!< to find ../shared/reference from the repository
   std::optional<std::filesystem::path> reference_file;  //!< overrides find_reference_file
-  std::optional<Table1Reference> reference;  //!< read already (load_table1_reference)
-  std::vector<JobFailure> failures;          //!< jobs that failed, recorded in summary.json
-  std::optional<RunInfo> run;                //!< the run's facts; stamped now when absent
+  std::optional<Table1Reference> reference;             //!< read already (load_table1_reference)
+  std::vector<JobFailure> failures;  //!< jobs that failed, recorded in summary.json
+  std::optional<RunInfo> run;        //!< the run's facts; stamped now when absent
 };
 
 //! Finds and reads the reference the sweep's table1_comparison needs (none when it asks for no

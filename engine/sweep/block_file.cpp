@@ -34,10 +34,12 @@ std::string records_disagree(const std::vector<SampleRecord>& records, const Tal
   }
   if (static_cast<std::int64_t>(records.size()) != t.samples)
     return fmt::format("{} records for {} samples", records.size(), t.samples);
-  if (collided != t.collided) return fmt::format("{} colliding records, the tally {}", collided, t.collided);
+  if (collided != t.collided)
+    return fmt::format("{} colliding records, the tally {}", collided, t.collided);
   if (collisions != t.collisions)
     return fmt::format("records count {} collisions, the tally {}", collisions, t.collisions);
-  if (squares != t.collisions_sq) return "the records' squared collision counts differ from the tally's";
+  if (squares != t.collisions_sq)
+    return "the records' squared collision counts differ from the tally's";
   if (!(severity == t.severity)) return "the records' severities do not sum to the tally's";
   return "";
 }
@@ -54,19 +56,20 @@ std::string document_checksum(const nlohmann::json& doc) {
 }
 
 std::string block_to_text(const Block& b) {
-  nlohmann::json doc = {{"format", kFormat},
-                        {"layout_version", kCacheLayoutVersion},
-                        {"schema_version", kSchemaVersion},
-                        {"model_version", kModelVersion},
-                        {"unit_id", b.unit_id},
-                        {"unit", b.unit},
-                        {"D0", b.D0_mps2},
-                        {"block", b.index},
-                        {"first", b.first()},
-                        {"count", b.count},
-                        {"tally", tally_to_json(b.tally)},
-                        {"records", {{"encoding", kEncoding}, {"data", encode_sample_records(b.records)}}},
-                        {"provenance", b.provenance}};
+  nlohmann::json doc = {
+      {"format", kFormat},
+      {"layout_version", kCacheLayoutVersion},
+      {"schema_version", kSchemaVersion},
+      {"model_version", kModelVersion},
+      {"unit_id", b.unit_id},
+      {"unit", b.unit},
+      {"D0", b.D0_mps2},
+      {"block", b.index},
+      {"first", b.first()},
+      {"count", b.count},
+      {"tally", tally_to_json(b.tally)},
+      {"records", {{"encoding", kEncoding}, {"data", encode_sample_records(b.records)}}},
+      {"provenance", b.provenance}};
   doc["checksum"] = document_checksum(doc);
   return compact(doc) + "\n";
 }
@@ -90,7 +93,8 @@ std::optional<Block> block_from_text(const std::string& text, const std::string&
     return it->get<std::int64_t>();
   };
   if (int_of("layout_version") != kCacheLayoutVersion)
-    return fail(fmt::format("has another cache layout version (this tool writes {})", kCacheLayoutVersion));
+    return fail(
+        fmt::format("has another cache layout version (this tool writes {})", kCacheLayoutVersion));
   if (int_of("schema_version") != kSchemaVersion)
     return fail(fmt::format("has another schema version (this tool writes {})", kSchemaVersion));
   if (int_of("model_version") != kModelVersion)

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "sweep/cache_layout.h"
 #include "stats/sample_record.h"
 #include "stats/tally.h"
+#include "sweep/cache_layout.h"
 
 namespace platoon {
 
@@ -32,13 +32,13 @@ namespace platoon {
 inline constexpr std::size_t kMaxBlockFileBytes = std::size_t{64} << 20;
 
 struct Block {
-  std::string unit_id;          //!< sweep/job_id.h
-  nlohmann::json unit;          //!< the unit's identity JSON (unit_identity_json)
-  double D0_mps2 = 0;           //!< the leader's deceleration
-  std::int64_t index = 0;       //!< b: samples from b kBlockSamples
-  std::int64_t count = 0;       //!< samples held, 1..kBlockSamples (the first `count` of the block)
-  Tally tally;                  //!< of those samples
-  std::vector<SampleRecord> records;  //!< one per sample, in sample order
+  std::string unit_id;     //!< sweep/job_id.h
+  nlohmann::json unit;     //!< the unit's identity JSON (unit_identity_json)
+  double D0_mps2 = 0;      //!< the leader's deceleration
+  std::int64_t index = 0;  //!< b: samples from b kBlockSamples
+  std::int64_t count = 0;  //!< samples held, 1..kBlockSamples (the first `count` of the block)
+  Tally tally;             //!< of those samples
+  std::vector<SampleRecord> records;                     //!< one per sample, in sample order
   nlohmann::json provenance = nlohmann::json::object();  //!< who computed it (not checked)
 
   std::int64_t first() const { return block_first(index); }

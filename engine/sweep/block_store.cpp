@@ -81,9 +81,10 @@ void BlockStore::make_room(const fs::path& target) const {
     const fs::path aside = target.string() + fmt::format(".not-a-block-{}", ::getpid());
     fs::rename(target, aside, ec);
     if (ec)
-      throw std::runtime_error(fmt::format("{} is a folder where a block file belongs, and it "
-                                           "cannot be moved aside: {}",
-                                           target.string(), ec.message()));
+      throw std::runtime_error(
+          fmt::format("{} is a folder where a block file belongs, and it "
+                      "cannot be moved aside: {}",
+                      target.string(), ec.message()));
     sweep_log().warn("{} was a folder where a block file belongs: moved aside to {}",
                      target.string(), aside.string());
   }

@@ -7,9 +7,9 @@
 //! A unit is an experiment without its sample count and D0 list (io/experiment_json.h,
 //! unit_identity_json). Its samples at one D0 are cut into fixed blocks: block b holds samples
 //! [b kBlockSamples, (b + 1) kBlockSamples). Samples are keyed by their index (core/rng.h) and
-//! tallies are exact (stats/tally.h), so the blocks of any n are the blocks of every other n: raising
-//! n computes only the blocks (or the end of the last block) that are missing, and adding a D0
-//! computes only that D0.
+//! tallies are exact (stats/tally.h), so the blocks of any n are the blocks of every other n:
+//! raising n computes only the blocks (or the end of the last block) that are missing, and adding a
+//! D0 computes only that D0.
 
 #include <algorithm>
 #include <cstdint>
@@ -30,7 +30,9 @@ inline constexpr std::int64_t blocks_for(std::int64_t n) {
 }
 
 //! First sample of block b.
-inline constexpr std::int64_t block_first(std::int64_t b) { return b * kBlockSamples; }
+inline constexpr std::int64_t block_first(std::int64_t b) {
+  return b * kBlockSamples;
+}
 
 //! Samples of block b that lie in [0, n): kBlockSamples, less for the last block, 0 past it.
 inline constexpr std::int64_t block_count_within(std::int64_t b, std::int64_t n) {

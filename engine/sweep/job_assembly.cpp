@@ -10,8 +10,8 @@ namespace platoon {
 
 void PointAssembly::add(std::int64_t begin, std::int64_t end, Tally tally) {
   if (begin < done_ || end <= begin)
-    throw std::logic_error(fmt::format("samples {}..{} arrived after {} were merged", begin, end,
-                                       done_));
+    throw std::logic_error(
+        fmt::format("samples {}..{} arrived after {} were merged", begin, end, done_));
   const auto next = early_.lower_bound(begin);
   if ((next != early_.end() && next->first < end) ||
       (next != early_.begin() && std::prev(next)->second.first > begin))
@@ -42,10 +42,10 @@ std::vector<SampleRecord> load_sample_records(const BlockStore& store, const Swe
     const std::optional<Block> block = store.find(job.id, job.unit, D0, b, &why);
     const std::int64_t need = block_count_within(b, samples);
     if (!block || block->count < need)
-      throw std::runtime_error(fmt::format(
-          "{}: {} (samples {}..{} of job {} at D0 = {} are needed)",
-          store.file(job.id, D0, b).string(), block ? "holds too few samples" : why,
-          block_first(b), block_first(b) + need - 1, job.id, D0));
+      throw std::runtime_error(
+          fmt::format("{}: {} (samples {}..{} of job {} at D0 = {} are needed)",
+                      store.file(job.id, D0, b).string(), block ? "holds too few samples" : why,
+                      block_first(b), block_first(b) + need - 1, job.id, D0));
     out.insert(out.end(), block->records.begin(), block->records.begin() + need);
   }
   return out;

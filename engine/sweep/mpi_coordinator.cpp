@@ -58,9 +58,8 @@ class Coordinator {
       control_.threads = 1;
       control_.cancel = options_.cancel;
       const BlockCompute compute = options_.compute ? options_.compute : compute_block_task;
-      local_.emplace(threads, [this, compute](const BlockTask& t) {
-        return compute(plan_, t, control_);
-      });
+      local_.emplace(threads,
+                     [this, compute](const BlockTask& t) { return compute(plan_, t, control_); });
       threads_total_ += threads;
     }
     serve();
@@ -71,8 +70,7 @@ class Coordinator {
     info.threads = threads_total_;
     SweepRunSummary summary = work_.summary();
     stamp_records(summary, info, {{"mpi_ranks", ranks_.size()}});
-    summary.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return summary;
   }
 

@@ -21,8 +21,12 @@ std::string plan_fingerprint(const SweepPlan& plan) {
 }
 
 std::array<std::int64_t, 6> task_message(const BlockTask& t) {
-  return {static_cast<std::int64_t>(t.id), static_cast<std::int64_t>(t.job),
-          static_cast<std::int64_t>(t.point), t.block, t.have, t.count};
+  return {static_cast<std::int64_t>(t.id),
+          static_cast<std::int64_t>(t.job),
+          static_cast<std::int64_t>(t.point),
+          t.block,
+          t.have,
+          t.count};
 }
 
 BlockTask task_from_message(const std::array<std::int64_t, 6>& m) {

@@ -38,9 +38,10 @@ void ResultLayout::check_owner(const std::string& owner, bool take_over) const {
   if (!text) {
     if (why == "missing") return;
     if (take_over) return;
-    throw ValidationError(fmt::format("{} {}: cannot tell which sweep file the folder belongs "
-                                      "to; remove it or pass --force",
-                                      owner_file().string(), why));
+    throw ValidationError(
+        fmt::format("{} {}: cannot tell which sweep file the folder belongs "
+                    "to; remove it or pass --force",
+                    owner_file().string(), why));
   }
   std::string recorded;
   try {

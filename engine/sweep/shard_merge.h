@@ -20,7 +20,7 @@ namespace platoon {
 
 //! Blocks of one (job, D0) that no folder holds.
 struct MissingBlocks {
-  std::size_t job = 0;    //!< into SweepPlan::jobs
+  std::size_t job = 0;  //!< into SweepPlan::jobs
   double D0_mps2 = 0;
   std::int64_t blocks = 0;  //!< how many
 };

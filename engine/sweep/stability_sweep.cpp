@@ -15,14 +15,13 @@
 
 #include "core/version.h"
 #include "io/atomic_file.h"
-#include "kernel/simulate.h"
-#include "sweep/figure_script.h"
-#include "io/stability_json.h"
 #include "io/provenance.h"
+#include "io/stability_json.h"
+#include "kernel/simulate.h"
 #include "model/validation_error.h"
 #include "stability/string_stability_region.h"
 #include "stability/transfer_function.h"
-
+#include "sweep/figure_script.h"
 
 namespace platoon {
 
@@ -344,8 +343,8 @@ void run_stability_sweep(const json& sweep, const std::string& sweep_file, const
           "scripts/plot_fig4.py not found (set StabilitySweepOptions::source_dir or "
           "$PLATOON_SOURCE_DIR)";
     } else {
-      const int rc = run_program({options.python, script.string(), out_dir.string()},
-                                 options.cancel);
+      const int rc =
+          run_program({options.python, script.string(), out_dir.string()}, options.cancel);
       if (rc == kProgramCancelled) throw Cancelled();
       if (rc != 0)
         plot_error = fmt::format("{} {} {} exited with status {}", options.python, script.string(),

@@ -27,7 +27,7 @@ struct StabilitySweepOptions {
   bool plot = true;                  //!< run the figure script after the data files
   std::filesystem::path source_dir;  //!< repository root holding scripts/; empty: search upwards
                                      //!< from the sweep file, then $PLATOON_SOURCE_DIR, then cwd
-  std::string python = "/usr/bin/python3";  //!< interpreter for the figure script
+  std::string python = "/usr/bin/python3";    //!< interpreter for the figure script
   const std::atomic<bool>* cancel = nullptr;  //!< when set, the figure script is stopped and
                                               //!< Cancelled thrown
 };

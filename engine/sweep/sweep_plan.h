@@ -32,9 +32,10 @@ struct SweepPlan {
   std::int64_t total_samples() const;
 };
 
-//! Most jobs a sweep may expand into. Found while fuzzing the planner (issue 4): a hand-built 1.2 KB
-//! file with 12 axes of 10 values asked for 10^12 jobs; the planner grew to 24 GB (deaf to SIGINT)
-//! until the OOM killer stopped it. Now it is a ValidationError before anything is expanded.
+//! Most jobs a sweep may expand into. Found while fuzzing the planner (issue 4): a hand-built 1.2
+//! KB file with 12 axes of 10 values asked for 10^12 jobs; the planner grew to 24 GB (deaf to
+//! SIGINT) until the OOM killer stopped it. Now it is a ValidationError before anything is
+//! expanded.
 inline constexpr std::size_t kMaxSweepJobs = 100000;
 
 //! Expands the sweep; every job's experiment is read and validated (errors name the axis or group

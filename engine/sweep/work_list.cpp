@@ -41,7 +41,8 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
   return out;
 }
 
-std::vector<std::size_t> selected_jobs(const SweepPlan& plan, const std::vector<std::size_t>& only) {
+std::vector<std::size_t> selected_jobs(const SweepPlan& plan,
+                                       const std::vector<std::size_t>& only) {
   if (!only.empty()) return only;
   std::vector<std::size_t> all(plan.jobs.size());
   std::iota(all.begin(), all.end(), std::size_t{0});
@@ -56,7 +57,8 @@ WorkList::WorkList(const SweepPlan& plan, std::vector<std::size_t> jobs, const B
     const SweepJob& sj = plan_.jobs.at(j);
     Job job;
     job.index = j;
-    job.points.assign(sj.experiment.D0_mps2.size(), Point{PointAssembly(sj.experiment.scenario.followers)});
+    job.points.assign(sj.experiment.D0_mps2.size(),
+                      Point{PointAssembly(sj.experiment.scenario.followers)});
     slot_[j] = jobs_.size();
     jobs_.push_back(std::move(job));
   }

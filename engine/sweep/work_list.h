@@ -37,13 +37,13 @@
 namespace platoon {
 
 struct BlockTask {
-  std::size_t id = 0;       //!< unique within its work list
-  std::size_t job = 0;      //!< index into SweepPlan::jobs
-  std::size_t point = 0;    //!< index into the job's D0 list
-  std::int64_t block = 0;   //!< b
-  std::int64_t have = 0;    //!< samples of the block that are not computed (already stored)
-  std::int64_t count = 0;   //!< samples the block holds when done (1..kBlockSamples)
-  bool store = true;        //!< false: the cache holds a longer block; this one is not written
+  std::size_t id = 0;      //!< unique within its work list
+  std::size_t job = 0;     //!< index into SweepPlan::jobs
+  std::size_t point = 0;   //!< index into the job's D0 list
+  std::int64_t block = 0;  //!< b
+  std::int64_t have = 0;   //!< samples of the block that are not computed (already stored)
+  std::int64_t count = 0;  //!< samples the block holds when done (1..kBlockSamples)
+  bool store = true;       //!< false: the cache holds a longer block; this one is not written
 
   std::int64_t begin() const { return block_first(block) + have; }  //!< first sample to compute
   std::int64_t samples() const { return count - have; }             //!< samples to compute

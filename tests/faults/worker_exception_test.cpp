@@ -12,11 +12,11 @@
 #include <string>
 
 #include "io/json_text.h"
+#include "support/temp_dir.h"
 #include "sweep/block_store.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
-#include "support/temp_dir.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;

@@ -1,12 +1,15 @@
 #include "io/atomic_file.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "io/provenance.h"
 #include "model/validation_error.h"
 
 using namespace platoon;
@@ -71,5 +74,73 @@ TEST_CASE("atomic file: failures name the path", "[io]") {
   CHECK(parent_directory("a/b/c.json") == "a/b");
   CHECK(parent_directory("c.json") == ".");
   CHECK(parent_directory("/c.json") == "/");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("atomic file: a folder to be made is checked without making it", "[io]") {
+  const fs::path dir = temp_dir();
+  CHECK_NOTHROW(ensure_directory_can_be_made(dir / "a" / "b" / "c"));
+  CHECK_FALSE(fs::exists(dir / "a"));
+  std::ofstream((dir / "file").string()) << "x";
+  CHECK_THROWS_WITH(ensure_directory_can_be_made(dir / "file" / "sub"),
+                    Catch::Contains("is not a folder"));
+  CHECK_THROWS_AS(ensure_directory_can_be_made(dir / "file"), ValidationError);
+  if (geteuid() != 0) {
+    fs::create_directory(dir / "ro");
+    fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    CHECK_THROWS_WITH(ensure_directory_can_be_made(dir / "ro" / "x" / "y"),
+                      Catch::Contains("not writable"));
+    CHECK_FALSE(fs::exists(dir / "ro" / "x"));
+    fs::permissions(dir / "ro", fs::perms::owner_all);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("atomic file: temporaries name their writer; only a gone writer's are removed", "[io]") {
+  const fs::path dir = temp_dir();
+  const fs::path target = dir / "0.json";
+  write_file_atomically(target.string(), "block\n", Durability::unflushed);
+  CHECK(slurp(target) == "block\n");
+  // This process's own temporary (a write in progress) stays; a dead writer's goes; an old-style
+  // name goes once it is old.
+  std::string host = host_name();
+  for (char& c : host)
+    if (c == '.' || c == '/' || c == ' ') c = '_';
+  const fs::path mine = dir / ("0.json.tmp." + host + "." + std::to_string(getpid()) + ".aaaaaa");
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  const fs::path dead = dir / ("0.json.tmp." + host + "." + std::to_string(child) + ".bbbbbb");
+  const fs::path old_style = dir / "1.json.tmp.cccccc";
+  const fs::path other_host = dir / "2.json.tmp.elsewhere.1.dddddd";
+  for (const auto& p : {mine, dead, old_style, other_host}) std::ofstream(p.string()) << "partial";
+  CHECK(is_temporary_name(dead.filename().string()));
+  CHECK_FALSE(is_temporary_name("0.json"));
+  CHECK(remove_stale_temporaries(dir) == 1);
+  CHECK(fs::exists(mine));
+  CHECK_FALSE(fs::exists(dead));
+  CHECK(fs::exists(old_style));  // young: its writer may be at work on another machine
+  CHECK(fs::exists(other_host));
+  fs::last_write_time(old_style, fs::file_time_type::clock::now() - std::chrono::hours(2));
+  fs::last_write_time(other_host, fs::file_time_type::clock::now() - std::chrono::hours(2));
+  CHECK(remove_stale_temporaries(dir) == 2);
+  CHECK(fs::exists(mine));
+  CHECK(fs::exists(target));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("atomic file: publishing links or copies a file into place", "[io]") {
+  const fs::path dir = temp_dir();
+  write_file_atomically((dir / "a").string(), "content");
+  publish_file_atomically(dir / "a", dir / "b");
+  CHECK(slurp(dir / "b") == "content");
+  CHECK(fs::equivalent(dir / "a", dir / "b"));
+  publish_file_atomically(dir / "a", dir / "b");  // already the same file: nothing to do
+  CHECK_THROWS_WITH(publish_file_atomically(dir / "missing", dir / "c"),
+                    Catch::Contains("missing"));
+  int entries = 0;
+  for (auto it = fs::directory_iterator(dir); it != fs::directory_iterator(); ++it) ++entries;
+  CHECK(entries == 2);
   fs::remove_all(dir);
 }

@@ -18,13 +18,13 @@ using namespace platoon;
 namespace {
 
 SweepPlan tiny_plan(std::int64_t seed) {
-  const nlohmann::json j = {{"name", "transport"},
-                            {"base", {{"coordination", "cacc"}, {"d", 2}, {"T", 5}, {"h", 0.01}}},
-                            {"axes",
-                             {{{"field", "followers"}, {"values", {3, 6}}},
-                              {{"field", "D0"}, {"values", {6.25, 9.25}}}}},
-                            {"samples", 700},
-                            {"seed", seed}};
+  const nlohmann::json j = {
+      {"name", "transport"},
+      {"base", {{"coordination", "cacc"}, {"d", 2}, {"T", 5}, {"h", 0.01}}},
+      {"axes",
+       {{{"field", "followers"}, {"values", {3, 6}}}, {{"field", "D0"}, {"values", {6.25, 9.25}}}}},
+      {"samples", 700},
+      {"seed", seed}};
   return plan_sweep(sweep_from_json(j, "mpi_transport_test"));
 }
 

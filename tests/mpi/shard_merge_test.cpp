@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/temp_dir.h"
 #include "sweep/block_store.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
-#include "support/temp_dir.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;
@@ -95,7 +95,8 @@ TEST_CASE("merge_shard_outputs gathers shards written in different folders") {
     // by rewriting it as a block of job 1: the same samples with other numbers.
     const BlockStore theirs = BlockStore::of_results(b);
     std::string why;
-    Block other = *BlockStore::of_results(a).find(plan.jobs[0].id, plan.jobs[0].unit, 7.25, 0, &why);
+    Block other =
+        *BlockStore::of_results(a).find(plan.jobs[0].id, plan.jobs[0].unit, 7.25, 0, &why);
     other.unit_id = plan.jobs[1].id;
     other.unit = plan.jobs[1].unit;
     const fs::path c = tmp.path / "c";

@@ -52,12 +52,8 @@ std::string why_not(const std::string& text) {
 }  // namespace
 
 TEST_CASE("sample records: varint and zigzag round trip, a few bytes each", "[sweep][block]") {
-  std::vector<SampleRecord> r = {{0, 0},
-                                 {1, 5497558138880},  // 5 m/s
-                                 {3, -1},
-                                 {2, INT64_MAX},
-                                 {1, INT64_MIN},
-                                 {INT32_MAX, 1}};
+  std::vector<SampleRecord> r = {{0, 0},  {1, 5497558138880},  // 5 m/s
+                                 {3, -1}, {2, INT64_MAX},     {1, INT64_MIN}, {INT32_MAX, 1}};
   CHECK(decode_sample_records(encode_sample_records(r), r.size()) == r);
   CHECK(pack_sample_records({{0, 0}}).size() == 1);
   CHECK(pack_sample_records({{1, 5497558138880}}).size() == 1 + 7);
@@ -65,7 +61,7 @@ TEST_CASE("sample records: varint and zigzag round trip, a few bytes each", "[sw
   const std::string bytes = pack_sample_records(r);
   CHECK_THROWS(unpack_sample_records(bytes, r.size() + 1));                     // truncated
   CHECK_THROWS(unpack_sample_records(bytes + std::string(1, '\0'), r.size()));  // trailing
-  CHECK_THROWS(unpack_sample_records(std::string("\x80\x00", 2), 1));          // overlong
+  CHECK_THROWS(unpack_sample_records(std::string("\x80\x00", 2), 1));           // overlong
   CHECK_THROWS(pack_sample_records({{0, 3}}));  // a severity without a collision
   CHECK_THROWS(pack_sample_records({{-1, 0}}));
   for (const std::string bad : {"A", "AB=C", "A===", "AB*=", "AB=="})

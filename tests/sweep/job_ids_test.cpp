@@ -55,10 +55,9 @@ TEST_CASE("the job ids of the paper's sweeps are pinned", "[sweep][ids]") {
   }
 }
 
-TEST_CASE("a job id does not change with n, the D0 list or a default written out",
-          "[sweep][ids]") {
-  const SweepPlan plan = plan_sweep(
-      load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/paper_fig5-13.json"));
+TEST_CASE("a job id does not change with n, the D0 list or a default written out", "[sweep][ids]") {
+  const SweepPlan plan =
+      plan_sweep(load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/paper_fig5-13.json"));
   const SweepJob& job = plan.jobs[3];
   Experiment e = job.experiment;
   e.samples = 9600;

@@ -27,8 +27,8 @@ const char* kSlowSweep = R"({
 constexpr std::size_t kSlowBlocks = 36;
 
 std::string fmt_reused(std::size_t kept) {
-  return ": " + std::to_string(kept) + " reused, 0 to extend, " + std::to_string(kSlowBlocks - kept) +
-         " to compute";
+  return ": " + std::to_string(kept) + " reused, 0 to extend, " +
+         std::to_string(kSlowBlocks - kept) + " to compute";
 }
 
 //! table.csv without provenance or time columns: it has none, so the whole text is compared.
@@ -136,6 +136,12 @@ TEST_CASE("a bad sweep file exits 2 and writes nothing", "[sweep][command]") {
   CHECK_FALSE(fs::exists(dir.path() / "r"));
   CHECK(run_platoon({"sweep", sweep.string(), "--threads", "0"}, log) == 2);
   CHECK(run_platoon({"sweep", sweep.string(), "--shard", "3/3"}, log) == 2);
+  // A bad stability sweep neither: its folder is made only once the file is read and checked.
+  write_file(sweep, R"({"name": "bad", "kind": "stability", "r": [1], "ka": 0.2, "hw": 0.86,
+                       "tau0": 0.5, "pointt": {"kv": 0.92, "kp": 0.03}})");
+  CHECK(run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log) == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("pointt"));
+  CHECK_FALSE(fs::exists(dir.path() / "r"));
 }
 
 TEST_CASE("the smoke sweep writes its table, summary and figures and a rerun computes nothing",
@@ -237,8 +243,7 @@ TEST_CASE("a sweep read from standard input runs once and is read once", "[sweep
   CHECK_FALSE(fs::exists(dir.path() / "r2"));
 }
 
-TEST_CASE("two sweep files with one name cannot overwrite each other's table",
-          "[sweep][command]") {
+TEST_CASE("two sweep files with one name cannot overwrite each other's table", "[sweep][command]") {
   TempDir dir("owner");
   const fs::path results = dir.path() / "results";
   fs::create_directories(dir.path() / "a");

@@ -221,16 +221,22 @@ TEST_CASE("bad sweep files are errors naming the field and the file", "[sweep][p
        {"outputs[0]", "paper_figs_5_13"}},
       {"samples type", [](json& j) { j["samples"] = "many"; }, {"samples"}},
       {"samples zero", [](json& j) { j["samples"] = 0; }, {"samples", "1..2^40"}},
-      {"samples not whole", [](json& j) { j["samples"] = 16.5; }, {"samples = 16.5", "whole", "1..2^40"}},
+      {"samples not whole",
+       [](json& j) { j["samples"] = 16.5; },
+       {"samples = 16.5", "whole", "1..2^40"}},
       {"samples too large", [](json& j) { j["samples"] = 1099511627777; }, {"samples", "1..2^40"}},
       {"seed negative", [](json& j) { j["seed"] = -1; }, {"seed", "0..2^64 - 1"}},
       {"seed not whole", [](json& j) { j["seed"] = 1.5; }, {"seed", "0..2^64 - 1"}},
       {"seed too large", [](json& j) { j["seed"] = 2e19; }, {"seed", "0..2^64 - 1"}},
       {"samples along an axis",
-       [](json& j) { j["axes"][0] = {{"field", "samples"}, {"values", {100, 200}}}; },
+       [](json& j) {
+         j["axes"][0] = {{"field", "samples"}, {"values", {100, 200}}};
+       },
        {"axes[0].field", "samples", "cannot vary"}},
       {"samples in a group",
-       [](json& j) { j["groups"][0]["fields"] = {"r", "samples", "kp"}; },
+       [](json& j) {
+         j["groups"][0]["fields"] = {"r", "samples", "kp"};
+       },
        {"groups[0].fields[1]", "cannot vary"}},
       {"bad group r",
        [](json& j) { j["groups"][0]["values"][1][0] = 9; },

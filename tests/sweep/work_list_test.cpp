@@ -100,8 +100,8 @@ TEST_CASE("raising n computes only the new samples and equals a run from scratch
   const auto extended = store.find(plan.jobs[1].id, plan.jobs[1].unit, 9.25, 2, &why);
   REQUIRE(extended);
   CHECK(extended->count == 500);
-  const BlockOutcome fresh = simulate_block(plan.jobs[1].experiment.scenario, 9.25, 4, 1000, 500,
-                                            RunControl{}, true);
+  const BlockOutcome fresh =
+      simulate_block(plan.jobs[1].experiment.scenario, 9.25, 4, 1000, 500, RunControl{}, true);
   CHECK(extended->tally == fresh.tally);
   CHECK(extended->records == fresh.samples);
 
