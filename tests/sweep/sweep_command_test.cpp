@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "sweep_test_util.h"
@@ -136,6 +137,27 @@ TEST_CASE("a bad sweep file exits 2 and writes nothing", "[sweep][command]") {
   CHECK_FALSE(fs::exists(dir.path() / "r"));
   CHECK(run_platoon({"sweep", sweep.string(), "--threads", "0"}, log) == 2);
   CHECK(run_platoon({"sweep", sweep.string(), "--shard", "3/3"}, log) == 2);
+  // n and the seed say their real ranges.
+  write_file(sweep, R"({"name": "bad", "base": {}, "samples": 16.5})");
+  CHECK(run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log) == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("samples = 16.5 is not a whole number: expected a "
+                                             "whole number in 1..2^40"));
+  write_file(sweep, R"({"name": "bad", "base": {}, "seed": 18446744073709551616})");
+  CHECK(run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log) == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("0..2^64 - 1"));
+  CHECK_FALSE(fs::exists(dir.path() / "r"));
+  // A malformed reference for the Table I comparison fails before any block is computed.
+  fs::create_directories(dir.path() / "ref");
+  write_file(dir.path() / "ref" / "paper_table1.json", "{\"D0\": [4.75,");
+  write_file(sweep, R"({"name": "bad", "base": {"coordination": "none", "T": 5},
+                       "outputs": ["table1_comparison"], "samples": 10})");
+  ::setenv("PLATOON_REFERENCE_DIR", (dir.path() / "ref").c_str(), 1);
+  const int rc =
+      run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log);
+  ::unsetenv("PLATOON_REFERENCE_DIR");
+  CHECK(rc == 2);
+  CHECK_THAT(read_file(log), Catch::Contains("paper_table1.json"));
+  CHECK_FALSE(fs::exists(dir.path() / "r"));
   // A bad stability sweep neither: its folder is made only once the file is read and checked.
   write_file(sweep, R"({"name": "bad", "kind": "stability", "r": [1], "ka": 0.2, "hw": 0.86,
                        "tau0": 0.5, "pointt": {"kv": 0.92, "kp": 0.03}})");
