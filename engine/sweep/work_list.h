@@ -4,12 +4,13 @@
 //! policy asks for, hand out the blocks still to compute, store each computed block at once, and
 //! put the jobs back together (job_assembly.h).
 //!
-//! A task is one block of one (job, D0): samples [block_first(b) + have, block_first(b) + count)
-//! computed on one thread (compute_block_task). `have` > 0 extends a block the cache holds with
-//! fewer samples (a sweep whose n grew): the computed end is appended to it and the block
-//! rewritten, the same bits as computing it at once. Tasks come costliest job first (job_cost), so
-//! the end of a sweep is made of small pieces. Each round asks the policy (sample_policy.h) for
-//! every open (job, D0) how many samples it needs; FixedSamples needs one round.
+//! A task (block_task.h) is one block of one (job, D0): samples [block_first(b) + have,
+//! block_first(b) + count) computed on one thread (compute_block_task). `have` > 0 extends a block
+//! the cache holds with fewer samples (a sweep whose n grew): the computed end is appended to it
+//! and the block rewritten, the same bits as computing it at once. Tasks come costliest job first
+//! (sample_cost), so the end of a sweep is made of small pieces. Each round asks the policy
+//! (sample_policy.h) for every open (job, D0) how many samples it needs; FixedSamples needs one
+//! round.
 //!
 //! take(), complete() and fail() may be called from many threads at once. A task that throws
 //! while computing fails its job only (fail()): its other tasks are dropped, the other jobs go on,
@@ -27,41 +28,14 @@
 #include <tuple>
 #include <vector>
 
-#include "kernel/simulate.h"
 #include "sweep/block_store.h"
+#include "sweep/block_task.h"
 #include "sweep/job_assembly.h"
 #include "sweep/sample_policy.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_progress.h"
 
 namespace platoon {
-
-struct BlockTask {
-  std::size_t id = 0;      //!< unique within its work list
-  std::size_t job = 0;     //!< index into SweepPlan::jobs
-  std::size_t point = 0;   //!< index into the job's D0 list
-  std::int64_t block = 0;  //!< b
-  std::int64_t have = 0;   //!< samples of the block that are not computed (already stored)
-  std::int64_t count = 0;  //!< samples the block holds when done (1..kBlockSamples)
-  bool store = true;       //!< false: the cache holds a longer block; this one is not written
-
-  std::int64_t begin() const { return block_first(block) + have; }  //!< first sample to compute
-  std::int64_t samples() const { return count - have; }             //!< samples to compute
-};
-
-//! A computed task: the outcome of its samples (records kept) and who computed it.
-struct ComputedBlock {
-  BlockOutcome outcome;
-  nlohmann::json provenance = nlohmann::json::object();
-};
-
-//! Relative cost of one sample of a job at one D0: followers x steps x (terms per follower + 1).
-double sample_cost(const Experiment& e);
-
-//! Computes a task's samples on the calling thread (simulate_block with records), timing it for
-//! the block's provenance; control.cancel is watched inside the step loop.
-ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
-                                 const RunControl& control);
 
 //! Jobs `only` (plan indices, in plan order), or every job when it is empty.
 std::vector<std::size_t> selected_jobs(const SweepPlan& plan, const std::vector<std::size_t>& only);
