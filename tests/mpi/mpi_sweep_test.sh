@@ -91,7 +91,7 @@ ranks)
     "$platoon" sweep "$sweep" --results "$work/failing" --no-figures 2>"$work/log"; then
     fail "a sweep with a failing job exited 0"
   fi
-  grep -q "job 2 .* failed: injected fault" "$work/log" || fail "the failing job is not named: $(cat "$work/log")"
+  grep -q "job 2 .* failed: .*injected fault" "$work/log" || fail "the failing job is not named: $(cat "$work/log")"
   [[ $(grep -c "^$bad," "$work/failing/$name/table.csv") -eq 0 ]] || fail "the failed job is in the table"
   [[ $(wc -l <"$work/failing/$name/table.csv") -eq 7 ]] || fail "the other 3 jobs are not all in the table"
   echo "ok: a job failing under MPI fails alone"
