@@ -96,7 +96,7 @@ TEST_CASE("atomic file: a folder to be made is checked without making it", "[io]
   fs::remove_all(dir);
 }
 
-TEST_CASE("atomic file: temporaries name their writer; only a gone writer's are removed", "[io]") {
+TEST_CASE("atomic file: temporaries name their writer, and only a gone writer's are removed", "[io]") {
   const fs::path dir = temp_dir();
   const fs::path target = dir / "0.json";
   write_file_atomically(target.string(), "block\n", Durability::unflushed);

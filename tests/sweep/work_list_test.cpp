@@ -136,7 +136,7 @@ TEST_CASE("the thread count does not change a bit", "[sweep][work]") {
   CHECK(tallies(run(sweep(1600), a.path(), 1)) == tallies(run(sweep(1600), b.path(), 3)));
 }
 
-TEST_CASE("a job that fails while computing fails alone; a rerun computes only it",
+TEST_CASE("a job that fails while computing fails alone, and a rerun computes only it",
           "[sweep][work]") {
   sweep_test::TempDir dir("work");
   const SweepPlan plan = plan_sweep(sweep_from_json(sweep(1200), "blocks.json"));
