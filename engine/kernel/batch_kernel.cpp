@@ -99,9 +99,10 @@ KernelConfig KernelConfig::make(const Scenario& s, double D0_mps2) {
 void BatchState::resize(int n_followers, int n_lanes) {
   followers = n_followers;
   lanes = n_lanes;
-  const std::size_t size = static_cast<std::size_t>(n_followers + 2) * n_lanes;
+  stride = (n_lanes + kLanePadding - 1) / kLanePadding * kLanePadding;
+  const std::size_t size = static_cast<std::size_t>(n_followers + 2) * stride;
   for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv, &ct}) m->assign(size, 0.0);
-  u.assign(n_lanes, 0.0);
+  u.assign(stride, 0.0);
 }
 
 BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes)
@@ -118,7 +119,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
   BatchState& st = state_;
-  const int L = st.lanes, N = cfg_.followers;
+  const int L = st.stride, N = cfg_.followers;  // the padding lanes too: a step loop may run them
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
   for (int i = 0; i <= N + 1; ++i) {
     double* x = st.row(st.x, i);

@@ -1,11 +1,11 @@
 #pragma once
 //! The fast kernel: `lanes` platoons stepped together, structure of arrays, samples along SIMD lanes.
 //!
-//! State is vehicle-major: the value of vehicle i in lane j is at [i * lanes + j]. Collisions and
-//! freezing are masks (0/1 doubles) selected per lane, the controller, integrator and options are
-//! template parameters fixed once per batch, and the step loop allocates nothing and calls nothing
-//! virtual. The step loop is compiled once per instruction set (batch_kernel_<isa>.cpp) and chosen
-//! at run time. Every ISA gives the same bits (-ffp-contract=off). Against kernel/reference.h, the
+//! State is vehicle-major: the value of vehicle i in lane j is at [i * stride + j] (stride: the
+//! lanes padded to whole vectors). Collisions and freezing are masks selected per lane, the
+//! controller, integrator and options are template parameters fixed once per batch, and the step
+//! loop allocates nothing and calls nothing virtual. The step loop is compiled once per instruction
+//! set (batch_kernel_<isa>.cpp, batch_steps.inc) and chosen at run time. Every ISA gives the same bits (-ffp-contract=off). Against kernel/reference.h, the
 //! collision flags are identical and impact speeds agree to ~1e-14: the kernel runs the paper's RK4
 //! in its closed form (model/vehicle_dynamics.h), the reference the literal k1..k4.
 
@@ -43,19 +43,24 @@ struct KernelConfig {
 //! How often (in steps) the step loop looks at the cancel flag: ~0.1 ms of work for a 10-car row.
 inline constexpr std::int64_t kCancelCheckSteps = 1024;
 
+//! Rows are padded to a multiple of this many lanes (a 64-byte vector of floats), so that a step
+//! loop may run whole vectors; the padding lanes repeat the last sample.
+inline constexpr int kLanePadding = 16;
+
 //! The arrays of one batch; rows 0..N are vehicles, row N + 1 a sentinel that never collides.
 //! cs, rv and ct of row l describe the pair (l, l - 1): collided, RV at impact, and the step count
 //! after which the hit was seen (time = ct h), 0 until then.
 struct BatchState {
   int lanes = 0;
+  int stride = 0;  //!< row length: lanes rounded up to a multiple of kLanePadding
   int followers = 0;
   AlignedDoubles x, v, a, D, cs, rv, ct, u;
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
 
   void resize(int followers, int lanes);
-  double* row(AlignedDoubles& m, int vehicle) { return m.data() + static_cast<std::size_t>(vehicle) * lanes; }
+  double* row(AlignedDoubles& m, int vehicle) { return m.data() + static_cast<std::size_t>(vehicle) * stride; }
   const double* row(const AlignedDoubles& m, int vehicle) const {
-    return m.data() + static_cast<std::size_t>(vehicle) * lanes;
+    return m.data() + static_cast<std::size_t>(vehicle) * stride;
   }
 };
 

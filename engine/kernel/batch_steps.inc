@@ -1,11 +1,25 @@
-// The step loop of the batch kernel, included by batch_kernel_<isa>.cpp once per instruction set.
-// The includer defines PLATOON_KERNEL_NS (a namespace private to that ISA) and PLATOON_KERNEL_ENTRY.
-// Each lane loop is one iteration per sample with no lane-dependent branches: collisions, freezing
-// and stopping are selects; the controller, the number of predecessor terms, the integrator and the
-// options are template parameters, fixed before the loops start.
+// The double-precision step loop of the batch kernel, included by batch_kernel_<isa>.cpp once per
+// instruction set. The includer defines PLATOON_KERNEL_NS (a namespace private to that ISA),
+// PLATOON_KERNEL_ENTRY and PLATOON_KERNEL_VECTOR_BYTES (kernel/lane_vector.inc).
+//
+// Shape: the lanes are cut into blocks of one native vector, and each block runs all its steps
+// before the next one starts. One step of a block moves the followers back to front and then the
+// leader, one vector per vehicle: the state of the block (a few KB) stays in L1, the carried values
+// (the follower behind: its new position and its collision flag) stay in registers, and nothing is
+// set up per row. Per lane it does exactly the operations of the scalar formulas of
+// model/vehicle_dynamics.h and model/control_law.h, in the same order, with collisions, freezing
+// and stopping as selects; the controller, the number of predecessor terms, the integrator and the
+// options are template parameters fixed before the loops start.
+//
+// Collisions are rare (at most one per pair and lane in K steps), so the loop only ORs the hit
+// condition into a mask; on the few steps where some lane of the block hit, record_hits() writes
+// CS, RV and CT for the whole block from the state after the step (the same values the check saw).
+// Freezing reads CS as it was before the step, as the reference does.
 #include <cstdint>
+#include <limits>
 
 #include "kernel/batch_kernel.h"
+#include "kernel/lane_vector.inc"
 #include "model/control_law.h"
 #include "model/vehicle_dynamics.h"
 
@@ -13,197 +27,252 @@ namespace platoon {
 namespace PLATOON_KERNEL_NS {
 namespace {
 
+using VD = Lanes<double>::V;
+using MD = Lanes<double>::M;
+
+//! One block's rows: each pointer at the block's first lane, vehicle i at [i * stride].
+struct BlockRows {
+  double* x;
+  double* v;
+  double* a;
+  const double* D;
+  double* cs;
+  double* rv;
+  double* ct;
+  std::ptrdiff_t stride;
+};
+
+//! The law with its M = 1..3 regrouped terms' constants, computed once per batch:
+//!   u = ka sum a_p + kv sum v_p + kp (sum x_p - M x) - v_gain[M] v - offset[M],
+//! the term-by-term sum in another order (a few ulps from the reference), 9 operations for M = 1
+//! instead of 10 and 13 for M = 2 instead of 20.
+struct Law {
+  double ka, kv, kp;
+  double v_gain[4], offset[4];
+
+  static Law make(const KernelConfig& k) {
+    Law law{k.ka, k.kv, k.kp, {}, {}};
+    for (int m = 1; m <= 3 && m <= k.r; ++m) {
+      double v_gain = m * k.kv, offset = 0;
+      for (int q = 0; q < m; ++q) {
+        v_gain += k.kp * k.headway_s[q + 1];
+        offset += k.kp * k.spacing_m[q + 1];
+      }
+      law.v_gain[m] = v_gain;
+      law.offset[m] = offset;
+    }
+    return law;
+  }
+};
+
 template <Integrator I>
-PLATOON_INLINE void lagged(const StepConstants& c, double x, double v, double a, double ub, double& xn,
-                           double& vn, double& an) {
+PLATOON_INLINE void lagged(const StepConstants& c, VD x, VD v, VD a, VD ub, VD& xn, VD& vn,
+                           VD& an) {
+  if constexpr (I == Integrator::paper) {  // lag_step_paper_closed_form
+    xn = x + v * c.h;
+    vn = v + a * c.h;
+    an = a + (ub - a) * c.rk4_gain;
+  } else {  // lag_step_exact
+    const VD da = a - ub;
+    xn = x + v * c.h + ub * c.half_h2 + da * c.x_gain;
+    vn = v + ub * c.h + da * c.v_gain;
+    an = ub + da * c.decay;
+  }
+}
+
+//! direct_step: a vehicle without lag under acceleration ub.
+template <Integrator I>
+PLATOON_INLINE void direct(const StepConstants& c, VD x, VD v, VD ub, VD& xn, VD& vn) {
   if constexpr (I == Integrator::paper)
-    lag_step_paper_closed_form(c, x, v, a, ub, xn, vn, an);
+    xn = x + v * c.h;
   else
-    lag_step_exact(c, x, v, a, ub, xn, vn, an);
+    xn = x + v * c.h + ub * c.half_h2;
+  vn = v + ub * c.h;
 }
 
-//! After vehicle i moved, follower i + 1 (moved already) may hit it: the pair (i + 1, i) at k + 1.
-//! A first hit sets CS, RV and the step count CT; RV and CT were 0 until then, so adding is setting.
-#define PLATOON_CHECK_PAIR(j, x_new, v_new)                              \
-  do {                                                                  \
-    const bool hit = (cs_behind == 0.0) & (xb[j] >= (x_new));           \
-    csb[j] = cs_behind + (hit ? 1.0 : 0.0);                             \
-    rvb[j] = rvb[j] + (hit ? vb[j] - (v_new) : 0.0);                    \
-    ctb[j] = ctb[j] + (hit ? step1 : 0.0);                              \
-  } while (0)
-
-//! Moves follower i one step. M > 0: the law has M predecessor terms (unrolled); M = -1: the
-//! command was summed into s.u beforehand (any number of terms); coordination none: M = 0.
+//! Moves follower i of a block one step and checks the pair (i + 1, i) behind it. M > 0: the law
+//! has M regrouped predecessor terms; M = -1: m terms summed one by one (ControlLaw::term, any m);
+//! coordination none: M = 0. xb, csb: the new position and the CS flag of the vehicle behind (its
+//! pair), replaced by i's own for the next call; any collects the lanes where the pair hit.
 template <Coordination C, Integrator I, bool Stop, int M>
-void follower_row(const KernelConfig& k, BatchState& s, int i, double step1) {
-  const int L = s.lanes;
-  const StepConstants c = k.step;
-  const double ka = k.ka, kv = k.kv, kp = k.kp;
-  double* __restrict xi = s.row(s.x, i);
-  double* __restrict vi = s.row(s.v, i);
-  double* __restrict ai = s.row(s.a, i);
-  const double* __restrict Di = s.row(s.D, i);
-  const double* __restrict csi = s.row(s.cs, i);
-  double* __restrict csb = s.row(s.cs, i + 1);  // the pair behind, which also freezes i
-  double* __restrict rvb = s.row(s.rv, i + 1);
-  double* __restrict ctb = s.row(s.ct, i + 1);
-  const double* __restrict xb = s.row(s.x, i + 1);
-  const double* __restrict vb = s.row(s.v, i + 1);
-  double* __restrict u = s.u.data();
-
-  // With M terms the law regroups as
-  //   u = ka sum a_p + kv sum v_p + kp (sum x_p - M x) - (M kv + kp sum q hw) v - kp sum d q,
-  // the same sum in another order (a few ulps from the reference's term-by-term sum), 9 operations
-  // for M = 1 instead of 10 and 13 for M = 2 instead of 20.
-  constexpr int P = M > 0 ? M : 1;
-  const double* xp[P];
-  const double* vp[P];
-  const double* ap[P];
-  double v_gain = 0, offset = 0;
-  if constexpr (M > 0) {
-    v_gain = M * kv;
-    for (int q = 0; q < M; ++q) {
-      xp[q] = s.row(s.x, i - q - 1);
-      vp[q] = s.row(s.v, i - q - 1);
-      ap[q] = s.row(s.a, i - q - 1);
-      v_gain += kp * k.headway_s[q + 1];
-      offset += kp * k.spacing_m[q + 1];
-    }
-  } else if constexpr (M < 0) {
-    const int m = k.r < i ? k.r : i;
-    for (int q = 1; q <= m; ++q) {
-      const double* __restrict xq = s.row(s.x, i - q);
-      const double* __restrict vq = s.row(s.v, i - q);
-      const double* __restrict aq = s.row(s.a, i - q);
-      const double d_q = k.spacing_m[q], hw_q = k.headway_s[q];
-      if (q == 1) {
-#pragma omp simd
-        for (int j = 0; j < L; ++j) u[j] = 0.0 + ControlLaw::term(ka, kv, kp, d_q, hw_q, xi[j], vi[j], xq[j], vq[j], aq[j]);
-      } else {
-#pragma omp simd
-        for (int j = 0; j < L; ++j) u[j] += ControlLaw::term(ka, kv, kp, d_q, hw_q, xi[j], vi[j], xq[j], vq[j], aq[j]);
+PLATOON_INLINE void move_follower(const KernelConfig& k, const Law& law, const BlockRows& r, int i,
+                                  int m, VD& xb, VD& csb, MD& any) {
+  const StepConstants& c = k.step;
+  const VD zero{};
+  const std::ptrdiff_t o = i * r.stride;
+  const VD x = load(r.x + o), v = load(r.v + o), cs = load(r.cs + o);
+  const MD frozen = (cs != 0.0) | (csb != 0.0);
+  VD ub, xn, vn, an;
+  if constexpr (C == Coordination::none) {
+    ub = -load(r.D + o);  // full braking, no lag
+    direct<I>(c, x, v, ub, xn, vn);
+    an = ub;
+  } else {
+    VD command;
+    if constexpr (M > 0) {
+      VD sum_a = load(r.a + o - r.stride), sum_v = load(r.v + o - r.stride),
+         sum_x = load(r.x + o - r.stride);
+      for (int q = 2; q <= M; ++q) {
+        sum_a += load(r.a + o - q * r.stride);
+        sum_v += load(r.v + o - q * r.stride);
+        sum_x += load(r.x + o - q * r.stride);
       }
-    }
-  }
-
-#pragma omp simd
-  for (int j = 0; j < L; ++j) {
-    const double x = xi[j], v = vi[j], cs_behind = csb[j];
-    const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
-    double ub, xn, vn, an;
-    if constexpr (C == Coordination::none) {
-      ub = -Di[j];  // full braking, no lag
-      direct_step(I, c, x, v, ub, xn, vn);
-      an = ub;
+      command = law.ka * sum_a + law.kv * sum_v + law.kp * (sum_x - static_cast<double>(M) * x) -
+                law.v_gain[M] * v - law.offset[M];
     } else {
-      double command;
-      if constexpr (M > 0) {
-        double sum_a = ap[0][j], sum_v = vp[0][j], sum_x = xp[0][j];
-        for (int q = 1; q < M; ++q) {
-          sum_a += ap[q][j];
-          sum_v += vp[q][j];
-          sum_x += xp[q][j];
-        }
-        command = ka * sum_a + kv * sum_v + kp * (sum_x - M * x) - v_gain * v - offset;
-      } else {
-        command = u[j];
-      }
-      ub = saturate(command, Di[j]);
-      lagged<I>(c, x, v, ai[j], ub, xn, vn, an);
+      command =
+          0.0 + (law.ka * load(r.a + o - r.stride) - law.kv * (v - load(r.v + o - r.stride)) -
+                 law.kp * (x - load(r.x + o - r.stride) + k.spacing_m[1] + k.headway_s[1] * v));
+      for (int q = 2; q <= m; ++q)
+        command +=
+            law.ka * load(r.a + o - q * r.stride) - law.kv * (v - load(r.v + o - q * r.stride)) -
+            law.kp * (x - load(r.x + o - q * r.stride) + k.spacing_m[q] + k.headway_s[q] * v);
     }
-    if constexpr (Stop) {  // followers_stop_at_rest
-      const bool at_rest = (v <= 0) & (ub <= 0);
-      const bool stops = at_rest | (vn < 0);
-      xn = at_rest ? x : xn;
-      vn = stops ? 0.0 : vn;
-      an = stops ? 0.0 : an;
-    }
-    const double x_new = frozen ? x : xn;
-    const double v_new = frozen ? 0.0 : vn;
-    xi[j] = x_new;
-    vi[j] = v_new;
-    ai[j] = frozen ? 0.0 : an;
-    PLATOON_CHECK_PAIR(j, x_new, v_new);
+    const VD D = load(r.D + o), floor = -D;
+    const VD above_floor = command > floor ? command : floor;  // saturate()
+    ub = above_floor < D ? above_floor : D;
+    lagged<I>(c, x, v, load(r.a + o), ub, xn, vn, an);
   }
+  if constexpr (Stop) {  // followers_stop_at_rest
+    const MD at_rest = (v <= 0.0) & (ub <= 0.0);
+    const MD stops = at_rest | (vn < 0.0);
+    xn = at_rest ? x : xn;
+    vn = stops ? zero : vn;
+    an = stops ? zero : an;
+  }
+  const VD x_new = frozen ? x : xn;
+  store(r.x + o, x_new);
+  store(r.v + o, frozen ? zero : vn);
+  store(r.a + o, frozen ? zero : an);
+  any |= (csb == 0.0) & (xb >= x_new);
+  xb = x_new;
+  csb = cs;
 }
 
-//! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag.
+//! Moves the leader of a block one step: a = -D0 until at rest (the paper), or -D0 through the
+//! lag; then checks the pair (1, 0).
 template <Integrator I, bool LeaderLag>
-void leader_row(const KernelConfig& k, BatchState& s, double step1) {
-  const int L = s.lanes;
-  const StepConstants c = k.step;
-  const double D0 = k.D0_mps2;
-  double* __restrict xi = s.row(s.x, 0);
-  double* __restrict vi = s.row(s.v, 0);
-  double* __restrict ai = s.row(s.a, 0);
-  double* __restrict csb = s.row(s.cs, 1);
-  double* __restrict rvb = s.row(s.rv, 1);
-  double* __restrict ctb = s.row(s.ct, 1);
-  const double* __restrict xb = s.row(s.x, 1);
-  const double* __restrict vb = s.row(s.v, 1);
-#pragma omp simd
-  for (int j = 0; j < L; ++j) {
-    const double x = xi[j], v = vi[j], cs_behind = csb[j];
-    const bool frozen = cs_behind != 0.0;
-    double xn, vn, an;
-    if constexpr (!LeaderLag) {
-      direct_step(I, c, x, v, ai[j], xn, vn);
-      vn = 0.0 < vn ? vn : 0.0;  // max(0, v + a h)
-      an = vn > 0 ? -D0 : 0.0;
-    } else {
-      lagged<I>(c, x, v, ai[j], -D0, xn, vn, an);
-      const bool at_rest = v <= 0;
-      const bool stops = at_rest | (vn <= 0);
-      xn = at_rest ? x : xn;
-      vn = stops ? 0.0 : vn;
-      an = stops ? 0.0 : an;
-    }
-    const double x_new = frozen ? x : xn;
-    const double v_new = frozen ? 0.0 : vn;
-    xi[j] = x_new;
-    vi[j] = v_new;
-    ai[j] = frozen ? 0.0 : an;
-    PLATOON_CHECK_PAIR(j, x_new, v_new);
+PLATOON_INLINE void move_leader(const KernelConfig& k, const BlockRows& r, VD xb, VD csb, MD& any) {
+  const StepConstants& c = k.step;
+  const VD zero{};
+  const VD x = load(r.x), v = load(r.v), a = load(r.a);
+  const MD frozen = csb != 0.0;
+  VD xn, vn, an;
+  if constexpr (!LeaderLag) {
+    direct<I>(c, x, v, a, xn, vn);
+    vn = zero < vn ? vn : zero;  // max(0, v + a h)
+    an = vn > 0.0 ? splat(-k.D0_mps2) : zero;
+  } else {
+    lagged<I>(c, x, v, a, splat(-k.D0_mps2), xn, vn, an);
+    const MD at_rest = v <= 0.0;
+    const MD stops = at_rest | (vn <= 0.0);
+    xn = at_rest ? x : xn;
+    vn = stops ? zero : vn;
+    an = stops ? zero : an;
+  }
+  const VD x_new = frozen ? x : xn;
+  store(r.x, x_new);
+  store(r.v, frozen ? zero : vn);
+  store(r.a, frozen ? zero : an);
+  any |= (csb == 0.0) & (xb >= x_new);
+}
+
+//! A first hit of pair l (follower l reaches vehicle l - 1) after the step that ends at step count
+//! step1 sets CS, RV and CT; RV and CT were 0 until then, so adding is setting.
+__attribute__((noinline)) void record_hits(const BlockRows& r, int followers, double step1) {
+  for (int l = 1; l <= followers; ++l) {
+    const std::ptrdiff_t o = l * r.stride;
+    const VD cs = load(r.cs + o);
+    const MD hit = (cs == 0.0) & (load(r.x + o) >= load(r.x + o - r.stride));
+    const VD zero{};
+    store(r.cs + o, cs + (hit ? splat(1.0) : zero));
+    store(r.rv + o, load(r.rv + o) + (hit ? load(r.v + o) - load(r.v + o - r.stride) : zero));
+    store(r.ct + o, load(r.ct + o) + (hit ? splat(step1) : zero));
   }
 }
 
-#undef PLATOON_CHECK_PAIR
-
-template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
-void step_loop(const KernelConfig& k, BatchState& s) {
+//! All steps of one block. R: the law's terms for the followers with at least R vehicles ahead
+//! (1..3 regrouped; -1: r > 3, summed term by term).
+template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
+bool run_block(const KernelConfig& k, const Law& law, const BlockRows& r) {
   const int N = k.followers;
+  const VD behind_last = splat(-std::numeric_limits<double>::infinity());  // nothing behind N
   for (std::int64_t step = 0; step < k.steps; ++step) {
     // Cancellation is seen every kCancelCheckSteps steps, so even very long samples stop promptly.
-    if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed)) {
+    if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed))
+      return false;
+    // Back to front: follower i reads its predecessors' step-k state, still in place because they
+    // move after it (a Jacobi update without a copy).
+    VD xb = behind_last, csb{};
+    MD any{};
+    int i = N;
+    if constexpr (C == Coordination::none) {
+      for (; i >= 1; --i) move_follower<C, I, Stop, 0>(k, law, r, i, 0, xb, csb, any);
+    } else {
+      if constexpr (R > 0) {
+        for (; i >= R; --i) move_follower<C, I, Stop, R>(k, law, r, i, R, xb, csb, any);
+      } else {
+        for (; i > 3; --i)
+          move_follower<C, I, Stop, -1>(k, law, r, i, k.r < i ? k.r : i, xb, csb, any);
+      }
+      // The first followers have fewer than R vehicles ahead: min(r, i) = i terms.
+      for (; i >= 1; --i) {
+        if (i == 3)
+          move_follower<C, I, Stop, 3>(k, law, r, i, 3, xb, csb, any);
+        else if (i == 2)
+          move_follower<C, I, Stop, 2>(k, law, r, i, 2, xb, csb, any);
+        else
+          move_follower<C, I, Stop, 1>(k, law, r, i, 1, xb, csb, any);
+      }
+    }
+    move_leader<I, LeaderLag>(k, r, xb, csb, any);
+    if (any_lane(any)) record_hits(r, N, static_cast<double>(step + 1));
+  }
+  return true;
+}
+
+template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
+void run_blocks(const KernelConfig& k, BatchState& s) {
+  const Law law = Law::make(k);
+  constexpr int W = Lanes<double>::width;
+  for (int lane = 0; lane < s.lanes; lane += W) {
+    const BlockRows r{s.x.data() + lane,  s.v.data() + lane,  s.a.data() + lane,  s.D.data() + lane,
+                      s.cs.data() + lane, s.rv.data() + lane, s.ct.data() + lane, s.stride};
+    if (!run_block<C, I, Stop, LeaderLag, R>(k, law, r)) {
       s.cancelled = true;
       return;
     }
-    const double step1 = static_cast<double>(step + 1);  // the step count after this step
-    // Back to front: follower i reads its predecessors' step-k state, still in place because they
-    // move after it (a Jacobi update without a copy); right after i moves, the pair (i + 1, i) is
-    // checked, both vehicles then being at step k + 1.
-    for (int i = N; i >= 1; --i) {
-      if constexpr (C == Coordination::none) {
-        follower_row<C, I, Stop, 0>(k, s, i, step1);
-      } else {
-        switch (k.r < i ? k.r : i) {
-          case 1: follower_row<C, I, Stop, 1>(k, s, i, step1); break;
-          case 2: follower_row<C, I, Stop, 2>(k, s, i, step1); break;
-          case 3: follower_row<C, I, Stop, 3>(k, s, i, step1); break;
-          default: follower_row<C, I, Stop, -1>(k, s, i, step1); break;
-        }
-      }
+  }
+}
+
+template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
+void pick_terms(const KernelConfig& k, BatchState& s) {
+  if constexpr (C == Coordination::none) {
+    run_blocks<C, I, Stop, LeaderLag, 0>(k, s);
+  } else {
+    switch (k.r) {
+      case 1:
+        run_blocks<C, I, Stop, LeaderLag, 1>(k, s);
+        break;
+      case 2:
+        run_blocks<C, I, Stop, LeaderLag, 2>(k, s);
+        break;
+      case 3:
+        run_blocks<C, I, Stop, LeaderLag, 3>(k, s);
+        break;
+      default:
+        run_blocks<C, I, Stop, LeaderLag, -1>(k, s);
+        break;
     }
-    leader_row<I, LeaderLag>(k, s, step1);
   }
 }
 
 template <Coordination C, Integrator I, bool Stop>
 void pick_leader(const KernelConfig& k, BatchState& s) {
   if (k.options.leader_lag)
-    step_loop<C, I, Stop, true>(k, s);
+    pick_terms<C, I, Stop, true>(k, s);
   else
-    step_loop<C, I, Stop, false>(k, s);
+    pick_terms<C, I, Stop, false>(k, s);
 }
 
 template <Coordination C, Integrator I>
