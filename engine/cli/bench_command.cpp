@@ -72,10 +72,20 @@ int bench(const BenchFlags& f) {
       "kernel {} samples, reference {} samples, median of {} repeats\n",
       kernel_isa(), all, D0, f.samples, f.reference_samples, f.repeats);
   std::cout << fmt::format(
-      "# rates in vehicle-steps per second (samples x steps x followers / s)\n");
-  std::cout << fmt::format("{:>2}  {:>12}  {:>12}  {:>12}  {:>14}  {:>12}\n", "r", "reference",
-                           "kernel 1T", fmt::format("kernel {}T", all), "kernel/ref 1T",
-                           "all/1 thread");
+      "# rates in vehicle-steps per second (samples x steps x followers / s); x: a rate over the "
+      "reference's (one thread)\n");
+  std::cout << "# single: precision single (float lanes), validated statistically against double, "
+               "not bit-identical to it\n";
+  const std::string nT = fmt::format("{}T", all);
+  std::cout << fmt::format(
+      "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}\n", "r",
+      "reference", "double 1T", "double " + nT, "single 1T", "single " + nT, "dbl/ref", "dbl/ref",
+      "sgl/ref", "sgl/ref", "sgl/dbl");
+  std::cout << fmt::format(
+      "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}\n", "",
+      "1T", "", "", "", "", "1T", nT, "1T", nT, "1T");
+  // Per r: the reference, then the kernel in double (the default, bit-identical to the reference's
+  // flags) and in single precision, each on one thread and on all.
   for (int r = 0; r <= 3; ++r) {
     Scenario s;
     s.d_m = 6.0;
@@ -87,6 +97,9 @@ int bench(const BenchFlags& f) {
     e.samples = f.samples;
     e.seed = f.seed;
     validate(e, "bench");
+    Experiment e_single = e;
+    e_single.scenario.precision = Precision::single_precision;
+    validate(e_single, "bench");
     const Pmf pmf(s.decel);
 
     volatile double sink = 0;
@@ -103,12 +116,16 @@ int bench(const BenchFlags& f) {
     many.threads = all;
     // Enough tasks for every thread to stay busy (the split never changes the result).
     many.chunk_samples = std::max<std::int64_t>(64, (f.samples / (8 * all)) / 64 * 64);
-    const double k1 =
-        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, one)[0].severity.value(); });
-    const double kn =
-        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, many)[0].severity.value(); });
-    std::cout << fmt::format("{:>2}  {:>12.3e}  {:>12.3e}  {:>12.3e}  {:>13.1f}x  {:>11.2f}x\n", r,
-                             ref, k1, kn, k1 / ref, kn / k1)
+    const auto kernel_rate = [&](const Experiment& x, const RunControl& c) {
+      return rate(s, f.samples, f.repeats,
+                  [&] { sink = sink + simulate(x, c)[0].severity.value(); });
+    };
+    const double d1 = kernel_rate(e, one), s1 = kernel_rate(e_single, one);
+    const double dn = kernel_rate(e, many), sn = kernel_rate(e_single, many);
+    std::cout << fmt::format(
+                     "{:>2}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>8.1f}x  "
+                     "{:>8.1f}x  {:>8.1f}x  {:>8.1f}x  {:>8.2f}x\n",
+                     r, ref, d1, dn, s1, sn, d1 / ref, dn / ref, s1 / ref, sn / ref, s1 / d1)
               << std::flush;
   }
   std::cout << "# r = 0: no coordination (Table I baseline); r = 1: CACC; r >= 2: CACC+\n";

@@ -16,23 +16,27 @@ namespace platoon {
 void step_loop_sse2(const KernelConfig&, BatchState&);
 void step_loop_avx2(const KernelConfig&, BatchState&);
 void step_loop_avx512(const KernelConfig&, BatchState&);
+void step_loop_single_sse2(const KernelConfig&, BatchState&);
+void step_loop_single_avx2(const KernelConfig&, BatchState&);
+void step_loop_single_avx512(const KernelConfig&, BatchState&);
 
 namespace {
 
 struct IsaEntry {
   const char* name;
   StepLoop loop;
+  StepLoop single_loop;
   bool (*supported)();
 };
 
 const IsaEntry kIsas[] = {
-    {"avx512", step_loop_avx512,
+    {"avx512", step_loop_avx512, step_loop_single_avx512,
      [] {
        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
      }},
-    {"avx2", step_loop_avx2, [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }},
-    {"sse2", step_loop_sse2, [] { return true; }},
+    {"avx2", step_loop_avx2, step_loop_single_avx2, [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }},
+    {"sse2", step_loop_sse2, step_loop_single_sse2, [] { return true; }},
 };
 
 const IsaEntry* g_forced = nullptr;
@@ -105,6 +109,10 @@ void BatchState::resize(int n_followers, int n_lanes) {
   u.assign(stride, 0.0);
 }
 
+void BatchState::resize_single() {
+  single_block.assign(static_cast<std::size_t>(followers + 2) * kSingleFields * kLanePadding, 0.0f);
+}
+
 BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes)
     : cfg_(KernelConfig::make(s, D0_mps2)),
       pmf_(s.decel),
@@ -113,6 +121,16 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
       gap0_m_(s.d_m + s.hw_s * s.v0_mps) {
   if (lanes < 1) throw std::invalid_argument("BatchKernel: lanes must be >= 1");
   state_.resize(s.followers, lanes);
+  if (s.precision == Precision::single_precision) {
+    const bool lags = s.coordination != Coordination::none && s.vehicles.lag != LagModel::fixed;
+    if (!s.ideal_information() || lags)
+      throw std::invalid_argument(
+          "precision single supports only ideal information: comms, sensors and vehicles at their "
+          "defaults (every follower connected, the lag tau, messages every step without latency, "
+          "loss or noise); use precision double for these extensions");
+    single_ = true;
+    state_.resize_single();
+  }
 }
 
 bool BatchKernel::run(std::uint64_t first, int count) {
@@ -142,7 +160,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);
   st.cancelled = false;
-  best_isa().loop(cfg_, st);
+  (single_ ? best_isa().single_loop : best_isa().loop)(cfg_, st);
   return !st.cancelled;
 }
 

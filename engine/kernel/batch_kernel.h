@@ -5,9 +5,12 @@
 //! lanes padded to whole vectors). Collisions and freezing are masks selected per lane, the
 //! controller, integrator and options are template parameters fixed once per batch, and the step
 //! loop allocates nothing and calls nothing virtual. The step loop is compiled once per instruction
-//! set (batch_kernel_<isa>.cpp, batch_steps.inc) and chosen at run time. Every ISA gives the same bits (-ffp-contract=off). Against kernel/reference.h, the
-//! collision flags are identical and impact speeds agree to ~1e-14: the kernel runs the paper's RK4
-//! in its closed form (model/vehicle_dynamics.h), the reference the literal k1..k4.
+//! set (batch_kernel_<isa>.cpp, batch_steps.inc) and chosen at run time. Every ISA gives the same
+//! bits (-ffp-contract=off). Against kernel/reference.h, the collision flags are identical and
+//! impact speeds agree to ~1e-14: the kernel runs the paper's RK4 in its closed form
+//! (model/vehicle_dynamics.h), the reference the literal k1..k4.
+//! With Scenario::precision single, a float step loop runs instead (batch_steps_single.inc): the
+//! same on every ISA, but not bit-identical to double; it is validated statistically against it.
 
 #include <atomic>
 #include <cstdint>
@@ -43,9 +46,14 @@ struct KernelConfig {
 //! How often (in steps) the step loop looks at the cancel flag: ~0.1 ms of work for a 10-car row.
 inline constexpr std::int64_t kCancelCheckSteps = 1024;
 
+using AlignedFloats = std::vector<float, CacheAligned<float>>;
+
 //! Rows are padded to a multiple of this many lanes (a 64-byte vector of floats), so that a step
 //! loop may run whole vectors; the padding lanes repeat the last sample.
 inline constexpr int kLanePadding = 16;
+
+//! Floats per vehicle and lane in BatchState::single_block: gap, speed, acceleration, D, CS.
+inline constexpr int kSingleFields = 5;
 
 //! The arrays of one batch; rows 0..N are vehicles, row N + 1 a sentinel that never collides.
 //! cs, rv and ct of row l describe the pair (l, l - 1): collided, RV at impact, and the step count
@@ -55,9 +63,15 @@ struct BatchState {
   int stride = 0;  //!< row length: lanes rounded up to a multiple of kLanePadding
   int followers = 0;
   AlignedDoubles x, v, a, D, cs, rv, ct, u;
+  //! precision single only: the float state of the block of lanes being stepped, kSingleFields
+  //! values per vehicle and lane (its layout is kernel/batch_steps_single.inc's; it starts from x,
+  //! v, a and D, and writes cs, rv and ct).
+  AlignedFloats single_block;
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
 
   void resize(int followers, int lanes);
+  //! Sizes single_block (after resize).
+  void resize_single();
   double* row(AlignedDoubles& m, int vehicle) { return m.data() + static_cast<std::size_t>(vehicle) * stride; }
   const double* row(const AlignedDoubles& m, int vehicle) const {
     return m.data() + static_cast<std::size_t>(vehicle) * stride;
@@ -75,6 +89,8 @@ void force_kernel_isa(const char* isa);
 
 class BatchKernel {
  public:
+  //! Runs the double-precision step loop, or the single-precision one when s.precision is single
+  //! (which supports ideal information only: std::invalid_argument otherwise).
   BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes);
 
   //! Simulates samples first .. first + count - 1 (1 <= count <= lanes). Lanes past count repeat
@@ -95,6 +111,7 @@ class BatchKernel {
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
   BatchState state_;
+  bool single_ = false;
   int count_ = 0;
 };
 

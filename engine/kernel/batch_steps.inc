@@ -95,9 +95,8 @@ PLATOON_INLINE void direct(const StepConstants& c, VD x, VD v, VD ub, VD& xn, VD
 //! coordination none: M = 0. xb, csb: the new position and the CS flag of the vehicle behind (its
 //! pair), replaced by i's own for the next call; any collects the lanes where the pair hit.
 template <Coordination C, Integrator I, bool Stop, int M>
-PLATOON_INLINE void move_follower(const KernelConfig& k, const Law& law, const BlockRows& r, int i,
-                                  int m, VD& xb, VD& csb, MD& any) {
-  const StepConstants& c = k.step;
+PLATOON_INLINE void move_follower(const KernelConfig& k, const StepConstants& c, const Law& law,
+                                  const BlockRows& r, int i, int m, VD& xb, VD& csb, MD& any) {
   const VD zero{};
   const std::ptrdiff_t o = i * r.stride;
   const VD x = load(r.x + o), v = load(r.v + o), cs = load(r.cs + o);
@@ -152,8 +151,8 @@ PLATOON_INLINE void move_follower(const KernelConfig& k, const Law& law, const B
 //! Moves the leader of a block one step: a = -D0 until at rest (the paper), or -D0 through the
 //! lag; then checks the pair (1, 0).
 template <Integrator I, bool LeaderLag>
-PLATOON_INLINE void move_leader(const KernelConfig& k, const BlockRows& r, VD xb, VD csb, MD& any) {
-  const StepConstants& c = k.step;
+PLATOON_INLINE void move_leader(const StepConstants& c, double D0, const BlockRows& r, VD xb,
+                                VD csb, MD& any) {
   const VD zero{};
   const VD x = load(r.x), v = load(r.v), a = load(r.a);
   const MD frozen = csb != 0.0;
@@ -161,9 +160,9 @@ PLATOON_INLINE void move_leader(const KernelConfig& k, const BlockRows& r, VD xb
   if constexpr (!LeaderLag) {
     direct<I>(c, x, v, a, xn, vn);
     vn = zero < vn ? vn : zero;  // max(0, v + a h)
-    an = vn > 0.0 ? splat(-k.D0_mps2) : zero;
+    an = vn > 0.0 ? splat(-D0) : zero;
   } else {
-    lagged<I>(c, x, v, a, splat(-k.D0_mps2), xn, vn, an);
+    lagged<I>(c, x, v, a, splat(-D0), xn, vn, an);
     const MD at_rest = v <= 0.0;
     const MD stops = at_rest | (vn <= 0.0);
     xn = at_rest ? x : xn;
@@ -194,7 +193,11 @@ __attribute__((noinline)) void record_hits(const BlockRows& r, int followers, do
 //! All steps of one block. R: the law's terms for the followers with at least R vehicles ahead
 //! (1..3 regrouped; -1: r > 3, summed term by term).
 template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
-bool run_block(const KernelConfig& k, const Law& law, const BlockRows& r) {
+bool run_block(const KernelConfig& k, const Law& law_in, const BlockRows& r) {
+  // Local copies: the compiler then knows that the row stores do not change them.
+  const StepConstants c = k.step;
+  const Law law = law_in;
+  const double D0 = k.D0_mps2;
   const int N = k.followers;
   const VD behind_last = splat(-std::numeric_limits<double>::infinity());  // nothing behind N
   for (std::int64_t step = 0; step < k.steps; ++step) {
@@ -207,25 +210,25 @@ bool run_block(const KernelConfig& k, const Law& law, const BlockRows& r) {
     MD any{};
     int i = N;
     if constexpr (C == Coordination::none) {
-      for (; i >= 1; --i) move_follower<C, I, Stop, 0>(k, law, r, i, 0, xb, csb, any);
+      for (; i >= 1; --i) move_follower<C, I, Stop, 0>(k, c, law, r, i, 0, xb, csb, any);
     } else {
       if constexpr (R > 0) {
-        for (; i >= R; --i) move_follower<C, I, Stop, R>(k, law, r, i, R, xb, csb, any);
+        for (; i >= R; --i) move_follower<C, I, Stop, R>(k, c, law, r, i, R, xb, csb, any);
       } else {
         for (; i > 3; --i)
-          move_follower<C, I, Stop, -1>(k, law, r, i, k.r < i ? k.r : i, xb, csb, any);
+          move_follower<C, I, Stop, -1>(k, c, law, r, i, k.r < i ? k.r : i, xb, csb, any);
       }
       // The first followers have fewer than R vehicles ahead: min(r, i) = i terms.
       for (; i >= 1; --i) {
         if (i == 3)
-          move_follower<C, I, Stop, 3>(k, law, r, i, 3, xb, csb, any);
+          move_follower<C, I, Stop, 3>(k, c, law, r, i, 3, xb, csb, any);
         else if (i == 2)
-          move_follower<C, I, Stop, 2>(k, law, r, i, 2, xb, csb, any);
+          move_follower<C, I, Stop, 2>(k, c, law, r, i, 2, xb, csb, any);
         else
-          move_follower<C, I, Stop, 1>(k, law, r, i, 1, xb, csb, any);
+          move_follower<C, I, Stop, 1>(k, c, law, r, i, 1, xb, csb, any);
       }
     }
-    move_leader<I, LeaderLag>(k, r, xb, csb, any);
+    move_leader<I, LeaderLag>(c, D0, r, xb, csb, any);
     if (any_lane(any)) record_hits(r, N, static_cast<double>(step + 1));
   }
   return true;

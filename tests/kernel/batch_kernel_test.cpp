@@ -1,4 +1,8 @@
-// The fast kernel against the scalar reference (the oracle), in every mode and on every ISA.
+// The fast kernel against the scalar reference (the oracle), in every mode and on every ISA; its
+// single-precision loop against the double one.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -98,4 +102,115 @@ TEST_CASE("a partial batch leaves the lanes it uses unchanged", "[kernel]") {
   Tally t(s.followers);
   partial.add_to(t);
   CHECK(t.samples == 5);
+}
+
+namespace {
+
+Scenario single_of(Scenario s) {
+  s.precision = Precision::single_precision;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("single precision: every ISA gives the same bits", "[kernel][isa][single]") {
+  const auto isas = available_kernel_isas();
+  for (const Mode& m : modes()) {
+    std::vector<SampleOutcome> first_isa;
+    for (const char* isa : isas) {
+      force_kernel_isa(isa);
+      BatchKernel kernel(single_of(m.scenario), 7.25, 3, 40);
+      kernel.run(100, 37);
+      for (int j = 0; j < 37; ++j) {
+        const SampleOutcome o = kernel.outcome(j);
+        if (isa == isas.front()) {
+          first_isa.push_back(o);
+        } else {
+          INFO(m.name << " isa " << isa << " lane " << j);
+          REQUIRE(o.collided == first_isa[j].collided);
+          REQUIRE(o.rv_mps == first_isa[j].rv_mps);  // bit for bit
+          REQUIRE(o.collision_step == first_isa[j].collision_step);
+        }
+      }
+    }
+    force_kernel_isa("");
+  }
+}
+
+// The statistical validation on the paper's points is tests/regression/single_precision_test.cpp;
+// this one covers every mode (options, r up to 3, no coordination) against the double kernel.
+// Without coordination it runs d = 6 (Table I's): at d = 2 the double baseline lands exact ties
+// (x_l == x_{l-1} at a step, every vehicle braking at a multiple of 0.25 m/s^2 from the same
+// speed), which float resolves the other way in ~1% of samples.
+TEST_CASE("single precision agrees with double sample by sample in every mode", "[kernel][single]") {
+  const int samples = 2048, lanes = 64;
+  for (Mode m : modes()) {
+    if (m.scenario.coordination == Coordination::none) m.scenario.d_m = 6;
+    int agree = 0, total = 0, common = 0, same_step = 0;
+    double worst_rv = 0;
+    for (double D0 : {5.25, 9.75}) {
+      BatchKernel kd(m.scenario, D0, 11, lanes), ks(single_of(m.scenario), D0, 11, lanes);
+      for (int first = 0; first < samples; first += lanes) {
+        kd.run(static_cast<std::uint64_t>(first), lanes);
+        ks.run(static_cast<std::uint64_t>(first), lanes);
+        for (int j = 0; j < lanes; ++j) {
+          const SampleOutcome d = kd.outcome(j), s = ks.outcome(j);
+          ++total;
+          agree += d.collided == s.collided;
+          for (std::size_t l = 0; l < d.collided.size(); ++l) {
+            if (!d.collided[l] || !s.collided[l]) continue;
+            ++common;
+            // A hit seen a step apart changes the impact speed by ~a h (a slow approach can cross
+            // a few steps apart); in the same step, by rounding only.
+            if (d.collision_step[l] == s.collision_step[l]) {
+              ++same_step;
+              worst_rv = std::max(worst_rv, std::abs(d.rv_mps[l] - s.rv_mps[l]));
+            }
+          }
+        }
+      }
+    }
+    INFO(m.name << ": collision sets agree on " << agree << " / " << total << " samples; "
+                << same_step << " / " << common << " common hits in the same step, their RV within "
+                << worst_rv);
+    CHECK(agree >= 0.999 * total);
+    CHECK(same_step >= 0.99 * common);
+    // The same hit: within a tenth of what one step of full braking changes (a h ~ 0.1 m/s); an
+    // earlier hit of the chain seen a step apart moves a frozen vehicle, hence not ~1e-6.
+    CHECK(worst_rv <= 0.01);
+    CHECK(common > 0);
+  }
+}
+
+TEST_CASE("single precision refuses imperfect information", "[kernel][single]") {
+  Scenario s = single_of(Scenario{});
+  CHECK_NOTHROW(BatchKernel(s, 7.25, 1, 8));
+  Scenario lossy = s;
+  lossy.comms.loss = LossModel::bernoulli;
+  lossy.comms.loss_p = 0.3;
+  CHECK_THROWS_AS(BatchKernel(lossy, 7.25, 1, 8), std::invalid_argument);
+  Scenario noisy = s;
+  noisy.sensors.gap_noise_m = 0.1;
+  CHECK_THROWS_AS(BatchKernel(noisy, 7.25, 1, 8), std::invalid_argument);
+  Scenario lags = s;
+  lags.vehicles.lag = LagModel::uniform;
+  lags.vehicles.tau_min_s = 0.2;
+  lags.vehicles.tau_max_s = 0.5;
+  CHECK_THROWS_AS(BatchKernel(lags, 7.25, 1, 8), std::invalid_argument);
+  Scenario mixed = s;
+  mixed.vehicles.connected = Connectivity::penetration;
+  mixed.vehicles.penetration = 0.5;
+  CHECK_THROWS_AS(BatchKernel(mixed, 7.25, 1, 8), std::invalid_argument);
+}
+
+TEST_CASE("single precision: a partial batch leaves the lanes it uses unchanged", "[kernel][single]") {
+  Scenario s = single_of(Scenario{});
+  s.d_m = 2;
+  BatchKernel full(s, 8.25, 5, 16), partial(s, 8.25, 5, 16);
+  full.run(32, 16);
+  partial.run(32, 5);
+  for (int j = 0; j < 5; ++j) {
+    CHECK(partial.outcome(j).collided == full.outcome(j).collided);
+    CHECK(partial.outcome(j).rv_mps == full.outcome(j).rv_mps);
+  }
 }

@@ -42,6 +42,30 @@ TEST_CASE("tallies are bit-identical for any thread count, batch size and chunk 
       }
 }
 
+TEST_CASE("single precision: tallies are bit-identical for any thread count, batch size and chunk size",
+          "[simulate][single]") {
+  Experiment e = small_experiment();
+  e.scenario.precision = Precision::single_precision;
+  RunControl base;
+  base.threads = 1;
+  const std::vector<Tally> expected = simulate(e, base);
+  REQUIRE(expected[1].collided > 0);
+  for (int threads : {1, 2, 3})
+    for (int lanes : {1, 8, 64, 100})
+      for (std::int64_t chunk : {64, 333}) {
+        RunControl c;
+        c.threads = threads;
+        c.lanes = lanes;
+        c.chunk_samples = chunk;
+        INFO("threads " << threads << " lanes " << lanes << " chunk " << chunk);
+        REQUIRE(simulate(e, c) == expected);
+      }
+  std::vector<Tally> parts = simulate_range(e, 0, 123);  // ranks and shards
+  const std::vector<Tally> rest = simulate_range(e, 123, e.samples - 123);
+  for (std::size_t p = 0; p < parts.size(); ++p) parts[p].merge(rest[p]);
+  CHECK(parts == expected);
+}
+
 TEST_CASE("sample ranges merge into the whole: the unit of shards and ranks", "[simulate]") {
   const Experiment e = small_experiment();
   const std::vector<Tally> whole = simulate(e);
