@@ -15,6 +15,7 @@
 #include "cli/logging.h"
 #include "core/parallel.h"
 #include "core/pmf.h"
+#include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
 #include "kernel/simulate.h"
 #include "model/validate.h"
@@ -72,20 +73,26 @@ int bench(const BenchFlags& f) {
       "kernel {} samples, reference {} samples, median of {} repeats\n",
       kernel_isa(), all, D0, f.samples, f.reference_samples, f.repeats);
   std::cout << fmt::format(
-      "# rates in vehicle-steps per second (samples x steps x followers / s); x: a rate over the "
-      "reference's (one thread)\n");
+      "# rates in vehicle-steps per second (samples x K steps x followers / s, K even where the "
+      "early exit stops a sample sooner); x: a rate over the reference's (one thread)\n");
+  std::cout
+      << "# double: the default, bit-identical flags to the reference, with the early exit "
+         "where its proof applies (r = 1, kernel/horizon_bound.h); full: double 1T without it\n";
   std::cout << "# single: precision single (float lanes), validated statistically against double, "
-               "not bit-identical to it\n";
+               "not bit-identical to it; full horizon\n";
   const std::string nT = fmt::format("{}T", all);
-  std::cout << fmt::format(
-      "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}\n", "r",
-      "reference", "double 1T", "double " + nT, "single 1T", "single " + nT, "dbl/ref", "dbl/ref",
-      "sgl/ref", "sgl/ref", "sgl/dbl");
-  std::cout << fmt::format(
-      "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}\n", "",
-      "1T", "", "", "", "", "1T", nT, "1T", nT, "1T");
-  // Per r: the reference, then the kernel in double (the default, bit-identical to the reference's
-  // flags) and in single precision, each on one thread and on all.
+  const auto row = [](auto... cells) {
+    return fmt::format(
+        "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>8}  {:>8}  {:>8}  {:>8}  "
+        "{:>10}  {:>8}  {:>8}\n",
+        cells...);
+  };
+  std::cout << row("r", "reference", "double 1T", "double " + nT, "single 1T", "single " + nT,
+                   "dbl/ref", "dbl/ref", "sgl/ref", "sgl/ref", "full 1T", "dbl/full", "sgl/full");
+  std::cout << row("", "1T", "", "", "", "", "1T", nT, "1T", nT, "", "1T", "1T");
+  const auto times = [](double x) { return fmt::format("{:.1f}x", x); };
+  // Per r: the reference, then the kernel in double and in single precision, each on one thread
+  // and on all, and double on one thread without the early exit.
   for (int r = 0; r <= 3; ++r) {
     Scenario s;
     s.d_m = 6.0;
@@ -122,10 +129,14 @@ int bench(const BenchFlags& f) {
     };
     const double d1 = kernel_rate(e, one), s1 = kernel_rate(e_single, one);
     const double dn = kernel_rate(e, many), sn = kernel_rate(e_single, many);
-    std::cout << fmt::format(
-                     "{:>2}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>10.3e}  {:>8.1f}x  "
-                     "{:>8.1f}x  {:>8.1f}x  {:>8.1f}x  {:>8.2f}x\n",
-                     r, ref, d1, dn, s1, sn, d1 / ref, dn / ref, s1 / ref, sn / ref, s1 / d1)
+    force_full_horizon(true);
+    const double full1 = kernel_rate(e, one);
+    force_full_horizon(false);
+    std::cout << row(r, fmt::format("{:.3e}", ref), fmt::format("{:.3e}", d1),
+                     fmt::format("{:.3e}", dn), fmt::format("{:.3e}", s1),
+                     fmt::format("{:.3e}", sn), times(d1 / ref), times(dn / ref), times(s1 / ref),
+                     times(sn / ref), fmt::format("{:.3e}", full1),
+                     fmt::format("{:.2f}x", d1 / full1), fmt::format("{:.2f}x", s1 / full1))
               << std::flush;
   }
   std::cout << "# r = 0: no coordination (Table I baseline); r = 1: CACC; r >= 2: CACC+\n";

@@ -40,6 +40,7 @@ const IsaEntry kIsas[] = {
 };
 
 const IsaEntry* g_forced = nullptr;
+bool g_full_horizon = false;
 
 const IsaEntry& best_isa() {
   static const IsaEntry* best = [] {
@@ -64,6 +65,8 @@ std::vector<const char*> available_kernel_isas() {
     if (e.supported()) out.push_back(e.name);
   return out;
 }
+
+void force_full_horizon(bool full) { g_full_horizon = full; }
 
 void force_kernel_isa(const char* isa) {
   if (!isa || !*isa) {
@@ -107,6 +110,7 @@ void BatchState::resize(int n_followers, int n_lanes) {
   const std::size_t size = static_cast<std::size_t>(n_followers + 2) * stride;
   for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv, &ct}) m->assign(size, 0.0);
   u.assign(stride, 0.0);
+  slots.assign(static_cast<std::size_t>(n_followers + 2) * 7 * kLanePadding, 0.0);
 }
 
 void BatchState::resize_single() {
@@ -130,6 +134,8 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
           "loss or noise); use precision double for these extensions");
     single_ = true;
     state_.resize_single();
+  } else {
+    horizon_ = HorizonBound::make(s);
   }
 }
 
@@ -137,6 +143,8 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
   BatchState& st = state_;
+  st.count = count;
+  cfg_.horizon = horizon_.applies() && !g_full_horizon ? &horizon_ : nullptr;
   const int L = st.stride, N = cfg_.followers;  // the padding lanes too: a step loop may run them
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
   for (int i = 0; i <= N + 1; ++i) {
@@ -160,7 +168,9 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);
   st.cancelled = false;
+  st.sample_steps = 0;
   (single_ ? best_isa().single_loop : best_isa().loop)(cfg_, st);
+  if (single_) st.sample_steps = cfg_.steps * count;  // no early exit in single precision
   return !st.cancelled;
 }
 

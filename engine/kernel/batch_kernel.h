@@ -11,6 +11,8 @@
 //! (model/vehicle_dynamics.h), the reference the literal k1..k4.
 //! With Scenario::precision single, a float step loop runs instead (batch_steps_single.inc): the
 //! same on every ISA, but not bit-identical to double; it is validated statistically against it.
+//! In double, a sample stops early where kernel/horizon_bound.h proves its remaining steps change
+//! nothing (r = 1), and its lane takes the next sample: the outcomes are those of the full horizon.
 
 #include <atomic>
 #include <cstdint>
@@ -18,6 +20,7 @@
 
 #include "core/aligned_vector.h"
 #include "core/pmf.h"
+#include "kernel/horizon_bound.h"
 #include "kernel/sample_outcome.h"
 #include "model/scenario.h"
 #include "model/vehicle_dynamics.h"
@@ -39,6 +42,11 @@ struct KernelConfig {
   std::vector<double> headway_s;  //!< [q] = q hw
   double D0_mps2 = 0;
   const std::atomic<bool>* cancel = nullptr;  //!< seen every kCancelCheckSteps steps
+  //! When set, a sample stops as soon as the bound proves its remaining steps change nothing.
+  const HorizonBound* horizon = nullptr;
+  //! How often (in steps) lanes are offered to it: every 2 s of the paper's h, 6% of the work of
+  //! an r = 1 batch (every 1 s: 10%, and certificates only ~0.5 s sooner).
+  std::int64_t horizon_check_steps = 200;
 
   static KernelConfig make(const Scenario& s, double D0_mps2);
 };
@@ -61,8 +69,14 @@ inline constexpr int kSingleFields = 5;
 struct BatchState {
   int lanes = 0;
   int stride = 0;  //!< row length: lanes rounded up to a multiple of kLanePadding
+  int count = 0;   //!< samples of the current run, in lanes 0..count-1
+  std::int64_t sample_steps = 0;  //!< steps the current run simulated, summed over its samples
   int followers = 0;
   AlignedDoubles x, v, a, D, cs, rv, ct, u;
+  //! The double loop's working lanes (kernel/batch_steps.inc): x, v, a, D, cs, rv, ct of
+  //! kLanePadding slots, which take the samples one after another (x, v, a, D above hold each
+  //! sample's start; cs, rv, ct its outcome).
+  AlignedDoubles slots;
   //! precision single only: the float state of the block of lanes being stepped, kSingleFields
   //! values per vehicle and lane (its layout is kernel/batch_steps_single.inc's; it starts from x,
   //! v, a and D, and writes cs, rv and ct).
@@ -86,6 +100,9 @@ std::vector<const char*> available_kernel_isas();
 //! Makes every later batch use the given ISA ("avx512", "avx2", "sse2"); for tests and benchmarks.
 //! Throws std::invalid_argument if the CPU or the build lacks it. An empty name restores the default.
 void force_kernel_isa(const char* isa);
+//! Makes every later batch run the full horizon (no early exit), for tests and benchmarks; false
+//! restores the default (the early exit wherever kernel/horizon_bound.h's proof applies).
+void force_full_horizon(bool full);
 
 class BatchKernel {
  public:
@@ -104,10 +121,13 @@ class BatchKernel {
   //! Per-link outcome of lane j of the last run (for the tests against the reference).
   SampleOutcome outcome(int lane) const;
   int lanes() const { return state_.lanes; }
+  //! Steps the last run simulated, summed over its samples (K count without the early exit).
+  std::int64_t sample_steps() const { return state_.sample_steps; }
 
  private:
   KernelConfig cfg_;
   Pmf pmf_;
+  HorizonBound horizon_;
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
   BatchState state_;

@@ -2,21 +2,25 @@
 // instruction set. The includer defines PLATOON_KERNEL_NS (a namespace private to that ISA),
 // PLATOON_KERNEL_ENTRY and PLATOON_KERNEL_VECTOR_BYTES (kernel/lane_vector.inc).
 //
-// Shape: the lanes are cut into blocks of one native vector, and each block runs all its steps
-// before the next one starts. One step of a block moves the followers back to front and then the
-// leader, one vector per vehicle: the state of the block (a few KB) stays in L1, the carried values
-// (the follower behind: its new position and its collision flag) stay in registers, and nothing is
-// set up per row. Per lane it does exactly the operations of the scalar formulas of
-// model/vehicle_dynamics.h and model/control_law.h, in the same order, with collisions, freezing
-// and stopping as selects; the controller, the number of predecessor terms, the integrator and the
-// options are template parameters fixed before the loops start.
+// Shape: one native vector of lanes (W slots, BatchState::slots) runs the batch's samples, each
+// slot taking the next sample when its own is done: after K steps, or as soon as the horizon bound
+// proves the rest changes nothing (kernel/horizon_bound.h; the slot's CS, RV and CT are then final
+// and handed to the batch's rows). One step moves the followers back to front and then the leader,
+// one vector per vehicle: the slots' state (a few KB) stays in L1, the carried values (the follower
+// behind: its new position and its collision flag) stay in registers, and nothing is set up per
+// row. A sample's outcome depends on nothing but the sample, whichever slot and step it starts at.
+// Per lane it does exactly the operations of the scalar formulas of model/vehicle_dynamics.h and
+// model/control_law.h, in the same order, with collisions, freezing and stopping as selects; the
+// controller, the number of predecessor terms, the integrator and the options are template
+// parameters fixed before the loops start.
 //
 // Collisions are rare (at most one per pair and lane in K steps), so the loop only ORs the hit
-// condition into a mask; on the few steps where some lane of the block hit, record_hits() writes
-// CS, RV and CT for the whole block from the state after the step (the same values the check saw).
+// condition into a mask; on the few steps where some slot hit, record_hits() writes CS, RV and CT
+// for the vector from the state after the step (the same values the check saw).
 // Freezing reads CS as it was before the step, as the reference does.
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "kernel/batch_kernel.h"
 #include "kernel/lane_vector.inc"
@@ -30,12 +34,12 @@ namespace {
 using VD = Lanes<double>::V;
 using MD = Lanes<double>::M;
 
-//! One block's rows: each pointer at the block's first lane, vehicle i at [i * stride].
+//! The rows of a vector of lanes: each pointer at its first lane, vehicle i at [i * stride].
 struct BlockRows {
   double* x;
   double* v;
   double* a;
-  const double* D;
+  double* D;
   double* cs;
   double* rv;
   double* ct;
@@ -177,8 +181,8 @@ PLATOON_INLINE void move_leader(const StepConstants& c, double D0, const BlockRo
 }
 
 //! A first hit of pair l (follower l reaches vehicle l - 1) after the step that ends at step count
-//! step1 sets CS, RV and CT; RV and CT were 0 until then, so adding is setting.
-__attribute__((noinline)) void record_hits(const BlockRows& r, int followers, double step1) {
+//! step1 (per lane) sets CS, RV and CT; RV and CT were 0 until then, so adding is setting.
+__attribute__((noinline)) void record_hits(const BlockRows& r, int followers, VD step1) {
   for (int l = 1; l <= followers; ++l) {
     const std::ptrdiff_t o = l * r.stride;
     const VD cs = load(r.cs + o);
@@ -186,85 +190,172 @@ __attribute__((noinline)) void record_hits(const BlockRows& r, int followers, do
     const VD zero{};
     store(r.cs + o, cs + (hit ? splat(1.0) : zero));
     store(r.rv + o, load(r.rv + o) + (hit ? load(r.v + o) - load(r.v + o - r.stride) : zero));
-    store(r.ct + o, load(r.ct + o) + (hit ? splat(step1) : zero));
+    store(r.ct + o, load(r.ct + o) + (hit ? step1 : zero));
   }
 }
 
-//! All steps of one block. R: the law's terms for the followers with at least R vehicles ahead
-//! (1..3 regrouped; -1: r > 3, summed term by term).
+//! One step of every vehicle of a block; returns the lanes where some pair hit. R: the law's terms
+//! for the followers with at least R vehicles ahead (1..3 regrouped; -1: r > 3, term by term).
 template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
-bool run_block(const KernelConfig& k, const Law& law_in, const BlockRows& r) {
+PLATOON_INLINE MD step_block(const KernelConfig& k, const StepConstants& c, const Law& law,
+                             double D0, const BlockRows& r) {
+  // Back to front: follower i reads its predecessors' step-k state, still in place because they
+  // move after it (a Jacobi update without a copy).
+  VD xb = splat(-std::numeric_limits<double>::infinity()), csb{};  // nothing behind N
+  MD any{};
+  int i = k.followers;
+  if constexpr (C == Coordination::none) {
+    for (; i >= 1; --i) move_follower<C, I, Stop, 0>(k, c, law, r, i, 0, xb, csb, any);
+  } else {
+    if constexpr (R > 0) {
+      for (; i >= R; --i) move_follower<C, I, Stop, R>(k, c, law, r, i, R, xb, csb, any);
+    } else {
+      for (; i > 3; --i)
+        move_follower<C, I, Stop, -1>(k, c, law, r, i, k.r < i ? k.r : i, xb, csb, any);
+    }
+    // The first followers have fewer than R vehicles ahead: min(r, i) = i terms.
+    for (; i >= 1; --i) {
+      if (i == 3)
+        move_follower<C, I, Stop, 3>(k, c, law, r, i, 3, xb, csb, any);
+      else if (i == 2)
+        move_follower<C, I, Stop, 2>(k, c, law, r, i, 2, xb, csb, any);
+      else
+        move_follower<C, I, Stop, 1>(k, c, law, r, i, 1, xb, csb, any);
+    }
+  }
+  move_leader<I, LeaderLag>(c, D0, r, xb, csb, any);
+  return any;
+}
+
+//! The lanes being stepped: W slots, each running one sample at a time, from the batch's queue.
+//! A slot whose sample reached K steps, or was certified early (kernel/horizon_bound.h), hands
+//! its CS, RV and CT to the batch's rows and takes the next sample, so the vector keeps working.
+class SlotQueue {
+ public:
+  static constexpr int W = Lanes<double>::width;
+
+  SlotQueue(const KernelConfig& k, BatchState& s) : k_(k), s_(s) {
+    const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(s.followers + 2) * kLanePadding;
+    double* base = s.slots.data();
+    rows_ = BlockRows{base,
+                      base + rows,
+                      base + 2 * rows,
+                      base + 3 * rows,
+                      base + 4 * rows,
+                      base + 5 * rows,
+                      base + 6 * rows,
+                      kLanePadding};
+    for (int j = 0; j < W; ++j) sample_[j] = -1;
+    for (int j = 0; j < W; ++j) take_next(j);
+  }
+  const BlockRows& rows() const { return rows_; }
+  bool active() const { return active_ > 0; }
+  //! Step counts of the slots' samples (idle slots: -inf, so they never reach K).
+  VD& steps() { return steps_; }
+
+  //! Hands over the samples that reached K steps, and every check_steps the certified ones.
+  void retire(std::int64_t step, std::vector<double>& scratch) {
+    const MD done = steps_ >= static_cast<double>(k_.steps);
+    const bool check = k_.horizon && step % k_.horizon_check_steps == 0;
+    if (!check && !any_lane(done)) return;
+    for (int j = 0; j < W; ++j) {
+      if (sample_[j] < 0) continue;
+      if (done[j] ||
+          (check && k_.horizon->certifies(rows_.x + j, rows_.v + j, rows_.a + j, rows_.D + j,
+                                          rows_.cs + j, rows_.stride, scratch))) {
+        hand_over(j);
+        take_next(j);
+      }
+    }
+  }
+
+ private:
+  void hand_over(int j) {
+    const std::size_t sample = static_cast<std::size_t>(sample_[j]);
+    s_.sample_steps += static_cast<std::int64_t>(steps_[j]);
+    for (int l = 1; l <= s_.followers; ++l) {
+      const std::ptrdiff_t o = l * rows_.stride + j;
+      s_.row(s_.cs, l)[sample] = rows_.cs[o];
+      s_.row(s_.rv, l)[sample] = rows_.rv[o];
+      s_.row(s_.ct, l)[sample] = rows_.ct[o];
+    }
+  }
+  void take_next(int j) {
+    if (next_ >= s_.count) {
+      if (sample_[j] >= 0) --active_;
+      sample_[j] = -1;
+      steps_[j] = -std::numeric_limits<double>::infinity();
+      return;
+    }
+    if (sample_[j] < 0) ++active_;
+    const int sample = next_++;
+    sample_[j] = sample;
+    steps_[j] = 0;
+    for (int i = 0; i <= s_.followers + 1; ++i) {
+      const std::ptrdiff_t o = i * rows_.stride + j;
+      rows_.x[o] = s_.row(s_.x, i)[sample];
+      rows_.v[o] = s_.row(s_.v, i)[sample];
+      rows_.a[o] = s_.row(s_.a, i)[sample];
+      rows_.D[o] = s_.row(s_.D, i)[sample];
+      rows_.cs[o] = rows_.rv[o] = rows_.ct[o] = 0.0;
+    }
+  }
+
+  const KernelConfig& k_;
+  BatchState& s_;
+  BlockRows rows_;
+  int sample_[W];  //!< the sample each slot runs (its lane in the batch's rows), -1: idle
+  int next_ = 0, active_ = 0;
+  VD steps_{};
+  static_assert(W <= kLanePadding, "BatchState::slots holds kLanePadding lanes");
+};
+
+//! Runs every sample of the batch through the slots. Returns false when cancelled.
+template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
+bool run_queue(const KernelConfig& k, BatchState& s) {
   // Local copies: the compiler then knows that the row stores do not change them.
   const StepConstants c = k.step;
-  const Law law = law_in;
+  const Law law = Law::make(k);
   const double D0 = k.D0_mps2;
   const int N = k.followers;
-  const VD behind_last = splat(-std::numeric_limits<double>::infinity());  // nothing behind N
-  for (std::int64_t step = 0; step < k.steps; ++step) {
+  std::vector<double> scratch;  // the horizon bound's, allocated once per batch
+  SlotQueue q(k, s);
+  if (k.steps <= 0) return true;  // nothing to step: the outcomes are the zeros run() wrote
+  const BlockRows& r = q.rows();
+  for (std::int64_t step = 0; q.active(); ++step) {
     // Cancellation is seen every kCancelCheckSteps steps, so even very long samples stop promptly.
     if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed))
       return false;
-    // Back to front: follower i reads its predecessors' step-k state, still in place because they
-    // move after it (a Jacobi update without a copy).
-    VD xb = behind_last, csb{};
-    MD any{};
-    int i = N;
-    if constexpr (C == Coordination::none) {
-      for (; i >= 1; --i) move_follower<C, I, Stop, 0>(k, c, law, r, i, 0, xb, csb, any);
-    } else {
-      if constexpr (R > 0) {
-        for (; i >= R; --i) move_follower<C, I, Stop, R>(k, c, law, r, i, R, xb, csb, any);
-      } else {
-        for (; i > 3; --i)
-          move_follower<C, I, Stop, -1>(k, c, law, r, i, k.r < i ? k.r : i, xb, csb, any);
-      }
-      // The first followers have fewer than R vehicles ahead: min(r, i) = i terms.
-      for (; i >= 1; --i) {
-        if (i == 3)
-          move_follower<C, I, Stop, 3>(k, c, law, r, i, 3, xb, csb, any);
-        else if (i == 2)
-          move_follower<C, I, Stop, 2>(k, c, law, r, i, 2, xb, csb, any);
-        else
-          move_follower<C, I, Stop, 1>(k, c, law, r, i, 1, xb, csb, any);
-      }
-    }
-    move_leader<I, LeaderLag>(c, D0, r, xb, csb, any);
-    if (any_lane(any)) record_hits(r, N, static_cast<double>(step + 1));
+    const MD any = step_block<C, I, Stop, LeaderLag, R>(k, c, law, D0, r);
+    q.steps() += 1.0;
+    if (any_lane(any)) record_hits(r, N, q.steps());
+    q.retire(step + 1, scratch);
   }
   return true;
 }
 
 template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
-void run_blocks(const KernelConfig& k, BatchState& s) {
-  const Law law = Law::make(k);
-  constexpr int W = Lanes<double>::width;
-  for (int lane = 0; lane < s.lanes; lane += W) {
-    const BlockRows r{s.x.data() + lane,  s.v.data() + lane,  s.a.data() + lane,  s.D.data() + lane,
-                      s.cs.data() + lane, s.rv.data() + lane, s.ct.data() + lane, s.stride};
-    if (!run_block<C, I, Stop, LeaderLag, R>(k, law, r)) {
-      s.cancelled = true;
-      return;
-    }
-  }
+void run_batch(const KernelConfig& k, BatchState& s) {
+  if (!run_queue<C, I, Stop, LeaderLag, R>(k, s)) s.cancelled = true;
 }
 
 template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
 void pick_terms(const KernelConfig& k, BatchState& s) {
   if constexpr (C == Coordination::none) {
-    run_blocks<C, I, Stop, LeaderLag, 0>(k, s);
+    run_batch<C, I, Stop, LeaderLag, 0>(k, s);
   } else {
     switch (k.r) {
       case 1:
-        run_blocks<C, I, Stop, LeaderLag, 1>(k, s);
+        run_batch<C, I, Stop, LeaderLag, 1>(k, s);
         break;
       case 2:
-        run_blocks<C, I, Stop, LeaderLag, 2>(k, s);
+        run_batch<C, I, Stop, LeaderLag, 2>(k, s);
         break;
       case 3:
-        run_blocks<C, I, Stop, LeaderLag, 3>(k, s);
+        run_batch<C, I, Stop, LeaderLag, 3>(k, s);
         break;
       default:
-        run_blocks<C, I, Stop, LeaderLag, -1>(k, s);
+        run_batch<C, I, Stop, LeaderLag, -1>(k, s);
         break;
     }
   }

@@ -16,7 +16,7 @@ namespace platoon {
 //! How to run (never what is computed: results do not depend on any of these).
 struct RunControl {
   int threads = 0;                  //!< 0 = all cores
-  int lanes = 64;                   //!< samples simulated together in one batch (SIMD lanes)
+  int lanes = 256;                  //!< samples per batch, run through the SIMD lanes
   std::int64_t chunk_samples = 1024;  //!< samples per task handed to a thread
   const std::atomic<bool>* cancel = nullptr;  //!< set it to stop; simulate then throws Cancelled
   //! Called from worker threads (serialised by simulate) with the samples just finished.

@@ -231,8 +231,8 @@ TEST_CASE("platoon bench runs and prints the ratios", "[cli]") {
   std::string out, err;
   REQUIRE(run_platoon(dir.path, "bench --samples 64 --reference-samples 2 --repeats 1", out, err) ==
           0);
-  CHECK_THAT(out, Catch::Contains("kernel/ref") && Catch::Contains("all/1 thread") &&
-                      Catch::Contains("ISA"));
+  CHECK_THAT(out, Catch::Contains("dbl/ref") && Catch::Contains("sgl/ref") &&
+                      Catch::Contains("full 1T") && Catch::Contains("ISA"));
   CHECK(run_platoon(dir.path, "bench --repeats 0", out, err) == 2);
   CHECK_THAT(err, Catch::Contains("repeats"));
 }

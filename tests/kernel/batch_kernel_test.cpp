@@ -1,13 +1,13 @@
 // The fast kernel against the scalar reference (the oracle), in every mode and on every ISA; its
 // single-precision loop against the double one.
+#include "kernel/batch_kernel.h"
+
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include <catch2/catch.hpp>
-
-#include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
 
 using namespace platoon;
@@ -48,12 +48,14 @@ TEST_CASE("kernel matches the reference sample by sample in every mode", "[kerne
       for (int first = 0; first < samples; first += lanes) {
         kernel.run(static_cast<std::uint64_t>(first), lanes);
         for (int j = 0; j < lanes; ++j) {
-          const SampleOutcome ref = reference_sample(m.scenario, pmf, D0, 11, static_cast<std::uint64_t>(first + j));
+          const SampleOutcome ref =
+              reference_sample(m.scenario, pmf, D0, 11, static_cast<std::uint64_t>(first + j));
           const SampleOutcome got = kernel.outcome(j);
           INFO(m.name << " D0 = " << D0 << " sample " << first + j);
           REQUIRE(got.collided == ref.collided);
           REQUIRE(got.collision_step == ref.collision_step);
-          for (std::size_t l = 0; l < ref.rv_mps.size(); ++l) REQUIRE(std::abs(got.rv_mps[l] - ref.rv_mps[l]) <= 1e-9);
+          for (std::size_t l = 0; l < ref.rv_mps.size(); ++l)
+            REQUIRE(std::abs(got.rv_mps[l] - ref.rv_mps[l]) <= 1e-9);
           collisions += ref.collisions();
         }
       }
@@ -142,7 +144,8 @@ TEST_CASE("single precision: every ISA gives the same bits", "[kernel][isa][sing
 // Without coordination it runs d = 6 (Table I's): at d = 2 the double baseline lands exact ties
 // (x_l == x_{l-1} at a step, every vehicle braking at a multiple of 0.25 m/s^2 from the same
 // speed), which float resolves the other way in ~1% of samples.
-TEST_CASE("single precision agrees with double sample by sample in every mode", "[kernel][single]") {
+TEST_CASE("single precision agrees with double sample by sample in every mode",
+          "[kernel][single]") {
   const int samples = 2048, lanes = 64;
   for (Mode m : modes()) {
     if (m.scenario.coordination == Coordination::none) m.scenario.d_m = 6;
@@ -203,7 +206,8 @@ TEST_CASE("single precision refuses imperfect information", "[kernel][single]") 
   CHECK_THROWS_AS(BatchKernel(mixed, 7.25, 1, 8), std::invalid_argument);
 }
 
-TEST_CASE("single precision: a partial batch leaves the lanes it uses unchanged", "[kernel][single]") {
+TEST_CASE("single precision: a partial batch leaves the lanes it uses unchanged",
+          "[kernel][single]") {
   Scenario s = single_of(Scenario{});
   s.d_m = 2;
   BatchKernel full(s, 8.25, 5, 16), partial(s, 8.25, 5, 16);

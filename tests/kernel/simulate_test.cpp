@@ -1,11 +1,11 @@
 // Results do not depend on how the work is split: threads, batch size, chunk size, sample ranges.
-#include <cmath>
+#include "kernel/simulate.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
-#include "kernel/simulate.h"
 
 using namespace platoon;
 
@@ -24,7 +24,8 @@ Experiment small_experiment() {
 
 }  // namespace
 
-TEST_CASE("tallies are bit-identical for any thread count, batch size and chunk size", "[simulate]") {
+TEST_CASE("tallies are bit-identical for any thread count, batch size and chunk size",
+          "[simulate]") {
   const Experiment e = small_experiment();
   RunControl base;
   base.threads = 1;
@@ -42,8 +43,9 @@ TEST_CASE("tallies are bit-identical for any thread count, batch size and chunk 
       }
 }
 
-TEST_CASE("single precision: tallies are bit-identical for any thread count, batch size and chunk size",
-          "[simulate][single]") {
+TEST_CASE(
+    "single precision: tallies are bit-identical for any thread count, batch size and chunk size",
+    "[simulate][single]") {
   Experiment e = small_experiment();
   e.scenario.precision = Precision::single_precision;
   RunControl base;
@@ -82,7 +84,8 @@ TEST_CASE("the kernel's tally equals one built from reference samples", "[simula
   for (std::size_t p = 0; p < e.D0_mps2.size(); ++p) {
     Tally t(e.scenario.followers);
     for (std::int64_t i = 0; i < e.samples; ++i) {
-      const SampleOutcome o = reference_sample(e.scenario, pmf, e.D0_mps2[p], e.seed, static_cast<std::uint64_t>(i));
+      const SampleOutcome o =
+          reference_sample(e.scenario, pmf, e.D0_mps2[p], e.seed, static_cast<std::uint64_t>(i));
       for (std::size_t l = 0; l < o.collided.size(); ++l) t.link_collisions[l] += o.collided[l];
       t.add_sample(o.collisions(), o.severity());
     }
@@ -92,8 +95,10 @@ TEST_CASE("the kernel's tally equals one built from reference samples", "[simula
     CHECK(t.collisions == got[p].collisions);
     CHECK(t.collisions_sq == got[p].collisions_sq);
     CHECK(t.link_collisions == got[p].link_collisions);
-    CHECK(std::abs(t.severity.value() - got[p].severity.value()) <= 1e-9 * static_cast<double>(e.samples));
-    CHECK(std::abs(t.severity_sq.value() - got[p].severity_sq.value()) <= 1e-7 * static_cast<double>(e.samples));
+    CHECK(std::abs(t.severity.value() - got[p].severity.value()) <=
+          1e-9 * static_cast<double>(e.samples));
+    CHECK(std::abs(t.severity_sq.value() - got[p].severity_sq.value()) <=
+          1e-7 * static_cast<double>(e.samples));
   }
 }
 
@@ -104,7 +109,8 @@ TEST_CASE("a set cancel flag makes simulate throw Cancelled", "[simulate]") {
   CHECK_THROWS_AS(simulate(small_experiment(), c), Cancelled);
 }
 
-TEST_CASE("simulate_block: records add up to the tally, and a cancel stops a long sample", "[kernel]") {
+TEST_CASE("simulate_block: records add up to the tally, and a cancel stops a long sample",
+          "[kernel]") {
   platoon::Scenario s;
   s.d_m = 2;
   platoon::RunControl control;

@@ -1,0 +1,119 @@
+// The early exit (kernel/horizon_bound.h) is sound: every per-sample outcome (flags, impact speeds
+// bit for bit, collision steps) equals the full-horizon run's, and it does stop most samples early.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/parallel.h"
+#include "kernel/batch_kernel.h"
+#include "kernel/horizon_bound.h"
+
+using namespace platoon;
+
+namespace {
+
+struct Case {
+  std::string name;
+  Scenario scenario;
+  double D0;
+  int samples;
+};
+
+struct Run {
+  std::vector<SampleOutcome> outcomes;
+  std::int64_t sample_steps = 0;
+  bool completed = true;
+};
+
+Run run(const Case& c, int lanes) {
+  BatchKernel kernel(c.scenario, c.D0, 1, lanes);
+  Run out;
+  for (int first = 0; first < c.samples; first += lanes) {
+    const int count = std::min(lanes, c.samples - first);
+    out.completed = out.completed && kernel.run(static_cast<std::uint64_t>(first),
+                                                count);  // (Catch is not thread-safe)
+    for (int j = 0; j < count; ++j) out.outcomes.push_back(kernel.outcome(j));
+    out.sample_steps += kernel.sample_steps();
+  }
+  return out;
+}
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("the early exit changes no per-sample outcome and saves most steps at r = 1",
+          "[kernel][horizon]") {
+  std::vector<Case> cases;
+  for (double d : {2.0, 4.0, 6.0})  // the paper's r = 1 points, n = 2000
+    for (double D0 : paper_D0_values()) {
+      Scenario s;
+      s.d_m = d;
+      cases.push_back({"paper d=" + std::to_string(d), s, D0, 2000});
+    }
+  for (int option = 1; option <= 2; ++option)
+    for (double d : {2.0, 6.0})
+      for (double D0 : {4.75, 7.25, 9.75}) {
+        Scenario s;
+        s.d_m = d;
+        if (option == 1) s.options.integrator = Integrator::exact;
+        if (option == 2) s.options.leader_lag = true;
+        cases.push_back(
+            {(option == 1 ? "exact d=" : "leader_lag d=") + std::to_string(d), s, D0, 1000});
+      }
+  for (const Case& c : cases) REQUIRE(HorizonBound::make(c.scenario).applies());
+
+  // Two passes, each over every case on all threads: the switch is global, so it is flipped
+  // between the passes only.
+  std::vector<Run> full(cases.size()), early(cases.size());
+  force_full_horizon(true);
+  parallel_for(static_cast<std::int64_t>(cases.size()), 0,
+               [&](std::int64_t i) { full[i] = run(cases[i], 64); });
+  force_full_horizon(false);
+  parallel_for(static_cast<std::int64_t>(cases.size()), 0,
+               [&](std::int64_t i) { early[i] = run(cases[i], 100); });
+
+  std::int64_t steps_full = 0, steps_early = 0, collisions = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    REQUIRE(full[i].completed);
+    REQUIRE(early[i].completed);
+    REQUIRE(full[i].outcomes.size() == early[i].outcomes.size());
+    for (std::size_t j = 0; j < full[i].outcomes.size(); ++j) {
+      const SampleOutcome &f = full[i].outcomes[j], &e = early[i].outcomes[j];
+      INFO(c.name << " D0 = " << c.D0 << " sample " << j);
+      REQUIRE(e.collided == f.collided);
+      REQUIRE(e.collision_step == f.collision_step);
+      for (std::size_t l = 0; l < f.rv_mps.size(); ++l)
+        REQUIRE(same_bits(e.rv_mps[l], f.rv_mps[l]));
+      collisions += f.collisions();
+    }
+    CHECK(full[i].sample_steps == c.scenario.steps() * c.samples);
+    steps_full += full[i].sample_steps;
+    steps_early += early[i].sample_steps;
+  }
+  CHECK(collisions > 0);
+  const double saved = 1.0 - static_cast<double>(steps_early) / static_cast<double>(steps_full);
+  INFO("the early exit ran " << steps_early << " of " << steps_full << " sample-steps (saved "
+                             << saved << ")");
+  CHECK(saved > 0.5);  // measured: ~0.65 (most r = 1 samples are certified by 15-20 s of 50)
+}
+
+TEST_CASE("the early exit applies only where its proof does", "[kernel][horizon]") {
+  Scenario s;
+  CHECK(HorizonBound::make(s).applies());
+  s.options.integrator = Integrator::exact;
+  CHECK(HorizonBound::make(s).applies());
+  Scenario r2;
+  r2.r = 2;
+  CHECK_FALSE(HorizonBound::make(r2).applies());
+  Scenario none;
+  none.coordination = Coordination::none;
+  CHECK_FALSE(HorizonBound::make(none).applies());
+  Scenario stop;
+  stop.options.followers_stop_at_rest = true;
+  CHECK_FALSE(HorizonBound::make(stop).applies());
+}
