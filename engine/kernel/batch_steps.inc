@@ -146,7 +146,8 @@ PLATOON_INLINE void move_follower(const KernelConfig& k, const StepConstants& c,
   const VD x_new = frozen ? x : xn;
   store(r.x + o, x_new);
   store(r.v + o, frozen ? zero : vn);
-  store(r.a + o, frozen ? zero : an);
+  // Without coordination nobody reads a follower's acceleration (a = -D_i, no lag): not stored.
+  if constexpr (C != Coordination::none) store(r.a + o, frozen ? zero : an);
   any |= (csb == 0.0) & (xb >= x_new);
   xb = x_new;
   csb = cs;

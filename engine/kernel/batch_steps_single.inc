@@ -188,7 +188,8 @@ PLATOON_INLINE void move_follower_single(const SingleConstants& c, float* p, int
     an = stops ? zero : an;
   }
   set_field(p, kSpeed, frozen ? zero : vn);
-  set_field(p, kAccel, frozen ? zero : an);
+  // Without coordination nobody reads a follower's acceleration (a = -D_i, no lag): not stored.
+  if constexpr (C != Coordination::none) set_field(p, kAccel, frozen ? zero : an);
   close_gap_behind(p, gap, frozen ? zero : dx, cs, gb, dxb, csb, any);
 }
 
