@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <iostream>
 
 #include "cli/command_registry.h"
@@ -51,6 +52,27 @@ double rate(const Scenario& s, std::int64_t samples, int repeats, F&& body) {
     rates.push_back(work / std::max(sec, 1e-9));
   }
   return median(rates);
+}
+
+//! Medians over repeats of the rates of several bodies (each simulating `samples` samples), run in
+//! turn within each repeat: a change of load on a shared machine then hits them alike, and the
+//! ratios between them stay fair.
+std::vector<double> interleaved_rates(const Scenario& s, std::int64_t samples, int repeats,
+                                      const std::vector<std::function<void()>>& bodies) {
+  const double work = static_cast<double>(samples) * static_cast<double>(s.steps()) * s.followers;
+  std::vector<std::vector<double>> rates(bodies.size());
+  for (int k = 0; k < repeats; ++k)
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (interrupt_flag().load()) throw Cancelled();
+      const auto t0 = std::chrono::steady_clock::now();
+      bodies[b]();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates[b].push_back(work / std::max(sec, 1e-9));
+    }
+  std::vector<double> out;
+  for (auto& r : rates) out.push_back(median(r));
+  return out;
 }
 
 int bench(const BenchFlags& f) {
@@ -123,15 +145,18 @@ int bench(const BenchFlags& f) {
     many.threads = all;
     // Enough tasks for every thread to stay busy (the split never changes the result).
     many.chunk_samples = std::max<std::int64_t>(64, (f.samples / (8 * all)) / 64 * 64);
-    const auto kernel_rate = [&](const Experiment& x, const RunControl& c) {
-      return rate(s, f.samples, f.repeats,
-                  [&] { sink = sink + simulate(x, c)[0].severity.value(); });
+    const auto run = [&](const Experiment& x, const RunControl& c) {
+      return [&x, &c, &sink] { sink = sink + simulate(x, c)[0].severity.value(); };
     };
-    const double d1 = kernel_rate(e, one), s1 = kernel_rate(e_single, one);
-    const double dn = kernel_rate(e, many), sn = kernel_rate(e_single, many);
-    force_full_horizon(true);
-    const double full1 = kernel_rate(e, one);
-    force_full_horizon(false);
+    const auto full_horizon = [&] {
+      force_full_horizon(true);
+      sink = sink + simulate(e, one)[0].severity.value();
+      force_full_horizon(false);
+    };
+    const std::vector<double> k = interleaved_rates(
+        s, f.samples, f.repeats,
+        {run(e, one), run(e_single, one), run(e, many), run(e_single, many), full_horizon});
+    const double d1 = k[0], s1 = k[1], dn = k[2], sn = k[3], full1 = k[4];
     std::cout << row(r, fmt::format("{:.3e}", ref), fmt::format("{:.3e}", d1),
                      fmt::format("{:.3e}", dn), fmt::format("{:.3e}", s1),
                      fmt::format("{:.3e}", sn), times(d1 / ref), times(dn / ref), times(s1 / ref),
