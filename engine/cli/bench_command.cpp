@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <iostream>
 
 #include "cli/command_registry.h"
@@ -15,6 +16,7 @@
 #include "cli/logging.h"
 #include "core/parallel.h"
 #include "core/pmf.h"
+#include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
 #include "kernel/simulate.h"
 #include "model/validate.h"
@@ -52,6 +54,27 @@ double rate(const Scenario& s, std::int64_t samples, int repeats, F&& body) {
   return median(rates);
 }
 
+//! Medians over repeats of the rates of several bodies (each simulating `samples` samples), run in
+//! turn within each repeat: a change of load on a shared machine then hits them alike, and the
+//! ratios between them stay fair.
+std::vector<double> interleaved_rates(const Scenario& s, std::int64_t samples, int repeats,
+                                      const std::vector<std::function<void()>>& bodies) {
+  const double work = static_cast<double>(samples) * static_cast<double>(s.steps()) * s.followers;
+  std::vector<std::vector<double>> rates(bodies.size());
+  for (int k = 0; k < repeats; ++k)
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (interrupt_flag().load()) throw Cancelled();
+      const auto t0 = std::chrono::steady_clock::now();
+      bodies[b]();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates[b].push_back(work / std::max(sec, 1e-9));
+    }
+  std::vector<double> out;
+  for (auto& r : rates) out.push_back(median(r));
+  return out;
+}
+
 int bench(const BenchFlags& f) {
   const auto bad = [](const std::string& flag, auto value, const std::string& allowed) {
     throw FieldError(flag, "command line",
@@ -72,10 +95,26 @@ int bench(const BenchFlags& f) {
       "kernel {} samples, reference {} samples, median of {} repeats\n",
       kernel_isa(), all, D0, f.samples, f.reference_samples, f.repeats);
   std::cout << fmt::format(
-      "# rates in vehicle-steps per second (samples x steps x followers / s)\n");
-  std::cout << fmt::format("{:>2}  {:>12}  {:>12}  {:>12}  {:>14}  {:>12}\n", "r", "reference",
-                           "kernel 1T", fmt::format("kernel {}T", all), "kernel/ref 1T",
-                           "all/1 thread");
+      "# rates in vehicle-steps per second (samples x K steps x followers / s, K even where the "
+      "early exit stops a sample sooner); x: a rate over the reference's (one thread)\n");
+  std::cout
+      << "# double: the default, bit-identical flags to the reference, with the early exit "
+         "where its proof applies (r = 1, kernel/horizon_bound.h); full: double 1T without it\n";
+  std::cout << "# single: precision single (float lanes), validated statistically against double, "
+               "not bit-identical to it; full horizon\n";
+  const std::string nT = fmt::format("{}T", all);
+  const auto row = [](auto... cells) {
+    return fmt::format(
+        "{:>2}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>8}  {:>8}  {:>8}  {:>8}  "
+        "{:>10}  {:>8}  {:>8}\n",
+        cells...);
+  };
+  std::cout << row("r", "reference", "double 1T", "double " + nT, "single 1T", "single " + nT,
+                   "dbl/ref", "dbl/ref", "sgl/ref", "sgl/ref", "full 1T", "dbl/full", "sgl/full");
+  std::cout << row("", "1T", "", "", "", "", "1T", nT, "1T", nT, "", "1T", "1T");
+  const auto times = [](double x) { return fmt::format("{:.1f}x", x); };
+  // Per r: the reference, then the kernel in double and in single precision, each on one thread
+  // and on all, and double on one thread without the early exit.
   for (int r = 0; r <= 3; ++r) {
     Scenario s;
     s.d_m = 6.0;
@@ -87,6 +126,9 @@ int bench(const BenchFlags& f) {
     e.samples = f.samples;
     e.seed = f.seed;
     validate(e, "bench");
+    Experiment e_single = e;
+    e_single.scenario.precision = Precision::single_precision;
+    validate(e_single, "bench");
     const Pmf pmf(s.decel);
 
     volatile double sink = 0;
@@ -103,12 +145,23 @@ int bench(const BenchFlags& f) {
     many.threads = all;
     // Enough tasks for every thread to stay busy (the split never changes the result).
     many.chunk_samples = std::max<std::int64_t>(64, (f.samples / (8 * all)) / 64 * 64);
-    const double k1 =
-        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, one)[0].severity.value(); });
-    const double kn =
-        rate(s, f.samples, f.repeats, [&] { sink = sink + simulate(e, many)[0].severity.value(); });
-    std::cout << fmt::format("{:>2}  {:>12.3e}  {:>12.3e}  {:>12.3e}  {:>13.1f}x  {:>11.2f}x\n", r,
-                             ref, k1, kn, k1 / ref, kn / k1)
+    const auto run = [&](const Experiment& x, const RunControl& c) {
+      return [&x, &c, &sink] { sink = sink + simulate(x, c)[0].severity.value(); };
+    };
+    const auto full_horizon = [&] {
+      force_full_horizon(true);
+      sink = sink + simulate(e, one)[0].severity.value();
+      force_full_horizon(false);
+    };
+    const std::vector<double> k = interleaved_rates(
+        s, f.samples, f.repeats,
+        {run(e, one), run(e_single, one), run(e, many), run(e_single, many), full_horizon});
+    const double d1 = k[0], s1 = k[1], dn = k[2], sn = k[3], full1 = k[4];
+    std::cout << row(r, fmt::format("{:.3e}", ref), fmt::format("{:.3e}", d1),
+                     fmt::format("{:.3e}", dn), fmt::format("{:.3e}", s1),
+                     fmt::format("{:.3e}", sn), times(d1 / ref), times(dn / ref), times(s1 / ref),
+                     times(sn / ref), fmt::format("{:.3e}", full1),
+                     fmt::format("{:.2f}x", d1 / full1), fmt::format("{:.2f}x", s1 / full1))
               << std::flush;
   }
   std::cout << "# r = 0: no coordination (Table I baseline); r = 1: CACC; r >= 2: CACC+\n";

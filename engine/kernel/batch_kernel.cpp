@@ -16,26 +16,31 @@ namespace platoon {
 void step_loop_sse2(const KernelConfig&, BatchState&);
 void step_loop_avx2(const KernelConfig&, BatchState&);
 void step_loop_avx512(const KernelConfig&, BatchState&);
+void step_loop_single_sse2(const KernelConfig&, BatchState&);
+void step_loop_single_avx2(const KernelConfig&, BatchState&);
+void step_loop_single_avx512(const KernelConfig&, BatchState&);
 
 namespace {
 
 struct IsaEntry {
   const char* name;
   StepLoop loop;
+  StepLoop single_loop;
   bool (*supported)();
 };
 
 const IsaEntry kIsas[] = {
-    {"avx512", step_loop_avx512,
+    {"avx512", step_loop_avx512, step_loop_single_avx512,
      [] {
        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
      }},
-    {"avx2", step_loop_avx2, [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }},
-    {"sse2", step_loop_sse2, [] { return true; }},
+    {"avx2", step_loop_avx2, step_loop_single_avx2, [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }},
+    {"sse2", step_loop_sse2, step_loop_single_sse2, [] { return true; }},
 };
 
 const IsaEntry* g_forced = nullptr;
+bool g_full_horizon = false;
 
 const IsaEntry& best_isa() {
   static const IsaEntry* best = [] {
@@ -60,6 +65,8 @@ std::vector<const char*> available_kernel_isas() {
     if (e.supported()) out.push_back(e.name);
   return out;
 }
+
+void force_full_horizon(bool full) { g_full_horizon = full; }
 
 void force_kernel_isa(const char* isa) {
   if (!isa || !*isa) {
@@ -99,9 +106,15 @@ KernelConfig KernelConfig::make(const Scenario& s, double D0_mps2) {
 void BatchState::resize(int n_followers, int n_lanes) {
   followers = n_followers;
   lanes = n_lanes;
-  const std::size_t size = static_cast<std::size_t>(n_followers + 2) * n_lanes;
+  stride = (n_lanes + kLanePadding - 1) / kLanePadding * kLanePadding;
+  const std::size_t size = static_cast<std::size_t>(n_followers + 2) * stride;
   for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv, &ct}) m->assign(size, 0.0);
-  u.assign(n_lanes, 0.0);
+  u.assign(stride, 0.0);
+  slots.assign(static_cast<std::size_t>(n_followers + 2) * 7 * kLanePadding, 0.0);
+}
+
+void BatchState::resize_single() {
+  single_block.assign(static_cast<std::size_t>(followers + 2) * kSingleFields * kLanePadding, 0.0f);
 }
 
 BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes)
@@ -112,13 +125,27 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
       gap0_m_(s.d_m + s.hw_s * s.v0_mps) {
   if (lanes < 1) throw std::invalid_argument("BatchKernel: lanes must be >= 1");
   state_.resize(s.followers, lanes);
+  if (s.precision == Precision::single_precision) {
+    const bool lags = s.coordination != Coordination::none && s.vehicles.lag != LagModel::fixed;
+    if (!s.ideal_information() || lags)
+      throw std::invalid_argument(
+          "precision single supports only ideal information: comms, sensors and vehicles at their "
+          "defaults (every follower connected, the lag tau, messages every step without latency, "
+          "loss or noise); use precision double for these extensions");
+    single_ = true;
+    state_.resize_single();
+  } else {
+    horizon_ = HorizonBound::make(s);
+  }
 }
 
 bool BatchKernel::run(std::uint64_t first, int count) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
   BatchState& st = state_;
-  const int L = st.lanes, N = cfg_.followers;
+  st.count = count;
+  cfg_.horizon = horizon_.applies() && !g_full_horizon ? &horizon_ : nullptr;
+  const int L = st.stride, N = cfg_.followers;  // the padding lanes too: a step loop may run them
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
   for (int i = 0; i <= N + 1; ++i) {
     double* x = st.row(st.x, i);
@@ -141,7 +168,9 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);
   st.cancelled = false;
-  best_isa().loop(cfg_, st);
+  st.sample_steps = 0;
+  (single_ ? best_isa().single_loop : best_isa().loop)(cfg_, st);
+  if (single_) st.sample_steps = cfg_.steps * count;  // no early exit in single precision
   return !st.cancelled;
 }
 
