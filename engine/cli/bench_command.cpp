@@ -1,6 +1,8 @@
 //! `platoon bench`: vehicle-steps per second (samples x steps x followers / seconds) of the scalar
 //! reference and of the kernel on one thread and on all threads, for r = 0 (no coordination) and
 //! r = 1, 2, 3 at the paper's scenario (d = 6 m, D0 = 7.25 m/s^2); the median of --repeats runs.
+//! `--informed`: the informed path's modes (loss, latency, noise, lags, connectivity) against the
+//! ideal channel instead (bench_informed).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -29,6 +31,7 @@ struct BenchFlags {
   int repeats = 3;
   int threads = 0;
   std::uint64_t seed = 1;
+  bool informed = false;  //!< the informed-path table instead (bench_informed)
 };
 
 double median(std::vector<double> v) {
@@ -52,6 +55,8 @@ double rate(const Scenario& s, std::int64_t samples, int repeats, F&& body) {
   return median(rates);
 }
 
+int bench_informed(const BenchFlags& f);
+
 int bench(const BenchFlags& f) {
   const auto bad = [](const std::string& flag, auto value, const std::string& allowed) {
     throw FieldError(flag, "command line",
@@ -64,6 +69,7 @@ int bench(const BenchFlags& f) {
   if (f.repeats < 1 || f.repeats > 1000) bad("repeats", f.repeats, "repeats must be in 1..1000");
   if (f.threads < 0 || f.threads > 4096)
     bad("threads", f.threads, "threads must be in 1..4096 (0: all cores)");
+  if (f.informed) return bench_informed(f);
   const int all = f.threads > 0 ? f.threads : hardware_threads();
   const double D0 = 7.25;
 
@@ -115,6 +121,101 @@ int bench(const BenchFlags& f) {
   return 0;
 }
 
+// ---- The informed path (issue 12): imperfect information against the ideal fast path. --------
+
+//! One row of the informed table: a name and what it turns on.
+struct InformedMode {
+  const char* name;
+  void (*set)(Scenario&);
+};
+
+const InformedMode kInformedModes[] = {
+    {"ideal (fast path)", [](Scenario&) {}},
+    {"bernoulli 0.3",
+     [](Scenario& s) {
+       s.comms.loss = LossModel::bernoulli;
+       s.comms.loss_p = 0.3;
+     }},
+    {"beacon+latency 0.1 s",
+     [](Scenario& s) {
+       s.comms.beacon_s = 0.1;
+       s.comms.latency_s = 0.1;
+     }},
+    {"noise 0.2 m, 0.1 m/s",
+     [](Scenario& s) {
+       s.sensors.gap_noise_m = 0.2;
+       s.sensors.rel_speed_noise_mps = 0.1;
+     }},
+    {"tau uniform [0.2, 0.5]",
+     [](Scenario& s) {
+       s.vehicles.lag = LagModel::uniform;
+       s.vehicles.tau_min_s = 0.2;
+       s.vehicles.tau_max_s = 0.5;
+     }},
+    {"penetration 0.7",
+     [](Scenario& s) {
+       s.vehicles.connected = Connectivity::penetration;
+       s.vehicles.penetration = 0.7;
+     }},
+    {"loss+latency+noise",
+     [](Scenario& s) {
+       s.comms.beacon_s = 0.1;
+       s.comms.latency_s = 0.1;
+       s.comms.loss = LossModel::bernoulli;
+       s.comms.loss_p = 0.3;
+       s.sensors.gap_noise_m = 0.2;
+       s.sensors.rel_speed_noise_mps = 0.1;
+     }},
+};
+
+//! `platoon bench --informed`: for r = 1..3, vehicle-steps per second of the reference and of the
+//! kernel on one thread in each informed mode, and the kernel's rate as a fraction of the ideal
+//! channel's (the fast path), all measured in this run.
+int bench_informed(const BenchFlags& f) {
+  const double D0 = 7.25;
+  std::cout << fmt::format(
+      "# platoon bench --informed: kernel ISA {}, 1 thread, d = 6 m, D0 = {} m/s^2, kernel {} "
+      "samples, reference {} samples, median of {} repeats\n",
+      kernel_isa(), D0, f.samples, f.reference_samples, f.repeats);
+  std::cout << "# rates in vehicle-steps per second; 'of ideal' = kernel rate / the ideal kernel's "
+               "(same r)\n";
+  std::cout << fmt::format("{:>2}  {:<24}  {:>12}  {:>12}  {:>9}  {:>10}\n", "r", "mode",
+                           "reference", "kernel 1T", "of ideal", "kernel/ref");
+  for (int r = 1; r <= 3; ++r) {
+    double ideal = 0;
+    for (const InformedMode& m : kInformedModes) {
+      Scenario s;
+      s.d_m = 6.0;
+      s.r = r;
+      m.set(s);
+      Experiment e;
+      e.scenario = s;
+      e.D0_mps2 = {D0};
+      e.samples = f.samples;
+      e.seed = f.seed;
+      validate(e, "bench");
+      const Pmf pmf(s.decel);
+      volatile double sink = 0;
+      const double ref = rate(s, f.reference_samples, f.repeats, [&] {
+        double acc = 0;
+        for (std::int64_t i = 0; i < f.reference_samples; ++i)
+          acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(i)).rv_sum();
+        sink = sink + acc;
+      });
+      RunControl one;
+      one.threads = 1;
+      one.cancel = &interrupt_flag();
+      const double k1 = rate(s, f.samples, f.repeats,
+                             [&] { sink = sink + simulate(e, one)[0].severity.value(); });
+      if (ideal == 0) ideal = k1;
+      std::cout << fmt::format("{:>2}  {:<24}  {:>12.3e}  {:>12.3e}  {:>8.2f}x  {:>9.1f}x\n", r,
+                               m.name, ref, k1, k1 / ideal, k1 / ref)
+                << std::flush;
+    }
+  }
+  return 0;
+}
+
 RegisterCommand reg{
     "bench", 90, [](CLI::App& app) -> std::function<int()> {
       auto* cmd =
@@ -126,6 +227,9 @@ RegisterCommand reg{
       cmd->add_option("--repeats", f->repeats, "measurements per rate; the median is shown (3)");
       cmd->add_option("--threads", f->threads, "threads of the 'all' column (default: all cores)");
       cmd->add_option("--seed", f->seed, "seed of the generator (1)");
+      cmd->add_flag("--informed", f->informed,
+                    "the informed path instead: loss, latency, noise, lags, connectivity against "
+                    "the ideal channel");
       return [f] { return bench(*f); };
     }};
 

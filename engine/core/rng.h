@@ -15,10 +15,12 @@
 //! so samples < 2^40 (validate.h's kMaxSamples), 2^32 vehicles, 256 streams and a 48-bit index
 //! (a step, a message, or a message and a link offset: see each stream below).
 
+#include <Random123/philox.h>
+
 #include <array>
 #include <cstdint>
 
-#include <Random123/philox.h>
+#include "core/inline.h"
 
 namespace platoon {
 
@@ -31,19 +33,34 @@ enum class Stream : std::uint32_t {
   loss = 4,         //!< link (i - q -> i), message m: vehicle i, index (q << 31) | m
 };
 
+// How each stream's words are used (the one place that says which word is which):
+//   max_decel, lag, connected: uniform01 of words 0, 1 (model/vehicle_draw.h);
+//   radar_noise: words 0, 1 the Box-Muller radius, words 2, 3 its angle (model/radar_noise.h);
+//   loss: words 0, 1 the Bernoulli trial or the Gilbert-Elliott chain's transition, words 2, 3
+//         the Gilbert-Elliott loss trial given the chain's state (model/loss_process.h).
+
 //! Largest index the layout holds (48 bits).
 inline constexpr std::uint64_t kMaxRngIndex = (std::uint64_t{1} << 48) - 1;
 //! Bits of the loss stream's index that hold the message number (the link offset q sits above).
 inline constexpr int kLossMessageBits = 31;
 
+//! Word 1 of a counter from the sample's bits 32..39 (sample_hi8) and the index: the kernel
+//! builds counters lane by lane from these (core/philox.h), rng_counter from the same functions.
+PLATOON_INLINE constexpr std::uint32_t rng_counter_word1(std::uint32_t sample_hi8,
+                                                         std::uint64_t index) {
+  return (sample_hi8 & 0xffu) | static_cast<std::uint32_t>(((index >> 24) & 0xffffffu) << 8);
+}
+//! Word 3 of a counter: the stream and the index's low 24 bits.
+PLATOON_INLINE constexpr std::uint32_t rng_counter_word3(Stream stream, std::uint64_t index) {
+  return static_cast<std::uint32_t>(stream) | static_cast<std::uint32_t>((index & 0xffffffu) << 8);
+}
+
 //! The Philox counter of one draw (see the layout above).
 inline std::array<std::uint32_t, 4> rng_counter(std::uint64_t sample, std::uint32_t vehicle,
                                                 Stream stream, std::uint64_t index = 0) {
   return {static_cast<std::uint32_t>(sample),
-          static_cast<std::uint32_t>((sample >> 32) & 0xffu) |
-              static_cast<std::uint32_t>(((index >> 24) & 0xffffffu) << 8),
-          vehicle,
-          static_cast<std::uint32_t>(stream) | static_cast<std::uint32_t>((index & 0xffffffu) << 8)};
+          rng_counter_word1(static_cast<std::uint32_t>(sample >> 32), index), vehicle,
+          rng_counter_word3(stream, index)};
 }
 
 //! The four 32-bit words of one Philox4x32-10 draw.
@@ -60,10 +77,21 @@ inline std::array<std::uint32_t, 4> random_words(std::uint64_t seed, std::uint64
   return {out[0], out[1], out[2], out[3]};
 }
 
+//! The double equal to w, through a signed conversion (one instruction on every x86 SIMD level,
+//! where unsigned and 64-bit conversions are missing before AVX-512): exact.
+PLATOON_INLINE double exact_double_of_u32(std::uint32_t w) {
+  return static_cast<double>(static_cast<std::int32_t>(w ^ 0x80000000u)) + 2147483648.0;
+}
+
+//! A uniform double in [0, 1) with 53 random bits: (w0 2^21 + (w1 >> 11)) 2^-53, computed as
+//! w0 2^-32 + (w1 >> 11) 2^-53 (both parts and their sum exact), so that it vectorises.
+PLATOON_INLINE double uniform01_of_words(std::uint32_t w0, std::uint32_t w1) {
+  return exact_double_of_u32(w0) * 0x1.0p-32 + exact_double_of_u32(w1 >> 11) * 0x1.0p-53;
+}
+
 //! A uniform double in [0, 1) with 53 random bits from words 0 and 1 of a draw.
 inline double uniform01_of(const std::array<std::uint32_t, 4>& w) {
-  const std::uint64_t bits = (static_cast<std::uint64_t>(w[0]) << 21) ^ (w[1] >> 11);
-  return static_cast<double>(bits & ((std::uint64_t{1} << 53) - 1)) * 0x1.0p-53;
+  return uniform01_of_words(w[0], w[1]);
 }
 
 //! A uniform double in [0, 1) from (seed, sample, vehicle, stream, index), 53 random bits.

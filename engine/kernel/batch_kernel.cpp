@@ -9,13 +9,15 @@
 #include <string>
 
 #include "model/control_law.h"
-#include "model/max_decel.h"
 
 namespace platoon {
 
 void step_loop_sse2(const KernelConfig&, BatchState&);
 void step_loop_avx2(const KernelConfig&, BatchState&);
 void step_loop_avx512(const KernelConfig&, BatchState&);
+void informed_loop_sse2(const KernelConfig&, BatchState&);
+void informed_loop_avx2(const KernelConfig&, BatchState&);
+void informed_loop_avx512(const KernelConfig&, BatchState&);
 
 namespace {
 
@@ -23,6 +25,7 @@ struct IsaEntry {
   const char* name;
   StepLoop loop;
   bool (*supported)();
+  StepLoop informed;  //!< the informed path (kernel/informed_config.h)
 };
 
 const IsaEntry kIsas[] = {
@@ -30,9 +33,12 @@ const IsaEntry kIsas[] = {
      [] {
        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-     }},
-    {"avx2", step_loop_avx2, [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }},
-    {"sse2", step_loop_sse2, [] { return true; }},
+     },
+     informed_loop_avx512},
+    {"avx2", step_loop_avx2,
+     [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); },
+     informed_loop_avx2},
+    {"sse2", step_loop_sse2, [] { return true; }, informed_loop_sse2},
 };
 
 const IsaEntry* g_forced = nullptr;
@@ -93,6 +99,7 @@ KernelConfig KernelConfig::make(const Scenario& s, double D0_mps2) {
     k.headway_s.push_back(law.headway_of(q));
   }
   k.D0_mps2 = D0_mps2;
+  k.tau_s = s.tau_s;
   return k;
 }
 
@@ -106,12 +113,14 @@ void BatchState::resize(int n_followers, int n_lanes) {
 
 BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes)
     : cfg_(KernelConfig::make(s, D0_mps2)),
-      pmf_(s.decel),
+      draw_(s, Pmf(s.decel), seed),
       seed_(seed),
       v0_mps_(s.v0_mps),
       gap0_m_(s.d_m + s.hw_s * s.v0_mps) {
   if (lanes < 1) throw std::invalid_argument("BatchKernel: lanes must be >= 1");
+  cfg_.info = InformedConfig::make(s, seed);
   state_.resize(s.followers, lanes);
+  state_.info.resize(cfg_.info, s.followers, cfg_.r, lanes);
 }
 
 bool BatchKernel::run(std::uint64_t first, int count) {
@@ -119,6 +128,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   count_ = count;
   BatchState& st = state_;
   const int L = st.lanes, N = cfg_.followers;
+  const InformedConfig& info = cfg_.info;
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
   for (int i = 0; i <= N + 1; ++i) {
     double* x = st.row(st.x, i);
@@ -133,16 +143,75 @@ bool BatchKernel::run(std::uint64_t first, int count) {
       D[j] = cfg_.D0_mps2;
     }
   }
+  // Every follower's parameters from the one draw (model/vehicle_draw.h): D_i always, tau_i and
+  // connectivity for the informed path. Lanes past count repeat the last sample.
   for (int i = 1; i <= N; ++i) {
     double* D = st.row(st.D, i);
-    for (int j = 0; j < L; ++j) D[j] = max_decel(pmf_, seed_, first + static_cast<std::uint64_t>(j < count ? j : count - 1), i);
+    for (int j = 0; j < L; ++j) {
+      const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
+      if (!info.on) {
+        D[j] = draw_.draw(sample, i).max_decel_mps2;
+        continue;
+      }
+      const FollowerParams p = draw_.draw(sample, i);
+      D[j] = p.max_decel_mps2;
+      const StepConstants c =
+          p.tau_s == cfg_.tau_s ? cfg_.step : StepConstants::make(cfg_.step.h, p.tau_s);
+      const bool exact = cfg_.options.integrator == Integrator::exact;
+      st.row(st.info.gain0, i)[j] = exact ? c.decay : c.rk4_gain;
+      st.row(st.info.gain1, i)[j] = c.v_gain;
+      st.row(st.info.gain2, i)[j] = c.x_gain;
+      if (info.mixed) st.row(st.info.connected, i)[j] = p.connected ? 1.0 : 0.0;
+    }
   }
+  if (info.on) init_informed(first, count);
   std::fill(st.cs.begin(), st.cs.end(), 0.0);
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);
   st.cancelled = false;
-  best_isa().loop(cfg_, st);
+  (info.on ? best_isa().informed : best_isa().loop)(cfg_, st);
   return !st.cancelled;
+}
+
+void BatchKernel::init_informed(std::uint64_t first, int count) {
+  BatchState& st = state_;
+  InformedRows& rows = st.info;
+  const InformedConfig& info = cfg_.info;
+  const int L = st.lanes, N = cfg_.followers;
+  const double h = cfg_.step.h;
+  for (int j = 0; j < L; ++j) {
+    const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
+    rows.sample_lo[j] = static_cast<std::uint32_t>(sample);
+    rows.sample_hi[j] = static_cast<std::uint32_t>(sample >> 32) & 0xffu;
+  }
+  // The steady past (model/information_channel.h): message m < 0 of vehicle i was sent at step
+  // m B with x = x_i(0) + v0 (m B h), v = v0, a = 0. The ring holds m = -C .. -1 (C slots), each
+  // link the newest that arrived before step 0, m = floor((-1 - L) / B) = -C.
+  const std::int64_t B = info.beacon_steps;
+  const std::int64_t C = info.latency_steps / B + 1;
+  const auto past = [&](int i, std::int64_t m) {
+    return -i * gap0_m_ + v0_mps_ * (static_cast<double>(m * B) * h);
+  };
+  for (std::int64_t m = -C; m < 0 && info.ring_slots > 0; ++m) {
+    const std::int64_t slot = m + C;  // m mod C for m in -C .. -1
+    for (int i = 0; i <= N; ++i) {
+      const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + i) * L;
+      std::fill_n(rows.ring_x.begin() + at, L, past(i, m));
+      std::fill_n(rows.ring_v.begin() + at, L, v0_mps_);
+      std::fill_n(rows.ring_a.begin() + at, L, 0.0);
+    }
+  }
+  if (info.feed == Feed::lossy) {
+    for (int i = 1; i <= N; ++i)
+      for (int q = 1; q <= cfg_.r && q <= i; ++q) {
+        const std::size_t at = (static_cast<std::size_t>(i - 1) * cfg_.r + (q - 1)) * L;
+        std::fill_n(rows.held_x.begin() + at, L, past(i - q, -C));
+        std::fill_n(rows.held_v.begin() + at, L, v0_mps_);
+        std::fill_n(rows.held_a.begin() + at, L, 0.0);
+        std::fill_n(rows.held_sent.begin() + at, L, static_cast<double>(-C * B));
+      }
+    std::fill(rows.chain_bad.begin(), rows.chain_bad.end(), 0.0);
+  }
 }
 
 void BatchKernel::add_to(Tally& t, std::vector<SampleRecord>* records) const {

@@ -1,5 +1,6 @@
 #pragma once
-//! The fast kernel: `lanes` platoons stepped together, structure of arrays, samples along SIMD lanes.
+//! The fast kernel: `lanes` platoons stepped together, structure of arrays, samples along SIMD
+//! lanes.
 //!
 //! State is vehicle-major: the value of vehicle i in lane j is at [i * lanes + j]. Collisions and
 //! freezing are masks (0/1 doubles) selected per lane, the controller, integrator and options are
@@ -8,6 +9,10 @@
 //! at run time. Every ISA gives the same bits (-ffp-contract=off). Against kernel/reference.h, the
 //! collision flags are identical and impact speeds agree to ~1e-14: the kernel runs the paper's RK4
 //! in its closed form (model/vehicle_dynamics.h), the reference the literal k1..k4.
+//! Two step loops: the fast path (batch_steps.inc) when every follower knows the true state of its
+//! predecessors and has the lag tau, the informed path (informed_steps.inc,
+//! kernel/informed_config.h) otherwise: per-lane lags, connectivity, messages, losses and radar
+//! noise.
 
 #include <atomic>
 #include <cstdint>
@@ -15,8 +20,10 @@
 
 #include "core/aligned_vector.h"
 #include "core/pmf.h"
+#include "kernel/informed_config.h"
 #include "kernel/sample_outcome.h"
 #include "model/scenario.h"
+#include "model/vehicle_draw.h"
 #include "model/vehicle_dynamics.h"
 #include "stats/sample_record.h"
 #include "stats/tally.h"
@@ -35,7 +42,9 @@ struct KernelConfig {
   std::vector<double> spacing_m;  //!< [q] = d q, q = 0..r
   std::vector<double> headway_s;  //!< [q] = q hw
   double D0_mps2 = 0;
+  double tau_s = 0;  //!< the scenario's lag (followers may have their own on the informed path)
   const std::atomic<bool>* cancel = nullptr;  //!< seen every kCancelCheckSteps steps
+  InformedConfig info;                        //!< the informed path's constants (info.on: it runs)
 
   static KernelConfig make(const Scenario& s, double D0_mps2);
 };
@@ -51,6 +60,7 @@ struct BatchState {
   int followers = 0;
   AlignedDoubles x, v, a, D, cs, rv, ct, u;
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
+  InformedRows info;       //!< the informed path's rows (empty on the fast path)
 
   void resize(int followers, int lanes);
   double* row(AlignedDoubles& m, int vehicle) { return m.data() + static_cast<std::size_t>(vehicle) * lanes; }
@@ -83,10 +93,14 @@ class BatchKernel {
   //! Per-link outcome of lane j of the last run (for the tests against the reference).
   SampleOutcome outcome(int lane) const;
   int lanes() const { return state_.lanes; }
+  //! Whether this kernel runs the informed path (kernel/informed_config.h) or the fast path.
+  bool informed() const { return cfg_.info.on; }
 
  private:
+  void init_informed(std::uint64_t first, int count);
+
   KernelConfig cfg_;
-  Pmf pmf_;
+  FollowerDraw draw_;
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
   BatchState state_;

@@ -1,39 +1,61 @@
 // The scalar reference: Algorithm 1's inner loop for one sample, written to be read beside it.
-// Deliberately plain (vectors, if/else, a Jacobi update into fresh arrays); the batch kernel must
-// agree with it bit for bit, which tests/kernel/batch_kernel_test.cpp checks.
+// Deliberately plain (vectors, if/else, a Jacobi update into fresh arrays, a channel object that
+// keeps every message); the batch kernel must agree with it (identical collisions, impact speeds
+// to rounding), which tests/kernel/batch_kernel_test.cpp and informed_kernel_test.cpp check.
 #include "kernel/reference.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 #include "model/control_law.h"
-#include "model/max_decel.h"
 #include "model/vehicle_dynamics.h"
 
 namespace platoon {
 
 SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0, std::uint64_t seed,
-                               std::uint64_t sample) {
-  std::vector<double> D(s.followers);
-  for (int l = 1; l <= s.followers; ++l) D[l - 1] = max_decel(pmf, seed, sample, l);
-  return reference_platoon(s, D0, D);
+                               std::uint64_t sample, const ReferenceHooks& hooks) {
+  const FollowerDraw draw(s, pmf, seed);
+  return reference_run(s, D0, draw.draw_all(sample), seed, sample, hooks);
 }
 
 SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<double>& D_followers,
                                 const StepObserver& observer) {
+  std::vector<FollowerParams> f;
+  std::vector<bool> listed(static_cast<std::size_t>(s.followers + 1),
+                           s.vehicles.connected != Connectivity::list);
+  for (int l : s.vehicles.connected_list)
+    if (l >= 1 && l <= s.followers) listed[static_cast<std::size_t>(l)] = true;
+  for (std::size_t l = 0; l < D_followers.size(); ++l)
+    f.push_back({D_followers[l], s.tau_s, l + 1 < listed.size() && listed[l + 1]});
+  ReferenceHooks hooks;
+  hooks.observer = observer;
+  return reference_run(s, D0, f, 0, 0, hooks);
+}
+
+SampleOutcome reference_run(const Scenario& s, double D0,
+                            const std::vector<FollowerParams>& followers, std::uint64_t seed,
+                            std::uint64_t sample, const ReferenceHooks& hooks) {
   const int N = s.followers;
   const std::int64_t K = s.steps();
-  const StepConstants c = StepConstants::make(s.h_s, s.tau_s);
+  const StepConstants c = StepConstants::make(s.h_s, s.tau_s);  // the leader's (leader_lag)
   const ModelOptions& o = s.options;
   const ControlLaw law{s.ka, s.kv, s.kp, s.d_m, s.hw_s};
 
   // Initial state: x_i = -i (d + hw v0), v_i = v0, a_i = 0; the paper's leader brakes from step 0.
-  if (static_cast<int>(D_followers.size()) != N)
-    throw std::invalid_argument("reference_platoon: one maximum deceleration per follower");
+  if (static_cast<int>(followers.size()) != N)
+    throw std::invalid_argument("reference_run: one parameter set per follower");
   std::vector<double> x(N + 1), v(N + 1, s.v0_mps), a(N + 1, 0.0), D(N + 1, D0);
+  std::vector<StepConstants> lag(N + 1, c);  // [i]: follower i's own tau_i
+  std::vector<bool> connected(N + 1, true);  // the leader is always connected
   for (int i = 0; i <= N; ++i) x[i] = -i * (s.d_m + s.hw_s * s.v0_mps);
   if (!o.leader_lag) a[0] = s.v0_mps > 0 ? -D0 : 0.0;
-  for (int l = 1; l <= N; ++l) D[l] = D_followers[l - 1];
+  for (int l = 1; l <= N; ++l) {
+    D[l] = followers[l - 1].max_decel_mps2;
+    if (followers[l - 1].tau_s != s.tau_s)
+      lag[l] = StepConstants::make(s.h_s, followers[l - 1].tau_s);
+    connected[l] = followers[l - 1].connected;
+  }
+  InformationChannel channel(s, connected, x, seed, sample, hooks.lost);
 
   std::vector<int> CS(N + 2, 0);  // CS[0] and CS[N + 1] stay 0: no vehicle there
   std::vector<double> RV(N + 1, 0.0);
@@ -41,6 +63,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
   std::vector<double> xn(N + 1), vn(N + 1), an(N + 1);
 
   for (std::int64_t k = 0; k < K; ++k) {
+    if (s.coordination != Coordination::none) channel.exchange(k, x, v, a);
     for (int j = 0; j <= N; ++j) {
       if (CS[j] == 1 || CS[j + 1] == 1) {  // frozen by a collision at an earlier step
         xn[j] = x[j];
@@ -67,10 +90,15 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
         if (s.coordination == Coordination::none) {
           ub = -D[j];  // full braking from step 0, no lag
         } else {
+          // The law reads what follower j knows (radar, messages), never the true state of others.
           double u = 0.0;
-          for (int q = 1; q <= s.terms_for(j); ++q)
-            u += ControlLaw::term(law.ka, law.kv, law.kp, law.spacing_of(q), law.headway_of(q), x[j],
-                                  v[j], x[j - q], v[j - q], a[j - q]);
+          for (int q = 1; q <= s.terms_for(j); ++q) {
+            const MeasuredTerm t = channel.measure(k, j, q, x, v);
+            if (hooks.measured) hooks.measured(k, j, q, t);
+            u += ControlLaw::masked_term(law.ka, law.kv, law.kp, law.spacing_of(q),
+                                         law.headway_of(q), v[j], t.gap_m, t.rel_speed_mps,
+                                         t.a_pred_mps2, t.available, t.accel_available);
+          }
           ub = saturate(u, D[j]);
         }
         if (o.followers_stop_at_rest && v[j] <= 0 && ub <= 0) {  // at rest, brakes hold it there
@@ -83,7 +111,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
           direct_step(o.integrator, c, x[j], v[j], ub, xn[j], vn[j]);
           an[j] = ub;
         } else {
-          lag_step(o.integrator, c, x[j], v[j], a[j], ub, xn[j], vn[j], an[j]);
+          lag_step(o.integrator, lag[j], x[j], v[j], a[j], ub, xn[j], vn[j], an[j]);
         }
         if (o.followers_stop_at_rest && vn[j] < 0) {  // would cross zero: stops instead
           vn[j] = 0.0;
@@ -102,7 +130,7 @@ SampleOutcome reference_platoon(const Scenario& s, double D0, const std::vector<
         CT[l] = k + 1;
       }
     }
-    if (observer) observer(k + 1, x, v, a);
+    if (hooks.observer) hooks.observer(k + 1, x, v, a);
   }
 
   SampleOutcome out;

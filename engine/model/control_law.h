@@ -4,8 +4,14 @@
 //! u_i = sum over q = 1..min(r, i) of
 //!       ka a_{i-q} - kv (v_i - v_{i-q}) - kp (x_i - x_{i-q} + d q + q hw v_i),
 //! then saturated: ubar_i = clamp(u_i, -D_i, +D_i) (eq. 6). The sum is built term by term by the
-//! caller, so the scalar reference and the vectorised kernel evaluate the same operations in the
-//! same order and agree bit for bit.
+//! caller, in the order q = 1, 2, ... from 0.
+//!
+//! With imperfect information (model/measured_state.h) each term is written from what the
+//! follower knows: gap = x_{i-q} - x_i, rel = v_{i-q} - v_i and a_{i-q} as measured, i.e.
+//!   ka a_{i-q} - kv (-rel) - kp ((-gap) + d q + q hw v_i),
+//! the same operations as the state form when gap and rel are the true differences. Its masked
+//! form is the ACC fallback (as in SUMO's CACC model): without its ka part the term is the
+//! radar-only ACC law; a term that is not available adds nothing.
 
 #include "core/inline.h"
 
@@ -16,11 +22,26 @@ struct ControlLaw {
   double ka, kv, kp;
   double d_m, hw_s;
 
-  //! Term q of follower i's command, from its own state and that of predecessor i - q.
+  //! Term q of follower i's command, from its own state and the true state of predecessor i - q
+  //! (the ideal channel: what the fast kernel runs).
   //! `dq` = d q and `qhw` = q hw are passed in precomputed (spacing_of(q), headway_of(q)).
   static PLATOON_INLINE double term(double ka, double kv, double kp, double dq, double qhw, double x,
                             double v, double x_pred, double v_pred, double a_pred) {
     return ka * a_pred - kv * (v - v_pred) - kp * (x - x_pred + dq + qhw * v);
+  }
+  //! Term q from measured quantities: own speed v, gap = x_pred - x, rel = v_pred - v, a_pred.
+  static PLATOON_INLINE double measured_term(double ka, double kv, double kp, double dq, double qhw,
+                                             double v, double gap, double rel, double a_pred) {
+    return ka * a_pred - kv * (-rel) - kp * ((-gap) + dq + qhw * v);
+  }
+  //! The masked term: 0 when the term is not available, without ka a_pred when that part is not.
+  //! Selects, not branches, so that it runs across SIMD lanes.
+  static PLATOON_INLINE double masked_term(double ka, double kv, double kp, double dq, double qhw,
+                                           double v, double gap, double rel, double a_pred,
+                                           bool available, bool accel_available) {
+    const double t =
+        measured_term(ka, kv, kp, dq, qhw, v, gap, rel, accel_available ? a_pred : 0.0);
+    return available ? t : 0.0;
   }
   double spacing_of(int q) const { return d_m * q; }
   double headway_of(int q) const { return q * hw_s; }

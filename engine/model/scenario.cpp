@@ -13,6 +13,12 @@ std::int64_t Scenario::beacon_steps() const {
 
 std::int64_t Scenario::latency_steps() const { return std::llround(comms.latency_s / h_s); }
 
+std::int64_t Scenario::max_age_steps() const {
+  const double steps = std::floor(comms.max_age_s / h_s + 1e-9);
+  if (!(steps > 0)) return 0;
+  return steps < 0x1p62 ? static_cast<std::int64_t>(steps) : std::int64_t{1} << 62;  // "for ever"
+}
+
 bool Scenario::ideal_information() const {
   if (coordination == Coordination::none) return true;  // nobody listens to anything
   const bool channel = beacon_steps() == 1 && latency_steps() == 0 &&

@@ -60,6 +60,9 @@ struct Scenario {
   //! Steps between beacons (beacon / h, at least 1) and of latency (latency / h).
   std::int64_t beacon_steps() const;
   std::int64_t latency_steps() const;
+  //! The largest message age in whole steps that `degrade` still uses: floor(max_age / h), with a
+  //! tolerance of 1e-9 step so that decimal inputs such as 0.5 s / 0.01 s give 50.
+  std::int64_t max_age_steps() const;
   //! True when every follower knows its predecessors' true state at every step: messages every
   //! step, no latency, no loss, no noise, every follower connected. The kernel then runs its fast
   //! path, which gives the paper's numbers bit for bit. (The lag model does not matter here.)

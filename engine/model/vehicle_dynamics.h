@@ -56,21 +56,33 @@ PLATOON_INLINE void lag_step_paper(const StepConstants& c, double x, double v, d
 //! The same step as lag_step_paper in closed form: RK4 on the linear lag with ub held is
 //! a' = a + (ub - a)(z - z^2/2 + z^3/6 - z^4/24). Equal in exact arithmetic, a few ulps apart in
 //! floating point, and four operations instead of twenty: what the batch kernel runs. The
-//! reference keeps the literal k1..k4, and the tests hold the two together.
+//! reference keeps the literal k1..k4, and the tests hold the two together. The first form takes
+//! the gain apart (a vehicle's own tau_i, in the kernel's lanes).
+PLATOON_INLINE void lag_step_paper_closed_form(double h, double rk4_gain, double x, double v,
+                                               double a, double ub, double& x_new, double& v_new,
+                                               double& a_new) {
+  x_new = x + v * h;
+  v_new = v + a * h;
+  a_new = a + (ub - a) * rk4_gain;
+}
 PLATOON_INLINE void lag_step_paper_closed_form(const StepConstants& c, double x, double v, double a,
                                                double ub, double& x_new, double& v_new, double& a_new) {
-  x_new = x + v * c.h;
-  v_new = v + a * c.h;
-  a_new = a + (ub - a) * c.rk4_gain;
+  lag_step_paper_closed_form(c.h, c.rk4_gain, x, v, a, ub, x_new, v_new, a_new);
 }
 
 //! The exact (zero-order-hold) step of a lagged vehicle under a held command ub.
+//! The same with the lag's constants given apart (a vehicle's own tau_i, in the kernel's lanes).
+PLATOON_INLINE void lag_step_exact(double h, double half_h2, double decay, double v_gain,
+                                   double x_gain, double x, double v, double a, double ub,
+                                   double& x_new, double& v_new, double& a_new) {
+  const double da = a - ub;
+  x_new = x + v * h + ub * half_h2 + da * x_gain;
+  v_new = v + ub * h + da * v_gain;
+  a_new = ub + da * decay;
+}
 PLATOON_INLINE void lag_step_exact(const StepConstants& c, double x, double v, double a, double ub,
                            double& x_new, double& v_new, double& a_new) {
-  const double da = a - ub;
-  x_new = x + v * c.h + ub * c.half_h2 + da * c.x_gain;
-  v_new = v + ub * c.h + da * c.v_gain;
-  a_new = ub + da * c.decay;
+  lag_step_exact(c.h, c.half_h2, c.decay, c.v_gain, c.x_gain, x, v, a, ub, x_new, v_new, a_new);
 }
 
 //! One step of a vehicle without lag whose acceleration is ub over the step.

@@ -115,3 +115,36 @@ TEST_CASE("simulate_block: records add up to the tally, and a cancel stops a lon
   short_kernel.set_cancel(&cancel);
   CHECK(short_kernel.run(0, 4));
 }
+
+TEST_CASE("informed tallies are bit-identical for any thread count, batch size and chunk size",
+          "[simulate][informed]") {
+  Experiment e = small_experiment();
+  e.scenario.comms.loss = platoon::LossModel::gilbert_elliott;
+  e.scenario.comms.p_gb = 0.1;
+  e.scenario.comms.p_bg = 0.3;
+  e.scenario.comms.latency_s = 0.05;
+  e.scenario.comms.beacon_s = 0.02;
+  e.scenario.comms.on_loss = platoon::OnLoss::degrade;
+  e.scenario.sensors.gap_noise_m = 0.2;
+  e.scenario.sensors.rel_speed_noise_mps = 0.1;
+  e.scenario.vehicles.lag = platoon::LagModel::uniform;
+  e.scenario.vehicles.tau_min_s = 0.2;
+  e.scenario.vehicles.tau_max_s = 0.5;
+  e.scenario.vehicles.connected = platoon::Connectivity::penetration;
+  e.scenario.vehicles.penetration = 0.8;
+  e.samples = 150;
+  RunControl base;
+  base.threads = 1;
+  const std::vector<Tally> expected = simulate(e, base);
+  REQUIRE(expected[1].collided > 0);
+  for (int threads : {1, 2})
+    for (int lanes : {1, 7, 64})
+      for (std::int64_t chunk : {50, 1000}) {
+        RunControl c;
+        c.threads = threads;
+        c.lanes = lanes;
+        c.chunk_samples = chunk;
+        INFO("threads " << threads << " lanes " << lanes << " chunk " << chunk);
+        REQUIRE(simulate(e, c) == expected);
+      }
+}

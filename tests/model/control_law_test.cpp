@@ -1,7 +1,10 @@
+#include "model/control_law.h"
+
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "kernel/reference.h"
-#include "model/control_law.h"
 
 using namespace platoon;
 
@@ -56,4 +59,32 @@ TEST_CASE("the first step of the reference applies the law to follower 2 with r 
   CHECK(a_after[1] == Approx(-0.2 * D0 * factor).epsilon(1e-12));
   CHECK(a_after[2] == 0.0);
   CHECK(a_after[3] == 0.0);
+}
+
+TEST_CASE("the measured form of a term has the state form's bits when it measures the truth",
+          "[control_law]") {
+  // gap = x_p - x and rel = v_p - v: their negations are exactly x - x_p and v - v_p.
+  double worst = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const double x = -1000.0 + 0.37 * n, v = 25.0 - 0.0011 * n, x_p = x + 3.0 + 0.013 * (n % 97),
+                 v_p = v + 0.5 - 0.01 * (n % 101), a_p = -9.0 + 0.001 * n;
+    const double state = ControlLaw::term(0.2, 0.92, 0.03, 4.0 * 2, 2 * 0.86, x, v, x_p, v_p, a_p);
+    const double measured =
+        ControlLaw::measured_term(0.2, 0.92, 0.03, 4.0 * 2, 2 * 0.86, v, x_p - x, v_p - v, a_p);
+    REQUIRE(state == measured);
+    worst = std::max(worst, std::abs(state - measured));
+  }
+  CHECK(worst == 0.0);
+}
+
+TEST_CASE("the masked term: the ACC fallback without ka, nothing when unavailable",
+          "[control_law]") {
+  const double full = ControlLaw::masked_term(0.2, 0.92, 0.03, 8, 1.72, 20, 40, -2, -3, true, true);
+  const double acc = ControlLaw::masked_term(0.2, 0.92, 0.03, 8, 1.72, 20, 40, -2, -3, true, false);
+  const double none =
+      ControlLaw::masked_term(0.2, 0.92, 0.03, 8, 1.72, 20, 40, -2, -3, false, false);
+  // 0.2*(-3) - 0.92*2 - 0.03*(-40 + 8 + 34.4) = -0.6 - 1.84 - 0.072
+  CHECK(full == Approx(-2.512).epsilon(1e-14));
+  CHECK(acc == Approx(-1.912).epsilon(1e-14));
+  CHECK(none == 0.0);
 }

@@ -1,0 +1,43 @@
+#pragma once
+//! Philox4x32-10 (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3", SC 2011) written
+//! out on plain 32/64-bit integer arithmetic, branch-free and inline, so that GCC vectorises it
+//! across the lanes of a `#pragma omp simd` loop (one generator per lane). Its output equals
+//! Random123's r123::Philox4x32 (10 rounds) bit for bit (tests/core/philox_test.cpp); core/rng.h
+//! keeps using Random123 itself, so the kernel's draws are checked against an independent copy.
+
+#include <cstdint>
+
+#include "core/inline.h"
+
+namespace platoon {
+
+//! Four 32-bit words: a Philox counter or one draw.
+struct PhiloxWords {
+  std::uint32_t w0, w1, w2, w3;
+};
+
+//! The multipliers and the Weyl key increments of Philox4x32 (Random123's PHILOX_M4x32_*, _W32_*).
+inline constexpr std::uint32_t kPhiloxM0 = 0xD2511F53u, kPhiloxM1 = 0xCD9E8D57u;
+inline constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
+
+//! Philox4x32-10 of counter c under the key (k0, k1): ten rounds, the key bumped between rounds.
+PLATOON_INLINE PhiloxWords philox4x32_10(PhiloxWords c, std::uint32_t k0, std::uint32_t k1) {
+#pragma GCC unroll 10
+  for (int round = 0; round < 10; ++round) {
+    // One round: the 64-bit products of words 0 and 2 with the multipliers; their high halves
+    // are mixed with words 1 and 3 and the key, their low halves become words 1 and 3.
+    const std::uint64_t p0 = std::uint64_t{kPhiloxM0} * c.w0;
+    const std::uint64_t p1 = std::uint64_t{kPhiloxM1} * c.w2;
+    const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c.w1 ^ k0;
+    const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c.w3 ^ k1;
+    c.w1 = static_cast<std::uint32_t>(p1);
+    c.w3 = static_cast<std::uint32_t>(p0);
+    c.w0 = n0;
+    c.w2 = n2;
+    k0 += kPhiloxW0;  // the bump after the last round is never used
+    k1 += kPhiloxW1;
+  }
+  return c;
+}
+
+}  // namespace platoon

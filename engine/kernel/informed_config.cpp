@@ -1,0 +1,62 @@
+#include "kernel/informed_config.h"
+
+#include <cassert>
+
+namespace platoon {
+
+InformedConfig InformedConfig::make(const Scenario& s, std::uint64_t seed) {
+  InformedConfig c;
+  c.on = s.coordination == Coordination::cacc &&
+         (!s.ideal_information() || s.vehicles.lag != LagModel::fixed);
+  c.noise = s.sensors.noisy();
+  c.mixed = s.vehicles.mixed();
+  c.gap_noise_m = s.sensors.gap_noise_m;
+  c.rel_speed_noise_mps = s.sensors.rel_speed_noise_mps;
+  c.beacon_steps = s.beacon_steps();
+  c.latency_steps = s.latency_steps();
+  assert(c.beacon_steps >= 1 && c.latency_steps >= 0);
+  c.max_age_steps = s.max_age_steps();
+  c.degrade = s.comms.on_loss == OnLoss::degrade;
+  c.kinematic = s.comms.compensation == Compensation::kinematic;
+  c.loss = LossParams::make(s.comms);
+  const bool lossless = s.comms.loss == LossModel::none ||
+                        (s.comms.loss == LossModel::bernoulli && s.comms.loss_p == 0);
+  if (!lossless)
+    c.feed = Feed::lossy;
+  else if (c.beacon_steps > 1 || c.latency_steps > 0)
+    c.feed = Feed::delayed;
+  else
+    c.feed = Feed::direct;
+  // A ring holds the messages a sender still has in flight: floor(L / B) + 1 of them. The lossy
+  // feed without latency reads a message from its sender's current state, at the step it is sent.
+  const bool ring = c.feed == Feed::delayed || (c.feed == Feed::lossy && c.latency_steps > 0);
+  c.ring_slots = ring ? c.latency_steps / c.beacon_steps + 1 : 0;
+  c.key0 = static_cast<std::uint32_t>(seed);
+  c.key1 = static_cast<std::uint32_t>(seed >> 32);
+  return c;
+}
+
+void InformedRows::resize(const InformedConfig& c, int followers, int r, int lanes) {
+  const auto rows = static_cast<std::size_t>(followers + 2);
+  const auto L = static_cast<std::size_t>(lanes);
+  const auto links = static_cast<std::size_t>(followers) * static_cast<std::size_t>(r > 0 ? r : 1);
+  if (!c.on) {
+    *this = InformedRows{};
+    return;
+  }
+  connected.assign(c.mixed ? rows * L : 0, 1.0);
+  gain0.assign(rows * L, 0.0);
+  gain1.assign(rows * L, 0.0);
+  gain2.assign(rows * L, 0.0);
+  zeros.assign(L, 0.0);
+  sample_lo.assign(L, 0u);
+  sample_hi.assign(L, 0u);
+  const std::size_t ring =
+      static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
+  for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);
+  const std::size_t held = c.feed == Feed::lossy ? links * L : 0;
+  for (AlignedDoubles* m : {&held_x, &held_v, &held_a, &held_sent, &chain_bad})
+    m->assign(held, 0.0);
+}
+
+}  // namespace platoon

@@ -1,0 +1,60 @@
+#pragma once
+//! The batch kernel's informed path (kernel/informed_steps.inc): what it needs beyond the fast
+//! path when followers do not know their predecessors' true state (MODEL.md, "what a follower
+//! knows") or have lags of their own. Chosen once per batch; the fast path (batch_steps.inc)
+//! runs whenever Scenario::ideal_information() holds and every follower has the lag tau.
+//!
+//! Rows are vehicle-major like BatchState's: [row * lanes + lane].
+
+#include <cstdint>
+#include <vector>
+
+#include "core/aligned_vector.h"
+#include "model/loss_process.h"
+#include "model/scenario.h"
+
+namespace platoon {
+
+//! Where the law's V2V quantities come from, fixed per batch.
+enum class Feed {
+  direct,   //!< every message arrives at the step it is sent, every step: the true current state
+  delayed,  //!< beacons and/or latency, nothing lost: every link holds the same message, one ring
+            //!< per sender
+  lossy     //!< messages may be lost: each link holds its own newest message
+};
+
+//! The informed path's constants, derived once per batch.
+struct InformedConfig {
+  bool on = false;  //!< false: the fast path runs
+  Feed feed = Feed::direct;
+  bool noise = false;  //!< radar noise on
+  bool mixed = false;  //!< some follower may be unconnected
+  double gap_noise_m = 0, rel_speed_noise_mps = 0;
+  std::int64_t beacon_steps = 1, latency_steps = 0;
+  std::int64_t ring_slots = 0;  //!< messages kept per sender: floor(L / B) + 1, 0 without a ring
+  std::int64_t max_age_steps = 0;
+  bool degrade = false;    //!< on_loss degrade
+  bool kinematic = false;  //!< compensation kinematic
+  LossParams loss;
+  std::uint32_t key0 = 0, key1 = 0;  //!< the seed as Philox key words
+
+  static InformedConfig make(const Scenario& s, std::uint64_t seed);
+};
+
+using AlignedWords = std::vector<std::uint32_t, CacheAligned<std::uint32_t>>;
+
+//! The informed path's rows.
+struct InformedRows {
+  AlignedDoubles connected;            //!< [vehicle]: 1 or 0 (mixed only); the leader 1
+  AlignedDoubles gain0, gain1, gain2;  //!< [vehicle]: paper: rk4_gain; exact: decay, v_gain, x_gain
+  AlignedWords sample_lo, sample_hi;   //!< [lane]: the sample's counter bits 0..31 and 32..39
+  AlignedDoubles ring_x, ring_v, ring_a;  //!< [slot * (N + 1) + sender]: the last broadcasts
+  AlignedDoubles held_x, held_v, held_a,
+      held_sent;             //!< [link]: the newest message received (lossy)
+  AlignedDoubles chain_bad;  //!< [link]: the Gilbert-Elliott chain is in Bad (1) or Good (0)
+  AlignedDoubles zeros;      //!< one row of 0: the acceleration of a stale message (delayed)
+
+  void resize(const InformedConfig& c, int followers, int r, int lanes);
+};
+
+}  // namespace platoon

@@ -1,0 +1,4 @@
+// The batch kernel's informed step loop for avx2 (compile flags in kernel/CMakeLists.txt).
+#define PLATOON_KERNEL_NS isa_avx2_informed
+#define PLATOON_INFORMED_ENTRY informed_loop_avx2
+#include "kernel/informed_steps.inc"

@@ -1,0 +1,517 @@
+// The informed step loop of the batch kernel (kernel/informed_config.h), included by
+// informed_kernel_<isa>.cpp once per instruction set. The includer defines PLATOON_KERNEL_NS (a
+// namespace private to that ISA) and PLATOON_INFORMED_ENTRY.
+//
+// Each step, in the order of model/information_channel.h (the reference's channel):
+//   1. broadcasts: at beacon steps every sender's step-k state goes into its ring slot;
+//   2. arrivals (lossy feed): the message due at step k reaches each link, or is lost;
+//   3. followers back to front: the measured state (radar + noise for q = 1, the held or ringed
+//      message for q >= 2, masks for connectivity and age), the law term by term in the reference's
+//      order, saturation, the follower's own lag, stopping, freezing, the collision check;
+//   4. the leader.
+// Lane loops have no lane-dependent branches; what is on (feed, noise, mixed platoon, integrator,
+// number of terms) is a template parameter, the rest (degrade, kinematic, followers_stop_at_rest,
+// leader_lag) is the same for every lane and step and costs a select.
+#include <cstdint>
+
+#include "core/philox.h"
+#include "kernel/batch_kernel.h"
+#include "model/control_law.h"
+#include "model/measured_state.h"
+#include "model/radar_noise.h"
+#include "model/vehicle_dynamics.h"
+
+namespace platoon {
+namespace PLATOON_KERNEL_NS {
+namespace {
+
+//! floor(a / b) and the non-negative a mod b, for b > 0.
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+inline std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
+  return a - floor_div(a, b) * b;
+}
+
+//! The pair (i + 1, i) after vehicle i moved: the fast path's PLATOON_CHECK_PAIR, the same logic.
+#define PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new)          \
+  do {                                                        \
+    const bool hit = (cs_behind == 0.0) & (xb[j] >= (x_new)); \
+    csb[j] = cs_behind + (hit ? 1.0 : 0.0);                   \
+    rvb[j] = rvb[j] + (hit ? vb[j] - (v_new) : 0.0);          \
+    ctb[j] = ctb[j] + (hit ? step1 : 0.0);                    \
+  } while (0)
+
+//! What is the same for every follower within one step.
+struct StepView {
+  std::int64_t step = 0;
+  double step_d = 0;  //!< the step as a double (ages of held messages)
+  double step1 = 0;   //!< the step count after this step
+  // delayed feed: the newest message every link holds, its ring slot and whether it is used.
+  std::int64_t slot = 0;
+  double age_s = 0;
+  bool fresh = true;
+  // radar noise: the counter words of this step (word 1 without the sample's bits, word 3).
+  std::uint32_t noise_w1 = 0, noise_w3 = 0;
+};
+
+//! Where term q of follower i takes its message from.
+struct TermSource {
+  const double* x;
+  const double* v;
+  const double* a;
+  const double* sent;       //!< lossy: the held message's send step
+  const double* connected;  //!< the sender's connectivity row (mixed)
+  double dq, qhw;
+};
+
+template <Feed F>
+TermSource term_source(const KernelConfig& k, BatchState& s, const StepView& view, int i, int q) {
+  const int L = s.lanes, N = s.followers;
+  const int sender = i - q;
+  TermSource t{};
+  if constexpr (F == Feed::direct) {
+    t.x = s.row(s.x, sender);
+    t.v = s.row(s.v, sender);
+    t.a = s.row(s.a, sender);
+  } else if constexpr (F == Feed::delayed) {
+    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
+    t.x = s.info.ring_x.data() + at;
+    t.v = s.info.ring_v.data() + at;
+    // A stale message (degrade) leaves q = 1 its radar part only: ka times a zero acceleration,
+    // the masked term's own arithmetic (and the step loop drops the terms q >= 2).
+    t.a = view.fresh ? s.info.ring_a.data() + at : s.info.zeros.data();
+  } else {
+    const std::size_t at = (static_cast<std::size_t>(i - 1) * k.r + (q - 1)) * L;
+    t.x = s.info.held_x.data() + at;
+    t.v = s.info.held_v.data() + at;
+    t.a = s.info.held_a.data() + at;
+    t.sent = s.info.held_sent.data() + at;
+  }
+  t.connected = s.info.connected.empty() ? nullptr : s.row(s.info.connected, sender);
+  t.dq = k.spacing_m[q];
+  t.qhw = k.headway_s[q];
+  return t;
+}
+
+//! The scalars every lane loop of a row reads, copied out of the config and the step view so that
+//! they are plain values in registers (no loads through references the stores might alias).
+struct LaneConstants {
+  double ka, kv, kp, h;
+  double step_d;     //!< the step, for ages of held messages (lossy)
+  double max_age;    //!< in steps
+  double age_s;      //!< delayed: the age of the message every link holds
+  double age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
+  bool degrade;
+  double gap_noise_m, rel_speed_noise_mps;
+  std::uint32_t key0, key1, noise_w1, noise_w3, vehicle;
+  const std::uint32_t* sample_lo;
+  const std::uint32_t* sample_hi;
+
+  static LaneConstants make(const KernelConfig& k, const BatchState& s, const StepView& view,
+                            int i) {
+    const InformedConfig& c = k.info;
+    LaneConstants l;
+    l.ka = k.ka;
+    l.kv = k.kv;
+    l.kp = k.kp;
+    l.h = k.step.h;
+    l.step_d = view.step_d;
+    l.max_age = static_cast<double>(c.max_age_steps);
+    l.age_s = view.age_s;
+    l.age_scale = c.kinematic ? 1.0 : 0.0;
+    l.degrade = c.degrade;
+    l.gap_noise_m = c.gap_noise_m;
+    l.rel_speed_noise_mps = c.rel_speed_noise_mps;
+    l.key0 = c.key0;
+    l.key1 = c.key1;
+    l.noise_w1 = view.noise_w1;
+    l.noise_w3 = view.noise_w3;
+    l.vehicle = static_cast<std::uint32_t>(i);
+    l.sample_lo = s.info.sample_lo.data();
+    l.sample_hi = s.info.sample_hi.data();
+    return l;
+  }
+};
+
+//! Whether lane j's message for a term is young enough (always, with on_loss hold). The delayed
+//! feed's message has the same age in every lane: a stale one is handled per row instead (the
+//! step loop then gives the row one term and a zero acceleration), since GCC does not vectorise a
+//! select on a condition that is the same in every lane.
+template <Feed F>
+PLATOON_INLINE bool message_fresh(const LaneConstants& c, const TermSource& t, int j) {
+  if constexpr (F == Feed::direct || F == Feed::delayed) {
+    return true;
+  } else {
+    const double age = c.step_d - t.sent[j];
+    return !c.degrade | (age <= c.max_age);
+  }
+}
+
+//! Term q = 1 in lane j: radar gap and relative speed (plus noise), the predecessor's a by V2V.
+template <Feed F, bool Noise, bool Mixed>
+PLATOON_INLINE double radar_term(const LaneConstants& c, const TermSource& t, const double* xr,
+                                 const double* vr, const double* conn_i, int j, double x,
+                                 double v) {
+  double gap = xr[j] - x, rel = vr[j] - v;
+  if constexpr (Noise) {
+    const PhiloxWords w = philox4x32_10(
+        {c.sample_lo[j], c.sample_hi[j] | c.noise_w1, c.vehicle, c.noise_w3}, c.key0, c.key1);
+    double z_gap, z_rel;
+    box_muller(w.w0, w.w1, w.w2, w.w3, z_gap, z_rel);
+    gap = gap + c.gap_noise_m * z_gap;
+    rel = rel + c.rel_speed_noise_mps * z_rel;
+  }
+  bool accel = message_fresh<F>(c, t, j);
+  if constexpr (Mixed) accel = accel & (conn_i[j] != 0.0) & (t.connected[j] != 0.0);
+  return ControlLaw::masked_term(c.ka, c.kv, c.kp, t.dq, t.qhw, v, gap, rel, t.a[j], true, accel);
+}
+
+//! Term q >= 2 in lane j: everything by V2V, advanced by the message's age when kinematic.
+template <Feed F, bool Mixed>
+PLATOON_INLINE double v2v_term(const LaneConstants& c, const TermSource& t, const double* conn_i,
+                               int j, double x, double v) {
+  double xm = t.x[j], vm = t.v[j];
+  const double am = t.a[j];
+  if constexpr (F != Feed::direct) {  // direct: age 0, compensation changes nothing
+    // Without compensation the age is taken as 0, which leaves the message as it is (x + 0 + 0,
+    // v + 0): a product instead of a select on a flag the same in every lane (see message_fresh).
+    double age_s;
+    if constexpr (F == Feed::delayed)
+      age_s = c.age_s * c.age_scale;
+    else
+      age_s = (c.step_d - t.sent[j]) * c.h * c.age_scale;
+    compensate_kinematic(age_s, xm, vm, am, xm, vm);
+  }
+  bool ok = message_fresh<F>(c, t, j);
+  if constexpr (Mixed) ok = ok & (conn_i[j] != 0.0) & (t.connected[j] != 0.0);
+  return ControlLaw::masked_term(c.ka, c.kv, c.kp, t.dq, t.qhw, v, xm - x, vm - v, am, ok, ok);
+}
+
+//! Moves follower i one step. M = 1..3: M terms in one lane loop; M = -1: any number, summed into
+//! s.u first (the same sum in the same order).
+template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
+void informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
+  static_assert(M == -1 || (M >= 1 && M <= 3));
+  const int L = s.lanes;
+  const LaneConstants c = LaneConstants::make(k, s, view, i);
+  const double h = k.step.h, half_h2 = k.step.half_h2, step1 = view.step1;
+  const bool stop = k.options.followers_stop_at_rest;
+  double* __restrict xi = s.row(s.x, i);
+  double* __restrict vi = s.row(s.v, i);
+  double* __restrict ai = s.row(s.a, i);
+  const double* __restrict Di = s.row(s.D, i);
+  const double* __restrict g0 = s.row(s.info.gain0, i);
+  const double* __restrict g1 = I == Integrator::exact ? s.row(s.info.gain1, i) : g0;
+  const double* __restrict g2 = I == Integrator::exact ? s.row(s.info.gain2, i) : g0;
+  const double* __restrict csi = s.row(s.cs, i);
+  double* __restrict csb = s.row(s.cs, i + 1);
+  double* __restrict rvb = s.row(s.rv, i + 1);
+  double* __restrict ctb = s.row(s.ct, i + 1);
+  const double* __restrict xb = s.row(s.x, i + 1);
+  const double* __restrict vb = s.row(s.v, i + 1);
+  const double* __restrict xr = s.row(s.x, i - 1);  // the radar's target, at step k
+  const double* __restrict vr = s.row(s.v, i - 1);
+  const double* __restrict conn_i = Mixed ? s.row(s.info.connected, i) : nullptr;
+  double* __restrict u = s.u.data();
+
+  // Three sources as separate values (not an array), so that their pointers stay in registers.
+  const TermSource t1 = term_source<F>(k, s, view, i, 1);
+  const TermSource t2 = M >= 2 ? term_source<F>(k, s, view, i, 2) : t1;
+  const TermSource t3 = M >= 3 ? term_source<F>(k, s, view, i, 3) : t1;
+  if constexpr (M < 0) {
+    const int m = k.r < i ? k.r : i;
+#pragma omp simd
+    for (int j = 0; j < L; ++j)
+      u[j] = 0.0 + radar_term<F, Noise, Mixed>(c, t1, xr, vr, conn_i, j, xi[j], vi[j]);
+    for (int q = 2; q <= m; ++q) {
+      const TermSource t = term_source<F>(k, s, view, i, q);
+#pragma omp simd
+      for (int j = 0; j < L; ++j) u[j] += v2v_term<F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
+    }
+  }
+
+#pragma omp simd
+  for (int j = 0; j < L; ++j) {
+    const double x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
+    const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
+    double command;
+    if constexpr (M > 0) {
+      command = 0.0 + radar_term<F, Noise, Mixed>(c, t1, xr, vr, conn_i, j, x, v);
+      if constexpr (M >= 2) command += v2v_term<F, Mixed>(c, t2, conn_i, j, x, v);
+      if constexpr (M >= 3) command += v2v_term<F, Mixed>(c, t3, conn_i, j, x, v);
+    } else {
+      command = u[j];
+    }
+    const double ub = saturate(command, Di[j]);
+    double xn, vn, an;
+    if constexpr (I == Integrator::paper)
+      lag_step_paper_closed_form(h, g0[j], x, v, a, ub, xn, vn, an);
+    else
+      lag_step_exact(h, half_h2, g0[j], g1[j], g2[j], x, v, a, ub, xn, vn, an);
+    // followers_stop_at_rest: the fast path's selects, switched by a flag the same in every lane.
+    const bool at_rest = stop & (v <= 0) & (ub <= 0);
+    const bool stops = at_rest | (stop & (vn < 0));
+    xn = at_rest ? x : xn;
+    vn = stops ? 0.0 : vn;
+    an = stops ? 0.0 : an;
+    const double x_new = frozen ? x : xn;
+    const double v_new = frozen ? 0.0 : vn;
+    xi[j] = x_new;
+    vi[j] = v_new;
+    ai[j] = frozen ? 0.0 : an;
+    PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new);
+  }
+}
+
+//! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
+template <Integrator I, bool LeaderLag>
+void informed_leader(const KernelConfig& k, BatchState& s, double step1) {
+  const int L = s.lanes;
+  const StepConstants c = k.step;
+  const double D0 = k.D0_mps2;
+  double* __restrict xi = s.row(s.x, 0);
+  double* __restrict vi = s.row(s.v, 0);
+  double* __restrict ai = s.row(s.a, 0);
+  double* __restrict csb = s.row(s.cs, 1);
+  double* __restrict rvb = s.row(s.rv, 1);
+  double* __restrict ctb = s.row(s.ct, 1);
+  const double* __restrict xb = s.row(s.x, 1);
+  const double* __restrict vb = s.row(s.v, 1);
+#pragma omp simd
+  for (int j = 0; j < L; ++j) {
+    const double x = xi[j], v = vi[j], cs_behind = csb[j];
+    const bool frozen = cs_behind != 0.0;
+    double xn, vn, an;
+    if constexpr (!LeaderLag) {
+      direct_step(I, c, x, v, ai[j], xn, vn);
+      vn = 0.0 < vn ? vn : 0.0;  // max(0, v + a h)
+      an = vn > 0 ? -D0 : 0.0;
+    } else {
+      if constexpr (I == Integrator::paper)
+        lag_step_paper_closed_form(c, x, v, ai[j], -D0, xn, vn, an);
+      else
+        lag_step_exact(c, x, v, ai[j], -D0, xn, vn, an);
+      const bool at_rest = v <= 0;
+      const bool stops = at_rest | (vn <= 0);
+      xn = at_rest ? x : xn;
+      vn = stops ? 0.0 : vn;
+      an = stops ? 0.0 : an;
+    }
+    const double x_new = frozen ? x : xn;
+    const double v_new = frozen ? 0.0 : vn;
+    xi[j] = x_new;
+    vi[j] = v_new;
+    ai[j] = frozen ? 0.0 : an;
+    PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new);
+  }
+}
+
+#undef PLATOON_INFORMED_CHECK_PAIR
+
+//! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
+void broadcast(BatchState& s, std::int64_t slot) {
+  const int L = s.lanes, N = s.followers;
+  for (int j = 0; j < N; ++j) {
+    const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + j) * L;
+    const double* __restrict x = s.row(s.x, j);
+    const double* __restrict v = s.row(s.v, j);
+    const double* __restrict a = s.row(s.a, j);
+    double* __restrict rx = s.info.ring_x.data() + at;
+    double* __restrict rv = s.info.ring_v.data() + at;
+    double* __restrict ra = s.info.ring_a.data() + at;
+#pragma omp simd
+    for (int l = 0; l < L; ++l) {
+      rx[l] = x[l];
+      rv[l] = v[l];
+      ra[l] = a[l];
+    }
+  }
+}
+
+//! Step 2 (lossy feed): message m reaches every link (i - q -> i) unless lost
+//! (model/loss_process.h, the same comparisons on the same uniforms). First: m = 0, where the
+//! Gilbert-Elliott chain starts in its stationary distribution (a template parameter, not a
+//! select on a flag the same in every lane, which GCC does not vectorise).
+template <LossModel LM, bool First>
+void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
+  const InformedConfig& c = k.info;
+  const LossParams& p = c.loss;
+  const int L = s.lanes, N = s.followers;
+  const bool from_ring = c.ring_slots > 0;
+  const std::int64_t slot = from_ring ? floor_mod(m, c.ring_slots) : 0;
+  const double sent_step = static_cast<double>(m * c.beacon_steps);
+  for (int i = 1; i <= N; ++i) {
+    const int terms = k.r < i ? k.r : i;
+    for (int q = 1; q <= terms; ++q) {
+      const int sender = i - q;
+      const double* __restrict mx;
+      const double* __restrict mv;
+      const double* __restrict ma;
+      if (from_ring) {
+        const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + sender) * L;
+        mx = s.info.ring_x.data() + at;
+        mv = s.info.ring_v.data() + at;
+        ma = s.info.ring_a.data() + at;
+      } else {  // no latency: the message is the sender's state now
+        mx = s.row(s.x, sender);
+        mv = s.row(s.v, sender);
+        ma = s.row(s.a, sender);
+      }
+      const std::size_t at = (static_cast<std::size_t>(i - 1) * k.r + (q - 1)) * L;
+      double* __restrict hx = s.info.held_x.data() + at;
+      double* __restrict hv = s.info.held_v.data() + at;
+      double* __restrict ha = s.info.held_a.data() + at;
+      double* __restrict hs = s.info.held_sent.data() + at;
+      double* __restrict bad_row = s.info.chain_bad.data() + at;
+      if (m < 0) {  // sent before t = 0: never lost
+#pragma omp simd
+        for (int j = 0; j < L; ++j) {
+          hx[j] = mx[j];
+          hv[j] = mv[j];
+          ha[j] = ma[j];
+          hs[j] = sent_step;
+        }
+        continue;
+      }
+      const std::uint64_t index = loss_index(q, m);
+      const std::uint32_t w1 = rng_counter_word1(0, index),
+                          w3 = rng_counter_word3(Stream::loss, index);
+      const auto receiver = static_cast<std::uint32_t>(i);
+#pragma omp simd
+      for (int j = 0; j < L; ++j) {
+        const PhiloxWords w = philox4x32_10(
+            {s.info.sample_lo[j], s.info.sample_hi[j] | w1, receiver, w3}, c.key0, c.key1);
+        const double u_chain = uniform01_of_words(w.w0, w.w1);
+        bool lost;
+        if constexpr (LM == LossModel::bernoulli) {
+          lost = u_chain < p.p;
+        } else {
+          // The chain in doubles (1 = Bad): from Bad it leaves iff u < p_bg, from Good iff
+          // u < p_gb (selects on double comparisons only: those GCC vectorises).
+          double bad;
+          if constexpr (First) {
+            bad = u_chain < p.stationary_bad ? 1.0 : 0.0;
+          } else {
+            const double was_bad = bad_row[j];
+            const bool leaves = u_chain < (was_bad != 0.0 ? p.p_bg : p.p_gb);
+            bad = leaves ? 1.0 - was_bad : was_bad;
+          }
+          bad_row[j] = bad;
+          lost = uniform01_of_words(w.w2, w.w3) < (bad != 0.0 ? p.e_bad : p.e_good);
+        }
+        hx[j] = lost ? hx[j] : mx[j];
+        hv[j] = lost ? hv[j] : mv[j];
+        ha[j] = lost ? ha[j] : ma[j];
+        hs[j] = lost ? hs[j] : sent_step;
+      }
+    }
+  }
+}
+
+template <Feed F, bool Noise, bool Mixed, Integrator I>
+void informed_loop(const KernelConfig& k, BatchState& s) {
+  const InformedConfig& c = k.info;
+  const int N = k.followers;
+  const std::int64_t B = c.beacon_steps, Lat = c.latency_steps;
+  StepView view;
+  for (std::int64_t step = 0; step < k.steps; ++step) {
+    if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed)) {
+      s.cancelled = true;
+      return;
+    }
+    view.step = step;
+    view.step_d = static_cast<double>(step);
+    view.step1 = static_cast<double>(step + 1);
+    if constexpr (Noise) {
+      view.noise_w1 = rng_counter_word1(0, static_cast<std::uint64_t>(step));
+      view.noise_w3 = rng_counter_word3(Stream::radar_noise, static_cast<std::uint64_t>(step));
+    }
+    if constexpr (F != Feed::direct) {
+      if (c.ring_slots > 0 && step % B == 0) broadcast(s, floor_mod(step / B, c.ring_slots));
+    }
+    if constexpr (F == Feed::delayed) {
+      const std::int64_t m = floor_div(step - Lat, B);  // the newest message arrived by now
+      view.slot = floor_mod(m, c.ring_slots);
+      const std::int64_t age = step - m * B;
+      view.age_s = static_cast<double>(age) * k.step.h;
+      view.fresh = !c.degrade || age <= c.max_age_steps;
+    }
+    if constexpr (F == Feed::lossy) {
+      if ((step - Lat) % B == 0) {
+        const std::int64_t m = (step - Lat) / B;
+        if (c.loss.model == LossModel::bernoulli)
+          arrivals<LossModel::bernoulli, false>(k, s, m);
+        else if (m == 0)
+          arrivals<LossModel::gilbert_elliott, true>(k, s, m);
+        else
+          arrivals<LossModel::gilbert_elliott, false>(k, s, m);
+      }
+    }
+    // Back to front, as the fast path: follower i reads its predecessors' step-k state in place.
+    for (int i = N; i >= 1; --i) {
+      const bool stale = F == Feed::delayed && !view.fresh;
+      switch (stale ? 1 : k.r < i ? k.r : i) {
+        case 1:
+          informed_row<F, Noise, Mixed, I, 1>(k, s, view, i);
+          break;
+        case 2:
+          informed_row<F, Noise, Mixed, I, 2>(k, s, view, i);
+          break;
+        case 3:
+          informed_row<F, Noise, Mixed, I, 3>(k, s, view, i);
+          break;
+        default:
+          informed_row<F, Noise, Mixed, I, -1>(k, s, view, i);
+          break;
+      }
+    }
+    if (k.options.leader_lag)
+      informed_leader<I, true>(k, s, view.step1);
+    else
+      informed_leader<I, false>(k, s, view.step1);
+  }
+}
+
+template <Feed F, bool Noise, bool Mixed>
+void pick_integrator(const KernelConfig& k, BatchState& s) {
+  if (k.options.integrator == Integrator::paper)
+    informed_loop<F, Noise, Mixed, Integrator::paper>(k, s);
+  else
+    informed_loop<F, Noise, Mixed, Integrator::exact>(k, s);
+}
+
+template <Feed F, bool Noise>
+void pick_mixed(const KernelConfig& k, BatchState& s) {
+  if (k.info.mixed)
+    pick_integrator<F, Noise, true>(k, s);
+  else
+    pick_integrator<F, Noise, false>(k, s);
+}
+
+template <Feed F>
+void pick_noise(const KernelConfig& k, BatchState& s) {
+  if (k.info.noise)
+    pick_mixed<F, true>(k, s);
+  else
+    pick_mixed<F, false>(k, s);
+}
+
+}  // namespace
+}  // namespace PLATOON_KERNEL_NS
+
+void PLATOON_INFORMED_ENTRY(const KernelConfig& k, BatchState& s) {
+  switch (k.info.feed) {
+    case Feed::direct:
+      PLATOON_KERNEL_NS::pick_noise<Feed::direct>(k, s);
+      break;
+    case Feed::delayed:
+      PLATOON_KERNEL_NS::pick_noise<Feed::delayed>(k, s);
+      break;
+    case Feed::lossy:
+      PLATOON_KERNEL_NS::pick_noise<Feed::lossy>(k, s);
+      break;
+  }
+}
+
+}  // namespace platoon

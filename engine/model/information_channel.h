@@ -1,0 +1,79 @@
+#pragma once
+//! The scalar reference's channel (MODEL.md, "what a follower knows"): the V2V messages in
+//! flight and held, the radar, and the measured state they give each follower. Plain containers
+//! and branches, to be read beside MODEL.md; the batch kernel implements the same rules in its
+//! own rows (kernel/informed_steps.inc) and is tested against this.
+//!
+//! Choices where MODEL.md is silent:
+//!  - Beacon phase: message m of every connected vehicle is sent at step m B (B = beacon_steps),
+//!    m = 0 at step 0, carrying (x, v, a) at that step before its update (a frozen vehicle sends
+//!    its frozen state; a vehicle that has collided still sends). Follower N's messages reach
+//!    nobody. An unconnected follower sends nothing and receives nothing.
+//!  - Before t = 0: message m < 0 was sent at step m B with x = x(0) + v0 (m B h), v = v0, a = 0,
+//!    and is never lost. At step 0 each link holds the newest such message that arrived before
+//!    step 0, m = floor((-1 - L) / B) (L = latency_steps).
+//!  - Order within step k: first every sender's step-k message is sent, then every message whose
+//!    arrival step m B + L is k arrives (or is lost), then the law reads what is held. So with
+//!    L = 0 a message is used at the step it is sent.
+//!  - Per link the newest message received is held (messages of a sender arrive in order with a
+//!    fixed latency, so that is all the state a link needs); its age at step k is (k - m B) steps.
+//!  - degrade: a message is used iff its age in steps <= max_age_steps() (floor(max_age / h));
+//!    max_age = 0 therefore uses a message only at the step it is sent (L = 0).
+//!  - compensation kinematic: a held message of age a > 0 is advanced by model/measured_state.h's
+//!    compensate_kinematic before the gap and relative speed of a q >= 2 term are formed; for q = 1
+//!    the radar gives gap and speed and the acceleration is used as received, so it changes
+//!    nothing there.
+//!  - Radar noise: drawn at every step for every follower (model/radar_noise.h), connected or not.
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <vector>
+
+#include "model/loss_process.h"
+#include "model/measured_state.h"
+#include "model/scenario.h"
+
+namespace platoon {
+
+//! One broadcast: the sender's state at the step it was sent.
+struct Message {
+  double x_m = 0, v_mps = 0, a_mps2 = 0;
+  std::int64_t sent_step = 0;
+};
+
+//! Replaces the loss process in hand-built tests: lost(receiver, q, message m >= 0).
+using LossOverride = std::function<bool(int receiver, int q, std::int64_t message)>;
+
+class InformationChannel {
+ public:
+  //! connected[j], x0_m[j] for vehicles j = 0..N (the leader connected); seed and sample key the
+  //! loss and noise draws.
+  InformationChannel(const Scenario& s, const std::vector<bool>& connected,
+                     const std::vector<double>& x0_m, std::uint64_t seed, std::uint64_t sample,
+                     LossOverride lost = {});
+
+  //! Step k, before any vehicle moves: broadcasts of the step-k state, then the arrivals.
+  void exchange(std::int64_t k, const std::vector<double>& x_m, const std::vector<double>& v_mps,
+                const std::vector<double>& a_mps2);
+  //! What follower i knows of vehicle i - q at step k (after exchange(k, ...)).
+  MeasuredTerm measure(std::int64_t k, int i, int q, const std::vector<double>& x_m,
+                       const std::vector<double>& v_mps) const;
+
+ private:
+  std::size_t link(int i, int q) const { return static_cast<std::size_t>((i - 1) * r_ + (q - 1)); }
+
+  const Scenario* s_;
+  int n_, r_;
+  std::int64_t beacon_, latency_, max_age_;
+  std::vector<bool> connected_;
+  std::uint64_t seed_, sample_;
+  LossOverride override_;
+  std::vector<std::deque<Message>>
+      sent_;  //!< [j]: messages first_message_[j], ... not yet delivered
+  std::vector<std::int64_t> first_message_;
+  std::vector<Message> held_;   //!< [link(i, q)]
+  std::vector<LinkLoss> loss_;  //!< [link(i, q)]
+};
+
+}  // namespace platoon

@@ -1,0 +1,53 @@
+#pragma once
+//! Follower l's parameters in sample i (MODEL.md, "Vehicles" and "Reproducible randomness"): its
+//! maximum deceleration D_l, its actuator lag tau_l and whether it is connected. One pure function
+//! of (seed, sample, vehicle); the scalar reference and the batch kernel both call it.
+//!
+//!  - D_l   = pmf.sample(uniform01(seed, i, l, Stream::max_decel)): the paper's draw, unchanged;
+//!  - tau_l = tau (lag fixed), or tau_min + (tau_max - tau_min) u with u = uniform01(seed, i, l,
+//!            Stream::lag), so in [tau_min, tau_max) (lag uniform);
+//!  - connected: every follower (all); l in connected_list (list; entries outside 1..N name no
+//!            follower and are ignored, validation refuses them); u < penetration with
+//!            u = uniform01(seed, i, l, Stream::connected) (penetration: 1 connects every
+//!            follower, 0 none). The leader (vehicle 0) is always connected and draws nothing.
+//! A stream is drawn only when its model needs it; each has its own counter, so adding one never
+//! shifts another.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/pmf.h"
+#include "model/scenario.h"
+
+namespace platoon {
+
+//! One follower's parameters in one sample.
+struct FollowerParams {
+  double max_decel_mps2 = 0;  //!< D_l
+  double tau_s = 0;           //!< tau_l
+  bool connected = true;      //!< sends and receives V2V messages
+};
+
+//! The draw of every follower's parameters for one scenario and seed; building it does the
+//! per-scenario work (a copy of the pmf, the list as a table), draw() the per-(sample, vehicle)
+//! work.
+class FollowerDraw {
+ public:
+  FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed);
+  //! Follower l (1..N) of sample `sample`: a pure function of (seed, sample, l).
+  FollowerParams draw(std::uint64_t sample, int l) const;
+  //! Followers 1..N of one sample, [l - 1] = follower l.
+  std::vector<FollowerParams> draw_all(std::uint64_t sample) const;
+
+ private:
+  Pmf pmf_;
+  std::uint64_t seed_;
+  int followers_;
+  LagModel lag_;
+  double tau_s_, tau_min_s_, tau_span_s_;
+  Connectivity connectivity_;
+  double penetration_;
+  std::vector<char> listed_;  //!< [l] = 1 when follower l is in connected_list
+};
+
+}  // namespace platoon
