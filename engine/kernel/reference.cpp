@@ -93,7 +93,7 @@ SampleOutcome reference_run(const Scenario& s, double D0,
           // The law reads what follower j knows (radar, messages), never the true state of others.
           double u = 0.0;
           for (int q = 1; q <= s.terms_for(j); ++q) {
-            const MeasuredTerm t = channel.measure(k, j, q, x, v);
+            const MeasuredTerm t = channel.measure(k, j, q, x, v, a);
             if (hooks.measured) hooks.measured(k, j, q, t);
             u += ControlLaw::masked_term(law.ka, law.kv, law.kp, law.spacing_of(q),
                                          law.headway_of(q), v[j], t.gap_m, t.rel_speed_mps,

@@ -2,8 +2,6 @@
 
 #include <cassert>
 
-#include "model/radar_noise.h"
-
 namespace platoon {
 
 namespace {
@@ -24,7 +22,10 @@ InformationChannel::InformationChannel(const Scenario& s, const std::vector<bool
       beacon_(s.beacon_steps()),
       latency_(s.latency_steps()),
       max_age_(s.max_age_steps()),
-      connected_(connected),
+      direct_(beacon_ == 1 && latency_ == 0 && !lost &&
+              (s.comms.loss == LossModel::none ||
+               (s.comms.loss == LossModel::bernoulli && s.comms.loss_p == 0))),
+      connected_(connected.begin(), connected.end()),
       seed_(seed),
       sample_(sample),
       override_(std::move(lost)),
@@ -49,6 +50,7 @@ InformationChannel::InformationChannel(const Scenario& s, const std::vector<bool
 
 void InformationChannel::exchange(std::int64_t k, const std::vector<double>& x,
                                   const std::vector<double>& v, const std::vector<double>& a) {
+  if (direct_) return;  // measure() reads the messages of this step from the state
   if (k % beacon_ == 0)
     for (int j = 0; j < n_; ++j)
       if (connected_[j]) sent_[j].push_back({x[j], v[j], a[j], k});
@@ -61,10 +63,9 @@ void InformationChannel::exchange(std::int64_t k, const std::vector<double>& x,
       if (!connected_[j]) continue;
       // The link's loss process sees every message m >= 0 in order, whatever the override.
       bool lost = false;
-      if (m >= 0) {
+      if (m >= 0 && s_->comms.loss != LossModel::none)
         lost = loss_[link(i, q)].lost(m, loss_uniforms(seed_, sample_, i, q, m));
-        if (override_) lost = override_(i, q, m);
-      }
+      if (m >= 0 && override_) lost = override_(i, q, m);
       if (!lost) held_[link(i, q)] = sent_[j][static_cast<std::size_t>(m - first_message_[j])];
     }
   }
@@ -74,39 +75,6 @@ void InformationChannel::exchange(std::int64_t k, const std::vector<double>& x,
       sent_[j].pop_front();
       ++first_message_[j];
     }
-}
-
-MeasuredTerm InformationChannel::measure(std::int64_t k, int i, int q, const std::vector<double>& x,
-                                         const std::vector<double>& v) const {
-  const int j = i - q;
-  const bool linked = connected_[i] && connected_[j];
-  MeasuredTerm t;
-  const Message& msg = held_[link(i, q)];
-  const std::int64_t age = k - msg.sent_step;
-  const bool fresh = s_->comms.on_loss == OnLoss::hold || age <= max_age_;
-  if (q == 1) {  // radar for the gap and the relative speed
-    const RadarNoise noise = radar_noise(s_->sensors, seed_, sample_, i, k);
-    t.gap_m = x[j] - x[i];
-    t.rel_speed_mps = v[j] - v[i];
-    if (s_->sensors.noisy()) {
-      t.gap_m += noise.gap_m;
-      t.rel_speed_mps += noise.rel_speed_mps;
-    }
-    t.available = true;
-    t.accel_available = linked && fresh;
-    t.a_pred_mps2 = t.accel_available ? msg.a_mps2 : 0.0;
-    return t;
-  }
-  t.available = t.accel_available = linked && fresh;
-  if (!t.available) return t;
-  double x_msg = msg.x_m, v_msg = msg.v_mps;
-  if (s_->comms.compensation == Compensation::kinematic)
-    compensate_kinematic(static_cast<double>(age) * s_->h_s, msg.x_m, msg.v_mps, msg.a_mps2, x_msg,
-                         v_msg);
-  t.gap_m = x_msg - x[i];
-  t.rel_speed_mps = v_msg - v[i];
-  t.a_pred_mps2 = msg.a_mps2;
-  return t;
 }
 
 }  // namespace platoon

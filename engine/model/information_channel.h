@@ -24,6 +24,8 @@
 //!    the radar gives gap and speed and the acceleration is used as received, so it changes
 //!    nothing there.
 //!  - Radar noise: drawn at every step for every follower (model/radar_noise.h), connected or not.
+//! A channel with messages every step, no latency and no loss (and no scripted loss) keeps no
+//! messages: the newest one is then always the sender's state at this step, read from the state.
 
 #include <cstdint>
 #include <deque>
@@ -32,6 +34,7 @@
 
 #include "model/loss_process.h"
 #include "model/measured_state.h"
+#include "model/radar_noise.h"
 #include "model/scenario.h"
 
 namespace platoon {
@@ -56,9 +59,10 @@ class InformationChannel {
   //! Step k, before any vehicle moves: broadcasts of the step-k state, then the arrivals.
   void exchange(std::int64_t k, const std::vector<double>& x_m, const std::vector<double>& v_mps,
                 const std::vector<double>& a_mps2);
-  //! What follower i knows of vehicle i - q at step k (after exchange(k, ...)).
+  //! What follower i knows of vehicle i - q at step k (after exchange(k, ...)), from the step-k
+  //! state.
   MeasuredTerm measure(std::int64_t k, int i, int q, const std::vector<double>& x_m,
-                       const std::vector<double>& v_mps) const;
+                       const std::vector<double>& v_mps, const std::vector<double>& a_mps2) const;
 
  private:
   std::size_t link(int i, int q) const { return static_cast<std::size_t>((i - 1) * r_ + (q - 1)); }
@@ -66,7 +70,8 @@ class InformationChannel {
   const Scenario* s_;
   int n_, r_;
   std::int64_t beacon_, latency_, max_age_;
-  std::vector<bool> connected_;
+  bool direct_;  //!< every message arrives at the step it is sent, every step (see above)
+  std::vector<char> connected_;  //!< [j]: 1 when vehicle j is connected
   std::uint64_t seed_, sample_;
   LossOverride override_;
   std::vector<std::deque<Message>>
@@ -75,5 +80,42 @@ class InformationChannel {
   std::vector<Message> held_;   //!< [link(i, q)]
   std::vector<LinkLoss> loss_;  //!< [link(i, q)]
 };
+
+// Inline: the reference calls it for every term of every step.
+inline MeasuredTerm InformationChannel::measure(std::int64_t k, int i, int q,
+                                                const std::vector<double>& x,
+                                                const std::vector<double>& v,
+                                                const std::vector<double>& a) const {
+  const int j = i - q;
+  const bool linked = connected_[i] && connected_[j];
+  MeasuredTerm t;
+  const Message now{x[j], v[j], a[j], k};
+  const Message& msg = direct_ ? now : held_[link(i, q)];
+  const std::int64_t age = k - msg.sent_step;
+  const bool fresh = s_->comms.on_loss == OnLoss::hold || age <= max_age_;
+  if (q == 1) {  // radar for the gap and the relative speed
+    const RadarNoise noise = radar_noise(s_->sensors, seed_, sample_, i, k);
+    t.gap_m = x[j] - x[i];
+    t.rel_speed_mps = v[j] - v[i];
+    if (s_->sensors.noisy()) {
+      t.gap_m += noise.gap_m;
+      t.rel_speed_mps += noise.rel_speed_mps;
+    }
+    t.available = true;
+    t.accel_available = linked && fresh;
+    t.a_pred_mps2 = t.accel_available ? msg.a_mps2 : 0.0;
+    return t;
+  }
+  t.available = t.accel_available = linked && fresh;
+  if (!t.available) return t;
+  double x_msg = msg.x_m, v_msg = msg.v_mps;
+  if (s_->comms.compensation == Compensation::kinematic)
+    compensate_kinematic(static_cast<double>(age) * s_->h_s, msg.x_m, msg.v_mps, msg.a_mps2, x_msg,
+                         v_msg);
+  t.gap_m = x_msg - x[i];
+  t.rel_speed_mps = v_msg - v[i];
+  t.a_pred_mps2 = msg.a_mps2;
+  return t;
+}
 
 }  // namespace platoon
