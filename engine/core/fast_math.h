@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <initializer_list>
 
 #include "core/inline.h"
 
@@ -46,11 +45,18 @@ PLATOON_INLINE double fast_log(double x) {
   const double f = m - 1.0;
   const double s = f / (2.0 + f);
   const double z = s * s;
-  // Horner in z, innermost first: z (1/3 + z (1/5 + ... + z (1/21 + z / 23))).
+  // Horner in z, innermost first: z (1/3 + z (1/5 + ... + z (1/21 + z / 23))). Written out
+  // step by step (a loop over the coefficients is not always unrolled, and then not vectorised).
   double p = 1.0 / 21 + z * (1.0 / 23);
-  for (const double c :
-       {1.0 / 19, 1.0 / 17, 1.0 / 15, 1.0 / 13, 1.0 / 11, 1.0 / 9, 1.0 / 7, 1.0 / 5, 1.0 / 3})
-    p = c + z * p;
+  p = 1.0 / 19 + z * p;
+  p = 1.0 / 17 + z * p;
+  p = 1.0 / 15 + z * p;
+  p = 1.0 / 13 + z * p;
+  p = 1.0 / 11 + z * p;
+  p = 1.0 / 9 + z * p;
+  p = 1.0 / 7 + z * p;
+  p = 1.0 / 5 + z * p;
+  p = 1.0 / 3 + z * p;
   const double series = z * p;
   // 2 atanh(s) = 2s + 2s (z/3 + z^2/5 + ...), 2s exact.
   const double two_s = 2.0 * s;
@@ -77,16 +83,23 @@ PLATOON_INLINE void fast_sincos(double x, double& sin_x, double& cos_x) {
   // n kPio2_1 and n kPio2_2 are exact (|n| < 2^20, 33-bit constants).
   const double y = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3;
   const double z = y * y;
-  // Horner in z = y^2, innermost first.
-  double ps = -1.0 / 1307674368000 + z * (1.0 / 355687428096000);  // 1/15!, 1/17!
-  for (const double c :
-       {1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880, -1.0 / 5040, 1.0 / 120, -1.0 / 6})
-    ps = c + z * ps;
+  // Horner in z = y^2, innermost first, step by step as in fast_log.
+  double ps = -1.0 / 1307674368000 + z * (1.0 / 355687428096000);  // -1/15!, 1/17!
+  ps = 1.0 / 6227020800 + z * ps;                                  // 1/13!
+  ps = -1.0 / 39916800 + z * ps;
+  ps = 1.0 / 362880 + z * ps;
+  ps = -1.0 / 5040 + z * ps;
+  ps = 1.0 / 120 + z * ps;
+  ps = -1.0 / 6 + z * ps;
   const double sin_y = y + y * (z * ps);
-  double pc = 1.0 / 20922789888000 + z * (-1.0 / 6402373705728000);  // 1/16!, 1/18!
-  for (const double c : {-1.0 / 87178291200, 1.0 / 479001600, -1.0 / 3628800, 1.0 / 40320,
-                         -1.0 / 720, 1.0 / 24, -1.0 / 2})
-    pc = c + z * pc;
+  double pc = 1.0 / 20922789888000 + z * (-1.0 / 6402373705728000);  // 1/16!, -1/18!
+  pc = -1.0 / 87178291200 + z * pc;                                  // -1/14!
+  pc = 1.0 / 479001600 + z * pc;
+  pc = -1.0 / 3628800 + z * pc;
+  pc = 1.0 / 40320 + z * pc;
+  pc = -1.0 / 720 + z * pc;
+  pc = 1.0 / 24 + z * pc;
+  pc = -1.0 / 2 + z * pc;
   const double cos_y = 1.0 + z * pc;
   // n mod 4 = 0: (s, c); 1: (c, -s); 2: (-s, -c); 3: (-c, s). Swapped and negated in the bits
   // (a negation is a sign flip), since SSE2 has no 64-bit integer compare to select on.

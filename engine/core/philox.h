@@ -21,23 +21,30 @@ inline constexpr std::uint32_t kPhiloxM0 = 0xD2511F53u, kPhiloxM1 = 0xCD9E8D57u;
 inline constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
 
 //! Philox4x32-10 of counter c under the key (k0, k1): ten rounds, the key bumped between rounds.
+//! The words travel in 64-bit integers (their high halves kept 0), so that inside a lane loop of
+//! doubles every value has the lanes' width: GCC then multiplies with one vpmuludq per lane
+//! group instead of unpacking 32-bit lanes into even and odd halves (about twice as fast with
+//! AVX-512; the bits are the same either way).
 PLATOON_INLINE PhiloxWords philox4x32_10(PhiloxWords c, std::uint32_t k0, std::uint32_t k1) {
+  constexpr std::uint64_t kLow = 0xffffffffULL;
+  std::uint64_t w0 = c.w0, w1 = c.w1, w2 = c.w2, w3 = c.w3, key0 = k0, key1 = k1;
 #pragma GCC unroll 10
   for (int round = 0; round < 10; ++round) {
     // One round: the 64-bit products of words 0 and 2 with the multipliers; their high halves
     // are mixed with words 1 and 3 and the key, their low halves become words 1 and 3.
-    const std::uint64_t p0 = std::uint64_t{kPhiloxM0} * c.w0;
-    const std::uint64_t p1 = std::uint64_t{kPhiloxM1} * c.w2;
-    const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c.w1 ^ k0;
-    const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c.w3 ^ k1;
-    c.w1 = static_cast<std::uint32_t>(p1);
-    c.w3 = static_cast<std::uint32_t>(p0);
-    c.w0 = n0;
-    c.w2 = n2;
-    k0 += kPhiloxW0;  // the bump after the last round is never used
-    k1 += kPhiloxW1;
+    const std::uint64_t p0 = (w0 & kLow) * std::uint64_t{kPhiloxM0};
+    const std::uint64_t p1 = (w2 & kLow) * std::uint64_t{kPhiloxM1};
+    const std::uint64_t n0 = ((p1 >> 32) ^ w1 ^ key0) & kLow;
+    const std::uint64_t n2 = ((p0 >> 32) ^ w3 ^ key1) & kLow;
+    w1 = p1 & kLow;
+    w3 = p0 & kLow;
+    w0 = n0;
+    w2 = n2;
+    key0 = (key0 + kPhiloxW0) & kLow;  // the bump after the last round is never used
+    key1 = (key1 + kPhiloxW1) & kLow;
   }
-  return c;
+  return {static_cast<std::uint32_t>(w0), static_cast<std::uint32_t>(w1),
+          static_cast<std::uint32_t>(w2), static_cast<std::uint32_t>(w3)};
 }
 
 }  // namespace platoon
