@@ -1,5 +1,6 @@
 #pragma once
-//! The fast kernel: `lanes` platoons stepped together, structure of arrays, samples along SIMD lanes.
+//! The fast kernel: `lanes` platoons stepped together, structure of arrays, samples along SIMD
+//! lanes.
 //!
 //! State is vehicle-major: the value of vehicle i in lane j is at [i * stride + j] (stride: the
 //! lanes padded to whole vectors). Collisions and freezing are masks selected per lane, the
@@ -13,6 +14,9 @@
 //! same on every ISA, but not bit-identical to double; it is validated statistically against it.
 //! In double, a sample stops early where kernel/horizon_bound.h proves its remaining steps change
 //! nothing (r = 1), and its lane takes the next sample: the outcomes are those of the full horizon.
+//! When some follower does not know its predecessors' true state or has a lag of its own, the
+//! informed path runs instead (informed_steps.inc, kernel/informed_config.h): per-lane lags,
+//! connectivity, messages, losses and radar noise, in double, over the full horizon.
 
 #include <atomic>
 #include <cstdint>
@@ -21,8 +25,10 @@
 #include "core/aligned_vector.h"
 #include "core/pmf.h"
 #include "kernel/horizon_bound.h"
+#include "kernel/informed_config.h"
 #include "kernel/sample_outcome.h"
 #include "model/scenario.h"
+#include "model/vehicle_draw.h"
 #include "model/vehicle_dynamics.h"
 #include "stats/sample_record.h"
 #include "stats/tally.h"
@@ -41,12 +47,14 @@ struct KernelConfig {
   std::vector<double> spacing_m;  //!< [q] = d q, q = 0..r
   std::vector<double> headway_s;  //!< [q] = q hw
   double D0_mps2 = 0;
+  double tau_s = 0;  //!< the scenario's lag (followers may have their own on the informed path)
   const std::atomic<bool>* cancel = nullptr;  //!< seen every kCancelCheckSteps steps
   //! When set, a sample stops as soon as the bound proves its remaining steps change nothing.
   const HorizonBound* horizon = nullptr;
   //! How often (in steps) lanes are offered to it: every 2 s of the paper's h, 6% of the work of
   //! an r = 1 batch (every 1 s: 10%, and certificates only ~0.5 s sooner).
   std::int64_t horizon_check_steps = 200;
+  InformedConfig info;                        //!< the informed path's constants (info.on: it runs)
 
   static KernelConfig make(const Scenario& s, double D0_mps2);
 };
@@ -82,6 +90,7 @@ struct BatchState {
   //! v, a and D, and writes cs, rv and ct).
   AlignedFloats single_block;
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
+  InformedRows info;       //!< the informed path's rows (empty on the fast path)
 
   void resize(int followers, int lanes);
   //! Sizes single_block (after resize).
@@ -123,11 +132,15 @@ class BatchKernel {
   int lanes() const { return state_.lanes; }
   //! Steps the last run simulated, summed over its samples (K count without the early exit).
   std::int64_t sample_steps() const { return state_.sample_steps; }
+  //! Whether this kernel runs the informed path (kernel/informed_config.h) or the fast path.
+  bool informed() const { return cfg_.info.on; }
 
  private:
+  void init_informed(std::uint64_t first, int count);
+
   KernelConfig cfg_;
-  Pmf pmf_;
   HorizonBound horizon_;
+  FollowerDraw draw_;
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
   BatchState state_;

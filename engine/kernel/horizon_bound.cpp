@@ -13,6 +13,9 @@ namespace {
 // bound: lag = N - t for follower t, so follower N (the row's own) has lag 0.
 enum Component { kE, kV, kA, kComponents };
 
+// The most powers of the map summed (see compute).
+constexpr std::int64_t kMaxBoundSteps = 100'000;
+
 }  // namespace
 
 HorizonBound HorizonBound::make(const Scenario& s) {
@@ -153,6 +156,12 @@ HorizonBound HorizonBound::compute(const Scenario& s) {
       gap_norm += std::abs(gap[j]), pos_norm += std::abs(pos[j]), cmd_norm += std::abs(cmd[j]);
     }
     b.gap_sensitivity_ += gap_norm, b.pos_sensitivity_ += pos_norm, b.cmd_sensitivity_ += cmd_norm;
+    // Rows that reached exact zeros stay zero: the later powers add nothing, so the bound for any
+    // longer horizon is this one (a stable map underflows to zero within some 1e5 steps). A map
+    // that has not decayed within kMaxBoundSteps gets no bound: computing it would cost more than
+    // it saves, and a very long horizon (T/h = 2e8) must not stall the batch before its first step.
+    if (gap_norm == 0 && pos_norm == 0 && cmd_norm == 0) break;
+    if (!std::isfinite(gap_norm + pos_norm + cmd_norm) || m >= kMaxBoundSteps) return HorizonBound{};
     step(gap), step(pos), step(cmd);
   }
   const bool finite = std::isfinite(b.gap_sensitivity_) && std::isfinite(b.pos_sensitivity_) &&
