@@ -1,4 +1,9 @@
-# Thin wrapper over CMake. `make test` and `make sweep SWEEP=...` install missing packages first.
+# Thin wrapper over CMake. `make test`, `make sweep SWEEP=...` and `make platoon` install missing
+# packages first (scripts/install_deps.sh, apt-get).
+#   make platoon      the binary only (and the libraries it links): what a sweep needs
+#   make sweep        make platoon, then run sweeps/$(SWEEP).json into results/
+#   make build        everything, the test suites included
+#   make test         make build, then every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SWEEP ?= paper_table1
@@ -7,15 +12,20 @@ CMAKE_FLAGS ?=
 # OpenMPI is installed by default so that the MPI tests run too; DEPS_FLAGS= skips it.
 DEPS_FLAGS ?= --with-mpi
 
-.PHONY: all deps configure build test sweep figures bench clean
+.PHONY: all deps configure platoon build test sweep figures bench clean
 
 all: build
 
 deps:
 	@bash scripts/install_deps.sh $(DEPS_FLAGS)
 
+# One build folder for every target: `make platoon` builds only the binary's targets in it, and
+# a later `make test` adds the test suites without rebuilding what is there.
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+
+platoon: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target platoon
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
@@ -23,13 +33,13 @@ build: configure
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
-sweep: build
+sweep: platoon
 	@$(BUILD)/platoon sweep sweeps/$(SWEEP).json --results results
 
 figures: deps
 	@$(PYTHON) scripts/plot_figures.py results/$(SWEEP)
 
-bench: build
+bench: platoon
 	@$(BUILD)/platoon bench
 
 clean:
