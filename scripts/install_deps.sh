@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project builds and runs with; does nothing when all are present.
-# Usage: scripts/install_deps.sh [--with-mpi] [--with-fuzz]
+# Usage: scripts/install_deps.sh [--with-mpi] [--with-fuzz] [--with-container] [--with-slurm]
+#   --with-container  podman (with runc), debootstrap: scripts/ci_container.sh builds the image
+#   --with-slurm      a one-node Slurm (slurmctld, slurmd, client) and munge: scripts/ci_slurm.sh
 set -euo pipefail
 
 packages=(build-essential cmake make git pkg-config
@@ -10,6 +12,9 @@ for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
     --with-fuzz) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;  # clang's OpenMP for the engine
+    # runc: podman's default crun fails on this kind of machine's hybrid cgroups (ci_container.sh)
+    --with-container) packages+=(podman runc debootstrap iptables) ;;
+    --with-slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
     *) echo "install_deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
