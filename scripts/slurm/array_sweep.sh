@@ -17,8 +17,10 @@ set -euo pipefail
 SWEEP=${SWEEP:-sweeps/paper_fig5-13.json}
 RESULTS=${RESULTS:-$PWD/results}
 PLATOON=${PLATOON:-$PWD/build/platoon}
-K=${SLURM_ARRAY_TASK_COUNT:?run as a job array}
-i=${SLURM_ARRAY_TASK_ID}
+# Task i of the array (--array=0-(K-1)) is shard i/K. SHARDS (set by submit_array.sh) keeps K
+# when a single failed task is run again: SHARDS=16 sbatch --array=5 array_sweep.sh
+i=${SLURM_ARRAY_TASK_ID:?run as a job array}
+K=${SHARDS:-${SLURM_ARRAY_TASK_COUNT:?run as a job array}}
 
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 # One folder per task (it may also be node-local scratch, copied back afterwards); a shared

@@ -5,7 +5,7 @@
 # and it computes only what is left.
 #
 #   sbatch scripts/slurm/mpi_sweep.sh                         # sweeps/paper_fig5-13.json
-#   SWEEP=sweeps/my_map.json sbatch --nodes=8 scripts/slurm/mpi_sweep.sh
+#   sbatch --nodes=8 scripts/slurm/mpi_sweep.sh sweeps/my_map.json   # or SWEEP=... in the environment
 #
 #SBATCH --job-name=platoon-mpi
 #SBATCH --nodes=4
@@ -15,7 +15,7 @@
 #SBATCH --output=platoon-mpi-%j.log
 set -euo pipefail
 
-SWEEP=${SWEEP:-sweeps/paper_fig5-13.json}
+SWEEP=${1:-${SWEEP:-sweeps/paper_fig5-13.json}}
 RESULTS=${RESULTS:-$PWD/results}
 PLATOON=${PLATOON:-$PWD/build/platoon}
 
@@ -26,9 +26,12 @@ export OMP_PLACES=cores OMP_PROC_BIND=close
 # raise it for very cheap samples or thousands of ranks, lower it for few, huge jobs.
 # export PLATOON_CHUNK_SAMPLES=2000
 
-# srun starts the ranks (PMIx or PMI-2, whichever the site's MPI uses); with a module-provided
-# Open MPI, `mpirun --map-by ppr:1:node:pe=$OMP_NUM_THREADS` does the same.
-srun --cpus-per-task="$OMP_NUM_THREADS" "$PLATOON" sweep "$SWEEP" --results "$RESULTS" --no-figures
+# srun starts the ranks through the site's MpiDefault (PMIx for Debian's Open MPI: see
+# `srun --mpi=list`); SRUN_MPI=pmix (or pmi2) chooses it where MpiDefault is none, since without
+# PMI every rank would run the whole sweep alone. With a module-provided Open MPI,
+# `mpirun --map-by ppr:1:node:pe=$OMP_NUM_THREADS` does the same.
+srun ${SRUN_MPI:+--mpi="$SRUN_MPI"} --cpus-per-task="$OMP_NUM_THREADS" \
+  "$PLATOON" sweep "$SWEEP" --results "$RESULTS" --no-figures
 
 # The figures need matplotlib, often missing on compute nodes: draw them where it is installed.
 #   make figures SWEEP=$(basename "$SWEEP" .json)
