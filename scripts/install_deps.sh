@@ -5,9 +5,12 @@
 #   --with-slurm      a one-node Slurm (slurmctld, slurmd, client) and munge: scripts/ci_slurm.sh
 set -euo pipefail
 
+# python3-munkres: python3-matplotlib needs python3-fonttools, which needs "python3-scipy |
+# python3-munkres"; named here, apt takes the small one instead of scipy and its pythran (g++,
+# Boost, the Python headers).
 packages=(build-essential cmake make git pkg-config
           nlohmann-json3-dev libspdlog-dev libfmt-dev catch2 libcli11-dev librandom123-dev
-          libbenchmark-dev python3-matplotlib time)
+          libbenchmark-dev python3-matplotlib python3-munkres time)
 for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
