@@ -1,19 +1,103 @@
-# The reproduction in a container: Debian 12, the same install script and make targets as CI.
-#   docker build -t platoon .
-#   docker run --rm -v "$PWD/results:/results" platoon
-# runs `make sweep SWEEP=paper_table1` and leaves results/paper_table1/ (table, summary, Table I
-# comparison, figures) in the mounted folder. Another sweep: append `make sweep SWEEP=paper_fig5-13`.
-# The Table I comparison reads sweeps/reference/paper_table1.json (a copy of ../shared/reference).
-FROM debian:12
+# platoon in a container: Debian 12, two stages.
+#   builder  the toolchain (scripts/install_deps.sh); builds platoon and every test suite with the
+#            README's make targets, runs the whole test suite (a failing test fails the build),
+#            and collects the binary, the packages its libraries come from and two package lists
+#   runtime  debian:12 with those libraries and matplotlib, /usr/local/bin/platoon, the sweeps and
+#            the figure scripts; no compiler, no build folder, no apt lists; runs as any user
+#
+#   docker build -t platoon .                     (podman build -t platoon . works the same)
+#   mkdir -p results
+#   docker run --rm --user "$(id -u):$(id -g)" -v "$PWD/results:/results" platoon
+#   docker run --rm --user "$(id -u):$(id -g)" -v "$PWD/results:/results" platoon sweep sweeps/paper_fig5-13.json
+#
+# The entry point is platoon itself: the arguments are a platoon command line, run in
+# /opt/platoon, where sweeps/ and scripts/ are and results/ is a link to the /results mount.
+# The default command is `platoon sweep sweeps/paper_table1.json`. Results belong to the user the
+# container runs as (--user; 1000:1000 when none is given), who needs no entry in /etc/passwd.
+#
+# The build context must include .git, and every tracked file as committed: the version stamp
+# (cmake/GitVersion.cmake, `git rev-parse HEAD`) becomes <commit>-dirty when a tracked file
+# differs or is missing, and every result records it. So .dockerignore leaves out untracked
+# things only, and nothing here deletes files of the checkout (results/published/ stays).
+#
+# Versions: the base is whatever `debian:12` is where the image is built (scripts/ci_container.sh
+# makes it from the Debian mirror apt uses, with debootstrap, and records the mirror's date); the
+# packages are those of that mirror on that day. The image keeps the lists of both stages
+# (/usr/local/share/platoon/packages-{builder,runtime}.txt, `Package Version` per line), which
+# ci_container.sh prints. To pin the base, build with --build-arg BASE=debian@sha256:<digest>.
+ARG BASE=debian:12
 
+FROM ${BASE} AS builder
+LABEL platoon.stage=builder
 ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
-WORKDIR /work/main
-COPY scripts/install_deps.sh scripts/install_deps.sh
-RUN bash scripts/install_deps.sh && rm -rf /var/lib/apt/lists/*
+# The packages first, from the install script alone: a change to the sources reuses this layer.
+# No Open MPI (the container binary is built without MPI, below), so no gfortran either.
+COPY scripts/install_deps.sh /tmp/install_deps.sh
+RUN bash /tmp/install_deps.sh \
+    && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb \
+    && mkdir -p /out/bin /out/share/platoon \
+    && dpkg-query -W -f='${Package} ${Version}\n' | sort >/out/share/platoon/packages-builder.txt
 
+WORKDIR /src
 COPY . .
-RUN make build BUILD=build \
-    && rm -rf results && mkdir -p /results && ln -s /results results
+# -DPLATOON_MPI=OFF: one container is one process (OpenMP on its cores); MPI across machines uses
+# the site's MPI and launcher (docs/CLUSTER.md), not a copy inside an image, and the runtime stays
+# free of Open MPI. `--shard` and `platoon merge` work without MPI.
+ARG JOBS=
+RUN if [ -n "$(git status --porcelain --untracked-files=no)" ]; then \
+      echo "Dockerfile: tracked files differ from the commit; the version stamp will say -dirty:"; \
+      git status --short --untracked-files=no; \
+    fi \
+    && make build BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
+    && /build/platoon --version
+RUN make test BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}"
+# The binary, and the Debian packages its shared libraries come from (the runtime installs them).
+RUN install -m 0755 /build/platoon /out/bin/platoon \
+    && for lib in $(ldd /build/platoon | awk '$2 == "=>" && $3 ~ /^\// { print $3 }'); do \
+         real=$(readlink -f "$lib"); \
+         pkg=$(dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null \
+               || dpkg -S "/lib${real#/usr/lib}" 2>/dev/null) \
+           || { echo "Dockerfile: no package ships $lib"; exit 1; }; \
+         echo "${pkg%%:*}"; \
+       done | sort -u >/out/share/platoon/runtime-libraries.txt \
+    && cat /out/share/platoon/runtime-libraries.txt
 
+FROM ${BASE} AS runtime
+ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
+# No documentation, manual pages or translations in this stage (as Debian's slim images do;
+# copyright files stay).
+RUN printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*/copyright' \
+      'path-exclude /usr/share/man/*' 'path-exclude /usr/share/info/*' 'path-exclude /usr/share/locale/*' \
+      >/etc/dpkg/dpkg.cfg.d/platoon-slim
+# matplotlib for the figures and the libraries platoon links, in a layer that source changes reuse.
+# python3-munkres satisfies python3-fonttools' "python3-scipy | python3-munkres": without it apt
+# takes scipy, whose pythran brings g++, Boost and the Python headers (the image was 1.27 GB).
+RUN apt-get update -qq \
+    && apt-get install -y -qq --no-install-recommends python3-matplotlib python3-munkres \
+         libgomp1 libfmt9 libspdlog1.10 \
+    && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb
+COPY --from=builder /out/ /usr/local/
+# Should the binary link more than the line above installs, the builder's list adds it here.
+RUN missing=""; \
+    for p in $(cat /usr/local/share/platoon/runtime-libraries.txt); do \
+      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing="$missing $p"; \
+    done; \
+    if [ -n "$missing" ]; then \
+      echo "Dockerfile: installing$missing for platoon"; \
+      apt-get update -qq && apt-get install -y -qq --no-install-recommends $missing \
+      && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb; \
+    fi \
+    && if ldd /usr/local/bin/platoon | grep 'not found'; then exit 1; fi \
+    && dpkg-query -W -f='${Package} ${Version}\n' | sort >/usr/local/share/platoon/packages-runtime.txt
+COPY --from=builder /src/sweeps/ /opt/platoon/sweeps/
+COPY --from=builder /src/scripts/plot_figures.py /src/scripts/plot_fig4.py /opt/platoon/scripts/
+# /results is open to every user (1777), so any --user can write there when nothing is mounted;
+# a bind mount brings the host folder's own owner and mode (it must be writable by that user).
+# HOME and matplotlib's cache go to /tmp, writable by anyone.
+RUN mkdir -m 1777 /results && ln -s /results /opt/platoon/results
+ENV PLATOON_SOURCE_DIR=/opt/platoon HOME=/tmp MPLCONFIGDIR=/tmp/matplotlib
+WORKDIR /opt/platoon
 VOLUME ["/results"]
-CMD ["make", "sweep", "SWEEP=paper_table1"]
+USER 1000:1000
+ENTRYPOINT ["platoon"]
+CMD ["sweep", "sweeps/paper_table1.json"]
