@@ -3,11 +3,14 @@
 #  1. base: a debian:12 (bookworm) made with debootstrap --variant=minbase from the Debian mirror
 #     apt uses on this machine, imported with `podman import` as docker.io/library/debian:12, so
 #     the Dockerfile's FROM resolves to it (podman build --pull=never);
-#  2. image: `podman build` of the Dockerfile (the builder stage builds and runs every test);
-#  3. run: the default command (paper_table1) as a user and group that exist nowhere in the image,
-#     into a bind-mounted folder; every file there must belong to that user, figures must be drawn,
-#     and every file of results/published/paper_table1/ (the table, the comparison) must be
-#     byte-identical to the container's. The version stamp must be this checkout's commit.
+#  2. image: `podman build` of the Dockerfile (the builder stage builds and runs every test); the
+#     steps' durations and the image's size are printed, and the runtime stage's package list;
+#  3. run: the version stamp must be this checkout's commit; then the default command
+#     (paper_table1) as a user and group that exist nowhere in the image, and
+#     `sweep sweeps/paper_fig5-13.json` as the image's default user, each into a bind-mounted
+#     folder: every file there must belong to that user, figures must be drawn, and every file of
+#     results/published/<sweep>/ (the table, the comparison) must be byte-identical to the
+#     container's.
 # Any difference fails the script (exit 1). Run as root (rootful podman), from any folder.
 #
 # Podman on this kind of machine (Debian 12 VM, hybrid cgroups, no systemd): crun fails, so runc
@@ -16,21 +19,21 @@
 # as flags.
 #
 # Environment:
-#   IMAGE          tag to build (platoon:ci)
+#   IMAGE          tag to build (platoon:ci). The base is tagged docker.io/library/debian:12,
+#                  replacing any image of that name in this machine's podman storage.
 #   BASE_TAR       a tarball of the base: imported when it exists, else written after debootstrap
 #                  (saves ~5 min between local runs; CI leaves it unset and starts from nothing)
 #   MIRROR         the Debian mirror (default: the one apt uses here for bookworm)
 #   RUN_USER       uid:gid for the run (4321:4321)
-#   BUILD_TIMEOUT  seconds for `podman build` (3600)
+#   BUILD_TIMEOUT  seconds for `podman build` (4500: about 30 min are needed on 2 idle cores, and
+#                  53 were on the shared 2-core VM at load 11 to 15)
 #   KEEP=0         remove the image, the base and the build cache at the end
 set -euo pipefail
 cd "$(dirname "$0")/.."
-root=$(pwd)
 IMAGE=${IMAGE:-platoon:ci}
 RUN_USER=${RUN_USER:-4321:4321}
-BUILD_TIMEOUT=${BUILD_TIMEOUT:-3600}
+BUILD_TIMEOUT=${BUILD_TIMEOUT:-4500}
 KEEP=${KEEP:-1}
-SWEEP=paper_table1  # the image's default command
 suite=bookworm
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -41,11 +44,11 @@ bash scripts/install_deps.sh --with-container
 
 work=$(mktemp -d "${TMPDIR:-/var/tmp}/platoon-ci-container.XXXXXX")
 cleanup() {
-  rm -rf "$work"
   if [ "$KEEP" = 0 ]; then
     podman rmi -f "$IMAGE" docker.io/library/debian:12 >/dev/null 2>&1 || true
     podman image prune -f --filter label=platoon.stage=builder >/dev/null 2>&1 || true
   fi
+  rm -rf "$work"
 }
 trap cleanup EXIT
 
@@ -160,7 +163,7 @@ size=$("${podman[@]}" image inspect --format '{{.Size}}' "$IMAGE")
 echo "ci_container.sh: image $IMAGE built in $((t2 - t1)) s, $((size / 1000000)) MB" >&2
 "${podman[@]}" images >&2
 
-# 3. The run: the image's default command, as a user the image does not know.
+# 3. The runs: the version stamp, then two sweeps as two users.
 status=0
 expected=$(git rev-parse --short=12 HEAD)
 [ -z "$(git status --porcelain --untracked-files=no)" ] || expected="$expected-dirty"
@@ -175,44 +178,61 @@ echo "ci_container.sh: runtime packages (Package Version):" >&2
   | tr '\n' ' ' | fold -s -w 100 >&2
 echo >&2
 
-out="$work/results"
-mkdir -p "$out"
-chown "$RUN_USER" "$out"
-t3=$(date +%s)
-if ! "${podman[@]}" run --rm "${ulimits[@]}" --user "$RUN_USER" -v "$out:/results" "$IMAGE" \
-     >"$work/run.log" 2>&1; then
-  cat "$work/run.log" >&2
-  echo "ci_container.sh: the container's sweep failed" >&2
-  exit 1
-fi
-t4=$(date +%s)
-tail -3 "$work/run.log" >&2
-strangers=$(find "$out" \( ! -user "${RUN_USER%%:*}" -o ! -group "${RUN_USER##*:}" \) -printf '%u:%g %p\n')
-if [ -n "$strangers" ]; then
-  echo "ci_container.sh: files not owned by $RUN_USER:" >&2
-  echo "$strangers" | head -20 >&2
-  status=1
-fi
-if ! compgen -G "$out/$SWEEP/figures/*.png" >/dev/null; then
-  echo "ci_container.sh: no figures drawn in the container" >&2
-  status=1
-fi
-published="results/published/$SWEEP"
-compared=0
-for f in "$published"/*; do
-  [ -f "$f" ] || continue
-  compared=$((compared + 1))
-  if cmp "$f" "$out/$SWEEP/$(basename "$f")"; then
-    echo "ci_container.sh: $(basename "$f") identical to $f" >&2
-  else
-    echo "ci_container.sh: $(basename "$f") DIFFERS from $f" >&2
+# check_run LABEL UID:GID SWEEP [ARGS...]: runs the image (ARGS as its command; none: its default
+# command) as UID:GID (the image's default user when empty) into a fresh bind-mounted /results;
+# every file there must belong to that user, figures must be drawn, and every file of
+# results/published/SWEEP/ must be byte-identical to the run's.
+check_run() {
+  local label=$1 user=$2 sweep=$3 out="$work/results-$1" start f compared=0
+  shift 3
+  local as=()
+  [ -n "$user" ] && as=(--user "$user")
+  user=${user:-$("${podman[@]}" image inspect --format '{{.Config.User}}' "$IMAGE")}
+  mkdir -p "$out"
+  chown "$user" "$out"
+  start=$(date +%s)
+  if ! "${podman[@]}" run --rm "${ulimits[@]}" "${as[@]}" -v "$out:/results" "$IMAGE" "$@" \
+       >"$work/run-$label.log" 2>&1; then
+    cat "$work/run-$label.log" >&2
+    echo "ci_container.sh: $label: the container's sweep failed" >&2
+    status=1
+    return
+  fi
+  run_times+=("$label $(($(date +%s) - start)) s")
+  echo "ci_container.sh: $label ($sweep as ${user}): $(tail -1 "$work/run-$label.log")" >&2
+  local strangers
+  strangers=$(find "$out" \( ! -user "${user%%:*}" -o ! -group "${user##*:}" \) -printf '%u:%g %p\n')
+  if [ -n "$strangers" ]; then
+    echo "ci_container.sh: $label: files not owned by $user:" >&2
+    echo "$strangers" | head -20 >&2
     status=1
   fi
-done
-if [ "$compared" -eq 0 ] || [ ! -f "$published/table.csv" ]; then
-  echo "ci_container.sh: $published/table.csv is missing" >&2
-  status=1
-fi
-echo "ci_container.sh: base $((t1 - t0)) s, image build $((t2 - t1)) s, run $((t4 - t3)) s," \
+  if ! compgen -G "$out/$sweep/figures/*.png" >/dev/null; then
+    echo "ci_container.sh: $label: no figures drawn in the container" >&2
+    status=1
+  fi
+  local published="results/published/$sweep"
+  for f in "$published"/*; do
+    [ -f "$f" ] || continue
+    compared=$((compared + 1))
+    if cmp "$f" "$out/$sweep/$(basename "$f")"; then
+      echo "ci_container.sh: $label: $(basename "$f") identical to $f" >&2
+    else
+      echo "ci_container.sh: $label: $(basename "$f") DIFFERS from $f" >&2
+      status=1
+    fi
+  done
+  if [ "$compared" -eq 0 ] || [ ! -f "$published/table.csv" ]; then
+    echo "ci_container.sh: $label: $published/table.csv is missing" >&2
+    status=1
+  fi
+}
+run_times=()
+t3=$(date +%s)
+check_run default "$RUN_USER" paper_table1  # the image's default command
+# The README's second command, as the image's default user.
+check_run fig5-13 "" paper_fig5-13 sweep sweeps/paper_fig5-13.json
+t4=$(date +%s)
+echo "ci_container.sh: base $((t1 - t0)) s, image build $((t2 - t1)) s, runs ${run_times[*]}," \
      "image $((size / 1000000)) MB, total $((t4 - t0)) s: $([ $status -eq 0 ] && echo ok || echo FAILED)"
 exit $status
