@@ -14,6 +14,7 @@
 #include <iostream>
 
 #include "cli/command_registry.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "core/parallel.h"
@@ -273,16 +274,36 @@ RegisterCommand reg{
       auto* cmd =
           app.add_subcommand("bench", "vehicle-steps per second of the reference and the kernel");
       auto f = std::make_shared<BenchFlags>();
-      cmd->add_option("--samples", f->samples, "kernel samples per measurement (4096)");
-      cmd->add_option("--reference-samples", f->reference_samples,
-                      "scalar reference samples per measurement (256)");
-      cmd->add_option("--repeats", f->repeats, "measurements per rate; the median is shown (3)");
-      cmd->add_option("--threads", f->threads, "threads of the 'all' column (default: all cores)");
-      cmd->add_option("--seed", f->seed, "seed of the generator (1)");
-      cmd->add_flag("--informed", f->informed,
-                    "the informed path instead: loss, latency, noise, lags, connectivity against "
-                    "the ideal channel");
-      return [f] { return bench(*f); };
+      // Values are read as text and checked by the one flag rule (cli/flag_parse.h), so that
+      // `--samples ''`, `--seed 0x5` or `--repeats 3.5` are refused here as everywhere else.
+      auto* samples = cmd->add_option("--samples", "kernel samples per measurement (4096)");
+      auto* reference =
+          cmd->add_option("--reference-samples", "scalar reference samples per measurement (256)");
+      auto* repeats =
+          cmd->add_option("--repeats", "measurements per rate; the median is shown (3)");
+      auto* threads =
+          cmd->add_option("--threads", "threads of the 'all' column, 0 = all cores (0)");
+      auto* seed = cmd->add_option("--seed", "seed of the generator (1)");
+      auto* informed = cmd->add_flag("--informed")
+                           ->description(
+                               "the informed path instead: loss, latency, noise, lags, "
+                               "connectivity against the ideal "
+                               "channel");
+      return [=] {
+        constexpr std::int64_t kMaxSamples = std::int64_t{1} << 30;
+        if (const std::string* v = single_flag_value(samples, "samples"))
+          f->samples = parse_integer_flag("samples", *v, 1, kMaxSamples);
+        if (const std::string* v = single_flag_value(reference, "reference-samples"))
+          f->reference_samples = parse_integer_flag("reference-samples", *v, 1, kMaxSamples);
+        if (const std::string* v = single_flag_value(repeats, "repeats"))
+          f->repeats = static_cast<int>(parse_integer_flag("repeats", *v, 1, 1000));
+        if (const std::string* v = single_flag_value(threads, "threads"))
+          f->threads = static_cast<int>(parse_integer_flag("threads", *v, 0, 4096));
+        if (const std::string* v = single_flag_value(seed, "seed"))
+          f->seed = parse_unsigned_flag("seed", *v, 0, UINT64_MAX);
+        f->informed = switch_given(informed, "informed");
+        return bench(*f);
+      };
     }};
 
 }  // namespace

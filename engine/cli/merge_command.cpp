@@ -45,7 +45,7 @@ int run(const MergeFlags& f) {
   if (f.sweep_file == "-")
     throw FieldError("sweep", "command line",
                      "--sweep -: pass the sweep file the shards ran (the folder records it)");
-  const std::string text = read_text_file(f.sweep_file);
+  const std::string text = read_text_file(f.sweep_file, kMaxInputBytes, &interrupt_flag());
   const nlohmann::json j = parse_json_text(text, f.sweep_file);
   if (sweep_kind(j, f.sweep_file) == "stability")
     throw FieldError("sweep", f.sweep_file,

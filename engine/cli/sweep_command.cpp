@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "cli/command_registry.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
@@ -46,8 +47,7 @@ struct SweepFlags {
   std::string results = "results";
   std::string shard;
   bool dry_run = false, force = false, no_figures = false;
-  int threads = 0;
-  CLI::Option* threads_opt = nullptr;
+  CLI::Option* threads_opt = nullptr;  //!< --threads, read by the one flag rule (0: all cores)
 };
 
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
@@ -128,10 +128,9 @@ void log_run(const SweepPlan& plan, const SweepRunSummary& run) {
 int run(const SweepFlags& f) {
   auto log = spdlog::get(kLoggerName);
   const auto t0 = std::chrono::steady_clock::now();
-  if (f.threads_opt->count() > 0 && (f.threads < 1 || f.threads > kMaxThreads))
-    throw FieldError("threads", "command line",
-                     fmt::format("--threads = {} is not allowed: threads must be in 1..{}",
-                                 f.threads, kMaxThreads));
+  int threads = 0;  // all cores, as in `platoon run`
+  if (const std::string* t = single_flag_value(f.threads_opt, "threads"))
+    threads = static_cast<int>(parse_integer_flag("threads", *t, 0, kMaxThreads));
   std::optional<std::pair<int, int>> shard;
   if (!f.shard.empty()) shard = parse_shard(f.shard);
   if (f.file == "-" && detect_mpi_launch().distributed())
@@ -140,7 +139,7 @@ int run(const SweepFlags& f) {
 
   // Read once (standard input cannot be read twice), then checked whole before anything else.
   const std::string where = f.file == "-" ? kStandardInputName : f.file;
-  const std::string text = read_text_file(f.file);
+  const std::string text = read_text_file(f.file, kMaxInputBytes, &interrupt_flag());
   const nlohmann::json j = parse_json_text(text, where);
   if (sweep_kind(j, where) == "stability")
     return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j, where);
@@ -157,7 +156,7 @@ int run(const SweepFlags& f) {
   SweepRunOptions options;
   options.results_dir = f.results;
   options.force = f.force;
-  options.threads = f.threads_opt->count() > 0 ? f.threads : 0;
+  options.threads = threads;
   options.cancel = &interrupt_flag();
   options.progress = &progress;
   // A hook for the fault tests (tests/faults): computing the job with this id throws, so that a
@@ -226,7 +225,7 @@ RegisterCommand reg{
       cmd->add_flag("--force", f->force,
                     "compute every block again, and take over a results folder of another sweep "
                     "file with the same name");
-      f->threads_opt = cmd->add_option("--threads", f->threads, "threads (default: all cores)");
+      f->threads_opt = cmd->add_option("--threads", "threads, 0 = all cores (0)");
       cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
       cmd->add_option("--shard", f->shard,
                       "run only shard i of K (jobs with index % K == i), e.g. 0/4; no table");

@@ -143,6 +143,41 @@ TEST_CASE("flags: one rule for lists, repeats, switches, integers and unknown ar
   });
 }
 
+TEST_CASE("flags of sweep, merge and bench follow the same rule as run's", "[cli][rules]") {
+  // A sweep file that would run if its flags were good (so only the flag can be the error).
+  const auto with_sweep = [](const fs::path& d) {
+    std::ofstream(d / "s.json") << R"({"name": "s", "base": {"T": 1}, "axes": [], "samples": 4})";
+  };
+  std::vector<Case> cases;
+  for (const char* bad : {"''", "0x10", "' +5'", "2.5", "-1", "4097", "5x"})
+    cases.push_back({std::string("sweep s.json --results out --threads ") + bad,
+                     "",
+                     2,
+                     {"--threads = "},
+                     with_sweep});
+  cases.push_back(
+      {"sweep s.json --results out --threads 1 --threads 2", "", 2, {"--threads"}, with_sweep});
+  for (const char* flag : {"samples", "reference-samples", "repeats", "threads", "seed"})
+    for (const char* bad : {"''", "0x10", "' +5'", "1.5", "-1"})
+      cases.push_back(
+          {std::string("bench --") + flag + " " + bad, "", 2, {std::string("--") + flag + " = "}});
+  cases.push_back({"bench --seed 18446744073709551616", "", 2, {"--seed", "0..2^64-1"}});
+  cases.push_back({"bench --repeats 1001", "", 2, {"--repeats", "1..1000"}});
+  cases.push_back({"bench --informed --informed", "", 2, {"--informed is given 2 times"}});
+  REQUIRE(cases.size() >= 30);
+  check_cases(cases);
+}
+
+TEST_CASE("sweep --threads 0 means all cores, as in run", "[cli][rules]") {
+  TempDir dir("rules");
+  std::ofstream(dir.path / "s.json")
+      << R"({"name": "s", "base": {"T": 1, "followers": 2}, "axes": [], "samples": 4})";
+  std::string out, err;
+  REQUIRE(run_platoon(dir.path, "sweep s.json --results out --threads 0 --no-figures", out, err) ==
+          0);
+  CHECK(fs::exists(dir.path / "out" / "s" / "table.csv"));
+}
+
 TEST_CASE("json: bounded depth and size, no duplicate keys, no NUL, no folder", "[cli][rules]") {
   const auto deep = [](const fs::path& d) {
     std::ofstream(d / "deep.json") << test::deep_array_json(100000);
