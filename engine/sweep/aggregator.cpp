@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/version.h"
 #include "io/atomic_file.h"
+#include "io/column_dictionary.h"
+#include "io/experiment_json.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
 #include "sweep/cache_layout.h"
 #include "sweep/job_file.h"
+#include "sweep/json_path.h"
 #include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
 
@@ -15,19 +20,48 @@ namespace platoon {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> sweep_table_columns() {
+std::vector<std::string> sweep_table_columns(int links) {
   std::vector<std::string> c = {"job_id", "job_index"};
-  for (auto& name : experiment_table_columns()) c.push_back(name);
+  for (auto& name : experiment_table_columns(links)) c.push_back(name);
   for (const char* name : {"gains_in_stability_region", "stability_lhs1", "stability_lhs2"})
     c.push_back(name);
   return c;
 }
 
+int sweep_link_columns(const SweepPlan& plan) {
+  int links = 0;
+  for (const auto& job : plan.jobs) links = std::max(links, job.experiment.scenario.followers);
+  return links;
+}
+
+ColumnDoc sweep_column_doc(const std::string& column) {
+  const auto doc = [&](std::string unit, std::string text) {
+    return ColumnDoc{column, std::move(unit), std::move(text)};
+  };
+  if (column == "job_id")
+    return doc("", "the job's id: the hash of its experiment without n and D0 (jobs/<id>.json)");
+  if (column == "job_index") return doc("1", "the job's position in the sweep's plan, from 0");
+  if (column == "gains_in_stability_region")
+    return doc("",
+               "true when (ka, kv, kp) lie in the string-stability region for r (the paper's "
+               "Fig. 4; a sufficient condition); empty without coordination");
+  if (column == "stability_lhs1")
+    return doc("1",
+               "ktv / a1 + ktp / b1 of the region's first condition, <= 1 inside it; empty "
+               "without coordination");
+  if (column == "stability_lhs2")
+    return doc("1",
+               "ktv / a2 + ktp / b2 of the region's second condition, >= 1 inside it; empty "
+               "without coordination");
+  return experiment_column_doc(column);
+}
+
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records) {
-  CsvTable table(sweep_table_columns());
+  const int links = sweep_link_columns(plan);
+  CsvTable table(sweep_table_columns(links));
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
-    const CsvTable part = experiment_table(job.experiment, rec.tallies);
+    const CsvTable part = experiment_table(job.experiment, rec.tallies, links);
     const JobStability& st = rec.stability;
     for (const auto& cells : part.rows()) {
       std::vector<std::string> row = {job.id, std::to_string(job.index)};
@@ -72,6 +106,46 @@ nlohmann::json table_json(const CsvTable& t, const std::string& file) {
   return {{"file", file}, {"columns", t.columns()}, {"rows", rows}};
 }
 
+//! What table.provenance.json holds: where the table came from (the build, the run, the sweep).
+nlohmann::json table_provenance_json(const SweepPlan& plan, const AggregateOptions& options,
+                                     const RunInfo& info, const std::vector<JobRecord>& records) {
+  nlohmann::json p = provenance_to_json(info);
+  p["table"] = "table.csv";
+  p["dictionary"] = kTableDictionaryFile;
+  p["summary"] = "summary.json";
+  p["sweep"] = plan.spec.name;
+  p["sweep_file"] = options.sweep_file.string();
+  p["samples"] = plan.spec.base.value("samples", std::int64_t{0});
+  p["seed"] = plan.spec.base.value("seed", std::uint64_t{0});
+  p["jobs"] = plan.jobs.size();
+  p["jobs_done"] = records.size();
+  p["complete"] = records.size() == plan.jobs.size();
+  return p;
+}
+
+//! The fields a figure's footnote may name as fixed, with their columns: the base's keys as the
+//! sweep file writes them, the base's fields that differ from the defaults, then the varying ones.
+nlohmann::json figure_fields(const SweepPlan& plan) {
+  std::vector<std::string> fields;
+  const auto add = [&](const std::string& f) {
+    if (std::find(fields.begin(), fields.end(), f) == fields.end()) fields.push_back(f);
+  };
+  if (plan.spec.source.is_object() && plan.spec.source.contains("base") &&
+      plan.spec.source.at("base").is_object())
+    for (const auto& [k, v] : flatten_leaves(plan.spec.source.at("base")).items()) add(k);
+  const nlohmann::json defaults = flatten_leaves(experiment_to_json(Experiment{}));
+  for (const auto& [k, v] : flatten_leaves(plan.spec.base).items())
+    if (!defaults.contains(k) || defaults.at(k) != v) add(k);
+  for (const auto& f : plan.spec.varying_fields()) add(f);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& f : fields) {
+    const std::string column = figure_field_column(f);
+    if (!column.empty() && column != "D0" && column != "samples" && column != "seed")
+      out.push_back({{"field", f}, {"column", column}});
+  }
+  return out;
+}
+
 }  // namespace
 
 Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOptions& options) {
@@ -109,11 +183,25 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
     finish_run(info);
   }
   write_job_files(plan, records, layout, info);
-  const CsvTable table = sweep_table(plan, records);
+  std::vector<std::string> dropped;
+  const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
   out.table_csv = dir / "table.csv";
+  out.table_dictionary = dir / kTableDictionaryFile;
+  out.table_provenance = dir / kTableProvenanceFile;
   write_file_atomically(out.table_csv.string(), table.to_string());
+  std::vector<ColumnDoc> docs;
+  for (const auto& c : table.columns()) docs.push_back(sweep_column_doc(c));
+  write_file_atomically(
+      out.table_dictionary.string(),
+      column_dictionary_json("table.csv", kTableProvenanceFile, docs, dropped).dump(1) + "\n");
+  write_file_atomically(out.table_provenance.string(),
+                        table_provenance_json(plan, options, info, records).dump(1) + "\n");
 
-  nlohmann::json tables = {{"table", table_json(table, "table.csv")}};
+  nlohmann::json table_entry = table_json(table, "table.csv");
+  table_entry["dictionary"] = kTableDictionaryFile;
+  table_entry["provenance"] = kTableProvenanceFile;
+  table_entry["dropped_columns"] = dropped;
+  nlohmann::json tables = {{"table", table_entry}};
   const Table1Reference reference =
       options.reference ? *options.reference : load_table1_reference(plan, options);
   if (reference.document) {
@@ -166,6 +254,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                       {"error", f.message},
                       {"experiment", job.canonical}});
   }
+  nlohmann::json figures = nlohmann::json::array();
+  for (const FigureSpec& f : plan.spec.figures) figures.push_back(figure_to_json(f));
   const nlohmann::json summary = {{"schema_version", kSchemaVersion},
                                   {"model_version", kModelVersion},
                                   {"provenance", provenance_to_json(info)},
@@ -179,7 +269,9 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                                   {"block_samples", kBlockSamples},
                                   {"jobs", jobs},
                                   {"failed", failed},
-                                  {"tables", tables}};
+                                  {"tables", tables},
+                                  {"figures", figures},
+                                  {"figure_fields", figure_fields(plan)}};
   out.summary_json = dir / "summary.json";
   write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
   return out;

@@ -1,10 +1,13 @@
 #pragma once
 //! The aggregator: a sweep's job results turned into results/<sweep>/table.csv (tidy: one row per
-//! job and D0, every parameter, every metric with _se, _lo and _hi, the job id and whether its
-//! gains lie in the string-stability region), results/<sweep>/jobs/<id>.json (job_file.h),
-//! results/<sweep>/summary.json (provenance, the sweep echoed back, the jobs, the jobs that failed,
-//! the tables) and, when the sweep asks for "table1_comparison", comparison.md / comparison.csv
-//! beside them. All written atomically; jobs/ holds exactly the jobs done.
+//! job and D0, every parameter, every metric with _se, _lo and _hi, the distributions of the
+//! collisions, the per-pair collision counts, the job id and whether its gains lie in the
+//! string-stability region; columns empty in every row left out), its data dictionary
+//! table.columns.json (io/column_dictionary.h) and provenance table.provenance.json beside it,
+//! results/<sweep>/jobs/<id>.json (job_file.h), results/<sweep>/summary.json (provenance, the
+//! sweep echoed back, the jobs, the jobs that failed, the tables, the figures to draw) and, when
+//! the sweep asks for "table1_comparison", comparison.md / comparison.csv beside them. All written
+//! atomically; jobs/ holds exactly the jobs done.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -21,12 +24,24 @@
 
 namespace platoon {
 
-//! job_id, job_index, experiment_table_columns() (io/csv_table.h), then gains_in_stability_region,
-//! stability_lhs1, stability_lhs2 (empty without coordination).
-std::vector<std::string> sweep_table_columns();
+//! job_id, job_index, experiment_table_columns(links) (io/csv_table.h), then
+//! gains_in_stability_region, stability_lhs1, stability_lhs2 (empty without coordination).
+std::vector<std::string> sweep_table_columns(int links);
 
-//! The tidy table of the records (plan order, then the experiment's D0 order).
+//! The number of link_collisions_<l> columns of a sweep's table: its largest platoon's followers.
+int sweep_link_columns(const SweepPlan& plan);
+
+//! The tidy table of the records (plan order, then the experiment's D0 order), every column of
+//! sweep_table_columns(sweep_link_columns(plan)), the empty ones included.
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records);
+
+//! The unit and meaning of a column of sweep_table, for the data dictionary; throws
+//! std::invalid_argument for a name that is not one.
+ColumnDoc sweep_column_doc(const std::string& column);
+
+//! The file names written beside table.csv.
+inline constexpr const char* kTableDictionaryFile = "table.columns.json";
+inline constexpr const char* kTableProvenanceFile = "table.provenance.json";
 
 //! The paper's Table I, found and read before any work starts (so a malformed file fails first).
 struct Table1Reference {
@@ -48,11 +63,13 @@ Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOpti
 
 struct AggregateResult {
   std::filesystem::path table_csv, summary_json;
+  std::filesystem::path table_dictionary, table_provenance;  //!< beside table.csv
   std::optional<Table1Comparison> table1;  //!< when asked for and the reference was found
 };
 
-//! Writes the job files, table.csv, summary.json and the asked-for comparisons into
-//! layout.sweep_dir() (which must exist).
+//! Writes the job files, table.csv (without the columns empty in every row) with its dictionary
+//! and provenance, summary.json and the asked-for comparisons into layout.sweep_dir() (which must
+//! exist).
 AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<JobRecord>& records,
                                     const ResultLayout& layout, const AggregateOptions& options);
 

@@ -19,7 +19,7 @@ namespace platoon {
 namespace {
 
 const std::vector<std::string> kSweepKeys = {"name",   "description", "kind",    "base", "axes",
-                                             "groups", "outputs",     "samples", "seed"};
+                                             "groups", "outputs",     "samples", "seed", "figures"};
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 100 || s[0] == '.' || s[0] == '-') return false;
@@ -284,6 +284,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
       spec.outputs.push_back(o);
     }
   }
+  if (in.has("figures")) spec.figures = figures_from_json(in.at("figures"), spec);
   return spec;
 }
 

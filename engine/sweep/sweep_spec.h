@@ -6,7 +6,8 @@
 //!    "base": {<an experiment, as `platoon run` reads it>},
 //!    "axes": [{"field": "d", "values": [2, 4, 6]}, {"field": "D0", "values": [4.75, ...]}],
 //!    "groups": [{"fields": ["r", "kv", "kp"], "values": [[1, 0.92, 0.03], [2, 0.5, 0.02]]}],
-//!    "outputs": ["paper_figs_5_13"], "samples": 2000, "seed": 1}
+//!    "outputs": ["paper_figs_5_13"], "samples": 2000, "seed": 1,
+//!    "figures": [{"name": "P_by_d", "x": "D0", "y": "p_collision", "color": "r", "facet": "d"}]}
 //!
 //! "samples" is a whole number in 1..2^40, "seed" one in 0..2^64 - 1 (both override the base's).
 //! n is the same for every job: an axis or group over "samples" is an error (see cache_layout.h).
@@ -22,6 +23,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "sweep/figure_spec.h"
 
 namespace platoon {
 
@@ -46,7 +49,8 @@ struct SweepSpec {
   std::vector<SweepAxis> axes;  //!< axes first, then groups; the first varies slowest
   std::optional<std::vector<double>> D0_mps2;  //!< from an axis over D0, else the base's list
   std::vector<std::string> outputs;
-  nlohmann::json source;  //!< the file's JSON as written, echoed in summary.json
+  std::vector<FigureSpec> figures;  //!< the "figures" list (sweep/figure_spec.h)
+  nlohmann::json source;            //!< the file's JSON as written, echoed in summary.json
 
   //! Whether an output was asked for.
   bool wants(const std::string& output) const;

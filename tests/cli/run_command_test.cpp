@@ -187,7 +187,7 @@ TEST_CASE("platoon run with a tiny sample count prints a table and writes JSON +
   std::string header, line;
   std::getline(ss, header);
   std::string expected;
-  for (const auto& c : experiment_table_columns()) expected += (expected.empty() ? "" : ",") + c;
+  for (const auto& c : experiment_table_columns(3)) expected += (expected.empty() ? "" : ",") + c;
   CHECK(header == expected);
   int rows = 0;
   while (std::getline(ss, line)) ++rows;

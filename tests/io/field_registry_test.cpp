@@ -226,7 +226,7 @@ TEST_CASE("identity: it reads back to the same experiment, for every field and c
 }
 
 TEST_CASE("registry: CSV columns, one per field, the old names kept", "[io]") {
-  const auto cols = experiment_table_columns();
+  const auto cols = experiment_table_columns(Experiment{}.scenario.followers);
   // The columns of the paper's fields, in their order before the registry.
   const std::vector<std::string> old = {"coordination",
                                         "r",

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "sweep/job_stability.h"
 #include "sweep/sweep_plan.h"
@@ -63,7 +64,7 @@ TEST_CASE("the sweep table has one row per job and D0 with hand-computed metrics
   }
   const CsvTable t = sweep_table(plan, records);
   REQUIRE(t.rows().size() == 4);
-  CHECK(t.columns() == sweep_table_columns());
+  CHECK(t.columns() == sweep_table_columns(2));
   const auto r0 = row_map(t, 0);
   CHECK(r0.at("job_id") == plan.jobs[0].id);
   CHECK(r0.at("job_index") == "0");
@@ -203,4 +204,156 @@ TEST_CASE("write_sweep_outputs writes the table, the summary and the comparison"
   CHECK(again.at("complete") == false);
   REQUIRE(again.at("failed").size() == 1);
   CHECK(again.at("failed")[0].at("error") == "injected");
+}
+
+TEST_CASE("table.csv has no always-empty column, a dictionary and provenance beside it",
+          "[sweep][aggregator]") {
+  sweep_test::TempDir dir("dict");
+  // Two platoons of 2 and 3 followers, no coordination: no stability columns, 3 link columns.
+  const json j = json::parse(R"({
+    "name": "dict", "base": {"followers": 2, "T": 10, "coordination": "none"},
+    "axes": [{"field": "followers", "values": [2, 3]}, {"field": "D0", "values": [5.25]}],
+    "samples": 4, "seed": 7})");
+  const SweepPlan plan = plan_sweep(sweep_from_json(j, "dict.json"));
+  REQUIRE(plan.jobs.size() == 2);
+  CHECK(sweep_link_columns(plan) == 3);
+  std::vector<JobRecord> records(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    records[k].index = k;
+    records[k].stability = job_stability(plan.jobs[k].experiment);
+  }
+  records[0].tallies = {hand_tally()};
+  Tally three(3);
+  three.add_sample(1, 2.0);
+  three.add_collision(3, 4.05, 2.0);
+  records[1].tallies = {three};
+  // The full table has the stability columns, empty in every row.
+  const CsvTable full = sweep_table(plan, records);
+  CHECK(full.columns() == sweep_table_columns(3));
+  REQUIRE(full.column_index("stability_lhs1") < full.columns().size());
+
+  const ResultLayout layout{dir.path(), "dict"};
+  layout.prepare(true, "dict.json");
+  AggregateOptions opt;
+  opt.sweep_file = "dict.json";
+  const AggregateResult out = write_sweep_outputs(plan, records, layout, opt);
+  const std::string csv = sweep_test::read_file(out.table_csv);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  CHECK_THAT(header, !Catch::Contains("stability_lhs1") &&
+                         !Catch::Contains("gains_in_stability_region") &&
+                         !Catch::Contains("pmf_values") && Catch::Contains("link_collisions_3") &&
+                         Catch::Contains("collision_time_q50"));
+  // Rows: every kept column has a value in some row; the 2-follower job leaves link 3 empty.
+  std::vector<std::string> cols, row0, row1;
+  {
+    std::stringstream ss(csv);
+    std::string line;
+    const auto split = [](const std::string& l) {
+      std::vector<std::string> c;
+      std::string cell;
+      std::stringstream s(l);
+      while (std::getline(s, cell, ',')) c.push_back(cell);
+      if (!l.empty() && l.back() == ',') c.push_back("");
+      return c;
+    };
+    std::getline(ss, line);
+    cols = split(line);
+    std::getline(ss, line);
+    row0 = split(line);
+    std::getline(ss, line);
+    row1 = split(line);
+  }
+  REQUIRE(row0.size() == cols.size());
+  REQUIRE(row1.size() == cols.size());
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    INFO(cols[c]);
+    CHECK(!(row0[c].empty() && row1[c].empty()));
+  }
+  const auto at = [&](const std::vector<std::string>& row, const char* name) {
+    return row[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin())];
+  };
+  CHECK(at(row0, "link_collisions_1") == "2");
+  CHECK(at(row0, "link_collisions_3").empty());
+  CHECK(at(row1, "link_collisions_3") == "1");
+  CHECK(at(row0, "collision_time_q50").empty());  // hand_tally has counts but no events
+  CHECK(num(at(row1, "collision_time_max")) == 4.05);
+
+  // The dictionary: every column of the CSV, in order, with unit and description.
+  const json dict = json::parse(sweep_test::read_file(out.table_dictionary));
+  CHECK(out.table_dictionary.filename() == "table.columns.json");
+  CHECK(dict.at("table") == "table.csv");
+  CHECK(dict.at("provenance") == "table.provenance.json");
+  REQUIRE(dict.at("columns").size() == cols.size());
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    CHECK(dict.at("columns")[c].at("name") == cols[c]);
+    CHECK(dict.at("columns")[c].contains("unit"));
+    CHECK_FALSE(dict.at("columns")[c].at("description").get<std::string>().empty());
+  }
+  const auto dropped = dict.at("dropped_columns").get<std::vector<std::string>>();
+  for (const char* c : {"gains_in_stability_region", "stability_lhs1", "stability_lhs2"})
+    CHECK(std::find(dropped.begin(), dropped.end(), c) != dropped.end());
+  CHECK(dropped.size() + cols.size() == sweep_table_columns(3).size());
+
+  // The provenance: the build, the run and the sweep.
+  const json prov = json::parse(sweep_test::read_file(out.table_provenance));
+  for (const char* key : {"tool_version", "git_commit", "model_version", "schema_version", "date",
+                          "host", "kernel_isa"})
+    CHECK(prov.contains(key));
+  CHECK(prov.at("sweep") == "dict");
+  CHECK(prov.at("sweep_file") == "dict.json");
+  CHECK(prov.at("seed") == 7);
+  CHECK(prov.at("samples") == 4);
+  CHECK(prov.at("table") == "table.csv");
+  CHECK(prov.at("complete") == true);
+  // summary.json names both, and its table is the CSV's.
+  const json summary = json::parse(sweep_test::read_file(out.summary_json));
+  CHECK(summary.at("tables").at("table").at("dictionary") == "table.columns.json");
+  CHECK(summary.at("tables").at("table").at("provenance") == "table.provenance.json");
+  CHECK(summary.at("tables").at("table").at("columns").get<std::vector<std::string>>() == cols);
+  CHECK(summary.at("figures").empty());
+
+  // With coordination the stability columns have values and stay.
+  json k = j;
+  k["base"]["coordination"] = "cacc";
+  const SweepPlan cacc = plan_sweep(sweep_from_json(k, "dict.json"));
+  for (std::size_t i = 0; i < 2; ++i) records[i].stability = job_stability(cacc.jobs[i].experiment);
+  const AggregateResult again = write_sweep_outputs(cacc, records, layout, opt);
+  const std::string csv2 = sweep_test::read_file(again.table_csv);
+  CHECK_THAT(csv2.substr(0, csv2.find('\n')), Catch::Contains("stability_lhs1"));
+}
+
+TEST_CASE("summary.json hands the figures and the fields they may name to the plot script",
+          "[sweep][aggregator]") {
+  sweep_test::TempDir dir("sumfig");
+  const json j = json::parse(R"({
+    "name": "sumfig", "base": {"followers": 2, "T": 10, "kv": 0.9, "options": {"integrator": "exact"}},
+    "axes": [{"field": "d", "values": [2, 4]}, {"field": "D0", "values": [5.25, 6.25]}],
+    "figures": [{"name": "P_d", "x": "D0", "y": ["p_collision"], "color": "d"}],
+    "samples": 4})");
+  const SweepPlan plan = plan_sweep(sweep_from_json(j, "sumfig.json"));
+  std::vector<JobRecord> records(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    records[k].index = k;
+    records[k].tallies = {hand_tally(), hand_tally()};
+    records[k].stability = job_stability(plan.jobs[k].experiment);
+  }
+  const ResultLayout layout{dir.path(), "sumfig"};
+  layout.prepare(true, "sumfig.json");
+  AggregateOptions opt;
+  opt.sweep_file = "sumfig.json";
+  const AggregateResult out = write_sweep_outputs(plan, records, layout, opt);
+  const json summary = json::parse(sweep_test::read_file(out.summary_json));
+  REQUIRE(summary.at("figures").size() == 1);
+  CHECK(summary.at("figures")[0].at("color").at("column") == "d");
+  const json fields = summary.at("figure_fields");
+  const auto has = [&](const char* field, const char* column) {
+    return std::any_of(fields.begin(), fields.end(), [&](const json& f) {
+      return f.at("field") == field && f.at("column") == column;
+    });
+  };
+  CHECK(has("followers", "followers"));            // written in the base
+  CHECK(has("options.integrator", "integrator"));  // a nested base key
+  CHECK(has("kv", "kv"));
+  CHECK(has("d", "d"));                    // varying
+  CHECK_FALSE(has("samples", "samples"));  // n and the seed are said apart
 }
