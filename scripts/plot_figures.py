@@ -170,10 +170,11 @@ def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
     return ". ".join(parts) + "."
 
 
-def add_footnote(fig, text):
-    width_in = fig.get_size_inches()[0]
+def add_footnote(fig, text, below_in=0.0):
+    """The footnote under the figure, `below_in` inches lower (under a legend placed there)."""
+    width_in, height_in = fig.get_size_inches()
     wrapped = "\n".join(textwrap.wrap(text, width=max(60, int(width_in * 17))))
-    fig.text(0.0, 0.0, wrapped, ha="left", va="top", fontsize=6.5, color="0.25",
+    fig.text(0.0, -below_in / height_in, wrapped, ha="left", va="top", fontsize=6.5, color="0.25",
              transform=fig.transFigure)
 
 
@@ -777,13 +778,11 @@ def map_figure(ctx, spec, out_dir, formats, written):
     if region_handles:
         fig.legend(list(region_handles.values()), list(region_handles.keys()), loc="upper center",
                    bbox_to_anchor=(0.5, 0.0), ncol=min(3, len(region_handles)), fontsize=7, frameon=False)
-    interval = ("colour: the estimate; its 95% %s interval is at most -/+ %.3g wide here"
+    interval = ("colour: the estimate; its 95%% %s interval is at most -/+ %.3g wide here"
                 % ("Wilson" if z == "p_collision" else "normal", widest))
     shown = {x["column"], y["column"]} | ({facet["column"]} if facet else set())
-    note = footnote(ctx, rows, shown=shown, intervals=interval)
-    if region_handles:
-        note = "\n\n" + note  # below the legend
-    add_footnote(fig, note)
+    add_footnote(fig, footnote(ctx, rows, shown=shown, intervals=interval),
+                 below_in=0.45 if region_handles else 0.0)
     save(fig, out_dir, spec["name"], formats, written)
 
 

@@ -7,7 +7,6 @@
 #include "core/version.h"
 #include "io/atomic_file.h"
 #include "io/column_dictionary.h"
-#include "io/experiment_json.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
 #include "sweep/cache_layout.h"
@@ -124,18 +123,18 @@ nlohmann::json table_provenance_json(const SweepPlan& plan, const AggregateOptio
 }
 
 //! The fields a figure's footnote may name as fixed, with their columns: the base's keys as the
-//! sweep file writes them, the base's fields that differ from the defaults, then the varying ones.
+//! sweep file writes them (the rest are the documented defaults), then the varying ones.
 nlohmann::json figure_fields(const SweepPlan& plan) {
   std::vector<std::string> fields;
   const auto add = [&](const std::string& f) {
     if (std::find(fields.begin(), fields.end(), f) == fields.end()) fields.push_back(f);
   };
+  // (flattened into locals: a range over items() of a temporary would dangle)
   if (plan.spec.source.is_object() && plan.spec.source.contains("base") &&
-      plan.spec.source.at("base").is_object())
-    for (const auto& [k, v] : flatten_leaves(plan.spec.source.at("base")).items()) add(k);
-  const nlohmann::json defaults = flatten_leaves(experiment_to_json(Experiment{}));
-  for (const auto& [k, v] : flatten_leaves(plan.spec.base).items())
-    if (!defaults.contains(k) || defaults.at(k) != v) add(k);
+      plan.spec.source.at("base").is_object()) {
+    const nlohmann::json written = flatten_leaves(plan.spec.source.at("base"));
+    for (const auto& [k, v] : written.items()) add(k);
+  }
   for (const auto& f : plan.spec.varying_fields()) add(f);
   nlohmann::json out = nlohmann::json::array();
   for (const auto& f : fields) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "io/column_dictionary.h"
+#include "io/field_registry.h"
 
 using namespace platoon;
 
@@ -224,7 +225,8 @@ TEST_CASE("csv: every column of the experiment's table has a unit and a descript
              Catch::Contains("follower 3 hit") && Catch::Contains("follower 2"));
   // Parameters take the registry's units and help.
   CHECK(experiment_column_doc("tau").unit == "s");
-  CHECK(experiment_column_doc("kv").unit == "1");
+  CHECK(experiment_column_doc("kv").unit == find_field("kv")->unit);
+  CHECK(experiment_column_doc("followers").unit == "1");  // a count without a unit
   CHECK(experiment_column_doc("coordination").unit == "");
   CHECK_THAT(
       experiment_column_doc("comms_loss_p").description,

@@ -78,7 +78,7 @@ TEST_CASE("figures: a line and a map read, their fields resolved to table column
   CHECK(mj.at("regions") == "string_stability");
   CHECK(mj.at("color").is_null());
   // A derived column is a FIELD too (comms_mean_loss of bernoulli 0.1 is 0.1).
-  CHECK(mj.at("where")[0].at("column") == "comms_mean_loss");
+  CHECK(mj.at("where")[1].at("column") == "comms_mean_loss");  // keys in sorted order
 
   // y defaults to P, N and S.
   CHECK(spec.figures[2].metrics ==
@@ -96,21 +96,22 @@ TEST_CASE("figures: every mistake is an error naming figures[i] and its key", "[
   };
   const Case cases[] = {
       {R"({"name": "a"})", "figures", "a list of figures"},
-      {R"([{"name": "a", "x": "D0", "colour": "d"}])", "figures[0].colour", "\"color\""},
+      {R"([{"name": "a", "x": "D0", "colour": "d"}])", "figures[0].colour",
+       "did you mean \"figures[0].color\""},
       {R"([{"x": "D0"}])", "figures[0].name", "name is missing"},
       {R"([{"name": "a/b", "x": "D0"}])", "figures[0].name", "not allowed"},
       {R"([{"name": "a", "y": "p_collision"}])", "figures[0].x", "x is missing"},
       {R"([{"name": "a", "x": "D0", "color": "comms.loss_p", "facet": "d",
              "where": {"kv": 0.5, "kp": 0.02}},
-            {"name": "b", "x": "dd"}])",
-       "figures[1].x", "did you mean \"d\""},
+            {"name": "b", "x": "gap"}])",
+       "figures[1].x", "not a field with a table column"},
       {R"([{"name": "a", "x": "pmf"}])", "figures[0].x", "not a field with a table column"},
       {R"([{"name": "a", "x": "D0", "y": ["p_collision", "severity_given"]}])", "figures[0].y[1]",
        "did you mean \"severity_given_collision\""},
       {R"([{"name": "a", "x": "D0", "y": ["severity", "severity"]}])", "figures[0].y[1]",
        "listed twice"},
       {R"([{"name": "a", "x": "D0", "kind": "bar"}])", "figures[0].kind", "bar"},
-      {R"([{"name": "a", "x": "D0", "z": "severity"}])", "figures[0].z", "map only"},
+      {R"([{"name": "a", "x": "D0", "z": "severity"}])", "figures[0].z", "\"map\" only"},
       {R"([{"name": "a", "x": "kv", "kind": "map", "y": "kp", "color": "d"}])", "figures[0].color",
        "line figures"},
       {R"([{"name": "a", "x": "kv", "kind": "map"}])", "figures[0].y", "y is missing"},
@@ -119,16 +120,24 @@ TEST_CASE("figures: every mistake is an error naming figures[i] and its key", "[
       {R"([{"name": "a", "x": "kv", "kind": "map", "y": "kp", "regions": "stable"}])",
        "figures[0].regions", "string_stability"},
       {R"([{"name": "a", "x": "d", "color": "d"}])", "figures[0].color", "also its x"},
-      {R"([{"name": "a", "x": "D0"}, {"name": "a", "x": "d"}])", "figures[1].name",
-       "used by an earlier figure"},
+      {R"([{"name": "a", "x": "D0", "color": "comms.loss_p", "facet": "d",
+             "where": {"kv": 0.5, "kp": 0.02}},
+            {"name": "a", "x": "d", "color": "kv", "facet": "kp",
+             "where": {"comms.loss_p": 0, "D0": 6.25}}])",
+       "figures[1].name", "used by an earlier figure"},
       {R"([{"name": "a", "x": "D0", "where": {"kpp": 1}}])", "figures[0].where.kpp",
        "did you mean \"kp\""},
       {R"([{"name": "a", "x": "D0", "where": {"d": "two"}}])", "figures[0].where.d", "wrong type"},
-      {R"([{"name": "a", "x": "D0", "where": {"D0": 1}}])", "figures[0].where",
-       "D0 = 1 (the sweep has 6.25, 8.25)"},
+      {R"([{"name": "a", "x": "comms.loss_p", "color": "d",
+             "where": {"kv": 0.5, "kp": 0.02, "D0": 1}}])",
+       "figures[0].where", "D0 = 1 (the sweep has 6.25, 8.25)"},
+      {R"([{"name": "a", "x": "D0", "where": {"D0": 6.25}}])", "figures[0].where.D0",
+       "is the figure's x"},
       // A field that does not vary cannot be an axis.
       {R"([{"name": "a", "x": "tau", "color": "d"}])", "figures[0].x", "does not vary"},
-      {R"([{"name": "a", "x": "D0", "where": {"D0": 6.25}}])", "figures[0].x", "does not vary"},
+      {R"([{"name": "a", "x": "comms_mean_loss", "color": "d",
+             "where": {"comms.loss_p": 0.1, "kv": 0.5, "kp": 0.02, "D0": 6.25}}])",
+       "figures[0].x", "does not vary"},
       // Fields that vary but are not placed: d, kv, kp and loss_p share the points of a line.
       {R"([{"name": "a", "x": "D0", "color": "d"}])", "figures[0]",
        "fall on the same point of a line"},
