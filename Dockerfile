@@ -1,6 +1,7 @@
 # platoon in a container: Debian 12, two stages.
 #   builder  the toolchain (scripts/install_deps.sh); builds platoon and every test suite with the
-#            README's make targets, runs the whole test suite (a failing test fails the build),
+#            README's make targets, runs the tests but the `faults` label (a failing test fails
+#            the build),
 #            and collects the binary, the packages its libraries come from and two package lists
 #   runtime  debian:12 with those libraries and matplotlib, /usr/local/bin/platoon, the sweeps and
 #            the figure scripts; no compiler, no build folder, no apt lists; runs as any user
@@ -50,7 +51,12 @@ RUN if [ -n "$(git status --porcelain --untracked-files=no)" ]; then \
     fi \
     && make build BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
     && /build/platoon --version
-RUN make test BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}"
+# Every unit, regression and sweep test; not the `faults` label (real signals, kill -9, full
+# disks, timing-bound and serial: CI's `test` stage runs them on the same commit, outside the
+# container). `make test` runs them all: `podman build --build-arg TESTS=all`.
+ARG TESTS=
+RUN if [ "$TESTS" = all ]; then exclude=; else exclude="-LE faults"; fi \
+    && ctest --test-dir /build --output-on-failure -j"${JOBS:-$(nproc)}" $exclude
 # The binary, and the Debian packages its shared libraries come from (the runtime installs them).
 RUN install -m 0755 /build/platoon /out/bin/platoon \
     && for lib in $(ldd /build/platoon | awk '$2 == "=>" && $3 ~ /^\// { print $3 }'); do \
