@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Wall times of one sweep spread in different ways (docs/CLUSTER.md): one process with 1 and with
-# all threads, mpirun with K ranks of one thread each (rank 0 computing, or only coordinating),
+# all threads, mpirun with K ranks of one thread each (rank 0 handing out the 500-sample blocks of
+# the cache and computing too, or only coordinating),
 # and a static split (K shards run at once, as a job array would). Every run starts from an empty
 # results folder; each is repeated and the best wall time kept; every table is checked identical
 # to the first.
@@ -62,7 +63,6 @@ run() {
 plain() { OMP_NUM_THREADS=$1 "$platoon" sweep "$sweep" --results "$work/out" --no-figures --threads "$1"; }
 ranks() { OMP_NUM_THREADS=1 "${mpirun[@]}" -np "$1" "$platoon" sweep "$sweep" --results "$work/out" --no-figures; }
 coordinator() { PLATOON_MPI_ROOT_COMPUTES=0 ranks "$1"; }
-whole_jobs() { PLATOON_CHUNK_SAMPLES=1000000000 ranks "$1"; }
 static_split() {
   local pids=() i
   for ((i = 0; i < $1; ++i)); do
@@ -79,7 +79,6 @@ echo "| how | wall s | CPU s |"
 echo "|---|---|---|"
 run "1 process, 1 thread" plain 1
 run "1 process, $cores threads" plain "$cores"
-run "mpirun -np $k, 1 thread each (dynamic chunks)" ranks "$k"
-run "mpirun -np $k, whole jobs only (no chunks)" whole_jobs "$k"
+run "mpirun -np $k, 1 thread each (dynamic, 500-sample blocks)" ranks "$k"
 run "mpirun -np $k, rank 0 only coordinates" coordinator "$k"
 run "$k shards at once, 1 thread each (static)" static_split "$k"

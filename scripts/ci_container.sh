@@ -52,8 +52,14 @@ make platoon BUILD="$BUILD" >/dev/null
 work=$(mktemp -d "${TMPDIR:-/var/tmp}/platoon-ci-container.XXXXXX")
 cleanup() {
   if [ "$KEEP" = 0 ]; then
-    podman rmi -f "$IMAGE" docker.io/library/debian:12 >/dev/null 2>&1 || true
+    # The image, then the builder stage (untagged, labelled), the base they grew from, and the
+    # untagged intermediate images this build left; then what podman still holds.
+    podman rmi -f "$IMAGE" >/dev/null 2>&1 || true
     podman image prune -f --filter label=platoon.stage=builder >/dev/null 2>&1 || true
+    podman rmi -f docker.io/library/debian:12 >/dev/null 2>&1 || true
+    podman image prune -f >/dev/null 2>&1 || true
+    echo "ci_container.sh: images left: $(podman images -a -q | wc -l)," \
+         "storage $(du -sh /var/lib/containers/storage 2>/dev/null | cut -f1)" >&2
   fi
   rm -rf "$work"
 }
@@ -167,7 +173,10 @@ awk -v end="$t2" '
   / STEP [0-9]+\/[0-9]+: / { if (name != "") report($1); start = $1; name = $0; sub(/^[0-9]+ /, "", name) }
   END { if (name != "") report(end) }' "$work/build.log" >&2
 size=$("${podman[@]}" image inspect --format '{{.Size}}' "$IMAGE")
-echo "ci_container.sh: image $IMAGE built in $((t2 - t1)) s, $((size / 1000000)) MB" >&2
+builder_size=$("${podman[@]}" image inspect --format '{{.Size}}' \
+  "$("${podman[@]}" images -a -q --filter label=platoon.stage=builder | head -1)" 2>/dev/null || echo 0)
+echo "ci_container.sh: image $IMAGE built in $((t2 - t1)) s, $((size / 1000000)) MB" \
+     "(the builder stage: $((builder_size / 1000000)) MB)" >&2
 "${podman[@]}" images >&2
 
 # 3. The runs: the version stamp, then two sweeps as two users.
@@ -281,5 +290,5 @@ check_run default "$RUN_USER" paper_table1  # the image's default command
 check_run fig5-13 "" paper_fig5-13 sweep sweeps/paper_fig5-13.json
 t4=$(date +%s)
 echo "ci_container.sh: base $((t1 - t0)) s, image build $((t2 - t1)) s, runs ${run_times[*]}," \
-     "image $((size / 1000000)) MB, total $((t4 - t0)) s: $([ $status -eq 0 ] && echo ok || echo FAILED)"
+     "image $((size / 1000000)) MB (builder $((builder_size / 1000000)) MB), total $((t4 - t0)) s: $([ $status -eq 0 ] && echo ok || echo FAILED)"
 exit $status

@@ -19,7 +19,8 @@
 #   BUILD          build folder with platoon (build; `make platoon` is run in it, a no-op after
 #                  `make test`)
 #   SWEEP          the sweep for the job array (sweeps/smoke.json)
-#   MPI_SWEEP      the sweep for the MPI job (tests/mpi/mpi_tiny.json, 4 chunks per job)
+#   MPI_SWEEP      the sweep for the MPI job (tests/mpi/mpi_tiny.json: 1200 samples, so 3 blocks
+#                  of 500, 500 and 200 per job and D0, 24 in all, shared by the ranks)
 #   SLURM_PORTS    slurmctld and slurmd ports ("16817 16818": not Slurm's defaults, so that a
 #                  Slurm already on the machine is left alone)
 #   JOB_TIMEOUT    seconds to wait for the jobs (600)
@@ -221,8 +222,8 @@ elif ! ldd "$platoon" | grep libmpi >/dev/null; then  # (no grep -q: pipefail)
   why="$platoon was built without MPI (configure with -DPLATOON_MPI=ON and libopenmpi-dev)"
 fi
 if [ -z "$why" ]; then
-  # 2 ranks of one CPU each on this node; 4 chunks per job, so jobs are split between the ranks.
-  if PLATOON="$platoon" RESULTS="$work/mpi" PLATOON_CHUNK_SAMPLES=64 \
+  # 2 ranks of one CPU each on this node; 3 blocks per job and D0, so jobs are split between them.
+  if PLATOON="$platoon" RESULTS="$work/mpi" \
      OMPI_MCA_btl_vader_single_copy_mechanism=none \
      sbatch --wait --quiet --nodes=1 --ntasks=2 --ntasks-per-node=2 --cpus-per-task=1 \
        --time=00:10:00 --output="$work/jobs/mpi-%j.log" "$root/scripts/slurm/mpi_sweep.sh" "$mpi_sweep"; then

@@ -26,8 +26,7 @@ function(platoon_test_folder dir)
     target_include_directories(test_${dir} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(test_${dir} PRIVATE
       PLATOON_BINARY="$<TARGET_FILE:platoon>"
-      PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      PLATOON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+      PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(lib STREQUAL "platoon::sweep")
       add_dependencies(test_${dir} platoon)  # these tests run the real binary
     endif()

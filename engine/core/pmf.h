@@ -17,7 +17,8 @@ struct PmfSpec {
   double lower_mps2 = 4.75;
   double upper_mps2 = 9.75;
   int count = 11;
-  //! normal: p_j proportional to exp(-(D_j - mean)^2 / (2 sigma^2)) (MODEL.md's surrogate of Fig. 3).
+  //! normal: p_j proportional to exp(-(D_j - mean)^2 / (2 sigma^2)) (docs/MODEL.md's surrogate of
+  //! Fig. 3).
   double mean_mps2 = 7.25;
   double sigma_mps2 = 1.2;
 };

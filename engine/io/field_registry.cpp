@@ -233,7 +233,7 @@ std::vector<FieldSpec> build_fields() {
       "samples", "samples", "samples", "n, Monte Carlo samples per D0", 1,
       static_cast<std::uint64_t>(kMaxSamples), [](E & e) -> auto& { return e.samples; }));
 
-  // What a follower knows (MODEL.md, "Beyond the paper"): the V2V channel.
+  // What a follower knows (docs/MODEL.md, "Beyond the paper"): the V2V channel.
   v.push_back(number(
       "comms.beacon", "beacon", "comms_beacon", "s",
       "time between V2V broadcasts, a multiple of h; 0 = every step",

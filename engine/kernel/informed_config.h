@@ -1,6 +1,6 @@
 #pragma once
 //! The batch kernel's informed path (kernel/informed_steps.inc): what it needs beyond the fast
-//! path when followers do not know their predecessors' true state (MODEL.md, "what a follower
+//! path when followers do not know their predecessors' true state (docs/MODEL.md, "what a follower
 //! knows") or have lags of their own. Chosen once per batch; the fast path (batch_steps.inc)
 //! runs whenever Scenario::ideal_information() holds and every follower has the lag tau.
 //!

@@ -42,7 +42,7 @@ SampleOutcome reference_run(const Scenario& s, double D0_mps2,
 SampleOutcome reference_platoon(const Scenario& s, double D0_mps2, const std::vector<double>& D_mps2,
                                 const StepObserver& observer = {});
 
-//! Simulates sample `sample` of a scenario at leader deceleration D0 (MODEL.md, step by step),
+//! Simulates sample `sample` of a scenario at leader deceleration D0 (docs/MODEL.md, step by step),
 //! with every follower's parameters from model/vehicle_draw.h.
 SampleOutcome reference_sample(const Scenario& s, const Pmf& pmf, double D0_mps2,
                                std::uint64_t seed, std::uint64_t sample,

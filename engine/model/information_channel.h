@@ -1,10 +1,10 @@
 #pragma once
-//! The scalar reference's channel (MODEL.md, "what a follower knows"): the V2V messages in
+//! The scalar reference's channel (docs/MODEL.md, "what a follower knows"): the V2V messages in
 //! flight and held, the radar, and the measured state they give each follower. Plain containers
-//! and branches, to be read beside MODEL.md; the batch kernel implements the same rules in its
+//! and branches, to be read beside docs/MODEL.md; the batch kernel implements the same rules in its
 //! own rows (kernel/informed_steps.inc) and is tested against this.
 //!
-//! Choices where MODEL.md is silent:
+//! Choices where docs/MODEL.md is silent:
 //!  - Beacon phase: message m of every connected vehicle is sent at step m B (B = beacon_steps),
 //!    m = 0 at step 0, carrying (x, v, a) at that step before its update (a frozen vehicle sends
 //!    its frozen state; a vehicle that has collided still sends). Follower N's messages reach

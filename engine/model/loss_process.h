@@ -1,6 +1,6 @@
 #pragma once
-//! Which V2V messages are lost (MODEL.md, "Loss"): per directed link (sender i - q -> receiver i)
-//! and message m, a pure function of (seed, sample, link, message).
+//! Which V2V messages are lost (docs/MODEL.md, "Losing messages"): per directed link (sender i - q
+//! -> receiver i) and message m, a pure function of (seed, sample, link, message).
 //!
 //! Message m of a sender is its m-th beacon, sent at step m B (B = beacon_steps); messages sent
 //! before t = 0 (m < 0) are never lost. Its draw is w = random_words(seed, sample, i,

@@ -1,5 +1,5 @@
 #pragma once
-//! What follower i knows of predecessor i - q at one step (MODEL.md, "what a follower knows"):
+//! What follower i knows of predecessor i - q at one step (docs/MODEL.md, "what a follower knows"):
 //! the stage between the true state and the control law. The law (model/control_law.h) reads only
 //! this and the follower's own, exact, state.
 //!

@@ -1,6 +1,7 @@
 #pragma once
-//! The radar's noise (MODEL.md, "Radar"): follower i's gap and relative-speed errors at step k,
-//! white Gaussian, independent per (sample, follower, step) and of each other.
+//! The radar's noise (docs/MODEL.md, "Radar" under "Where the information comes from"): follower
+//! i's gap and relative-speed errors at step k, white Gaussian, independent per (sample, follower,
+//! step) and of each other.
 //!
 //! One Philox draw w = random_words(seed, sample, i, Stream::radar_noise, k) gives both by
 //! Box-Muller: u1 = (w0 2^21 + (w1 >> 11) + 1) 2^-53 in (0, 1] (never 0, so the log is finite),

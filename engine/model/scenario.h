@@ -1,8 +1,8 @@
 #pragma once
 //! One emergency-braking experiment's parameters: a plain struct whose defaults are the paper's.
 //!
-//! Symbols follow the paper (Section IV) and MODEL.md; units are in the member names. JSON lives in
-//! io/experiment_json.h, validation in model/validate.h: this header knows neither.
+//! Symbols follow the paper (Section IV) and docs/MODEL.md; units are in the member names. JSON
+//! lives in io/experiment_json.h, validation in model/validate.h: this header knows neither.
 
 #include <cstdint>
 #include <string>
@@ -20,7 +20,7 @@ enum class Coordination { none, cacc };
 //! How the lag dynamics are stepped: the paper's scheme (eq. 9) or the exact zero-order-hold solution.
 enum class Integrator { paper, exact };
 
-//! Options beyond the paper's semantics (MODEL.md); all off in the paper's sweeps.
+//! Options beyond the paper's semantics (docs/MODEL.md); all off in the paper's sweeps.
 struct ModelOptions {
   Integrator integrator = Integrator::paper;
   bool followers_stop_at_rest = false;  //!< brakes never drive a follower backwards

@@ -1,7 +1,8 @@
 #pragma once
-//! Follower l's parameters in sample i (MODEL.md, "Vehicles" and "Reproducible randomness"): its
-//! maximum deceleration D_l, its actuator lag tau_l and whether it is connected. One pure function
-//! of (seed, sample, vehicle); the scalar reference and the batch kernel both call it.
+//! Follower l's parameters in sample i (docs/MODEL.md, "The vehicles" and "Reproducible
+//! randomness"): its maximum deceleration D_l, its actuator lag tau_l and whether it is connected.
+//! One pure function of (seed, sample, vehicle); the scalar reference and the batch kernel both
+//! call it.
 //!
 //!  - D_l   = pmf.sample(uniform01(seed, i, l, Stream::max_decel)): the paper's draw, unchanged;
 //!  - tau_l = tau (lag fixed), or tau_min + (tau_max - tau_min) u with u = uniform01(seed, i, l,

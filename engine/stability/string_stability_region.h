@@ -6,7 +6,7 @@
 //!   ktv / a1 + ktp / b1 <= 1   and   ktv / a2 + ktp / b2 >= 1,
 //!   a1 = (1 - kta^2) / (2 tau0), b1 = (1 - kta^2) / (2 tau0 htw),
 //!   a2 = (1 - kta) / htw,        b2 = 2 (1 - kta) / htw^2,
-//! non-empty only if kta in (0, 1) and htw > 2 tau0 / (1 + kta) (MODEL.md, "Fig. 4").
+//! non-empty only if kta in (0, 1) and htw > 2 tau0 / (1 + kta) (docs/MODEL.md, "Fig. 4").
 //!
 //! Writing |D_H(jw)|^2 - |r N_H(jw)|^2 = w^2 (A x^2 + B x + C) with x = w^2, A = tau^2,
 //! B = 1 - kta^2 - 2 tau g, C = g^2 - ktv^2 - 2 ktp (1 - kta), g = ktv + ktp htw, the paper's

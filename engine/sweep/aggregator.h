@@ -35,7 +35,7 @@ struct Table1Reference {
 };
 
 struct AggregateOptions {
-  std::filesystem::path sweep_file;  //!< to find ../shared/reference from the repository
+  std::filesystem::path sweep_file;  //!< to find reference/ beside it (find_reference_file)
   std::optional<std::filesystem::path> reference_file;  //!< overrides find_reference_file
   std::optional<Table1Reference> reference;             //!< read already (load_table1_reference)
   std::vector<JobFailure> failures;  //!< jobs that failed, recorded in summary.json

@@ -1,6 +1,6 @@
 #pragma once
-//! Whether a job's gains lie inside the string-stability region for its r (MODEL.md, Fig. 4): the
-//! sweeps run such points anyway (the region is a sufficient condition) but say so per job.
+//! Whether a job's gains lie inside the string-stability region for its r (docs/MODEL.md, Fig. 4):
+//! the sweeps run such points anyway (the region is a sufficient condition) but say so per job.
 
 #include <nlohmann/json.hpp>
 #include <optional>

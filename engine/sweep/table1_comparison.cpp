@@ -27,14 +27,12 @@ std::optional<fs::path> find_reference_file(const fs::path& sweep_file,
   std::vector<fs::path> candidates;
   if (const char* dir = std::getenv("PLATOON_REFERENCE_DIR"); dir && *dir)
     candidates.emplace_back(fs::path(dir) / file_name);
+  // The paper's Table I committed beside the sweep files (sweeps/reference/), found from the sweep
+  // file, else from the working folder: nothing outside the repository (or the image) is read.
   std::error_code ec;
   const fs::path abs = fs::absolute(sweep_file, ec);
-  if (!ec)
-    candidates.push_back(abs.parent_path().parent_path().parent_path() / "shared" / "reference" /
-                         file_name);
-  candidates.push_back(fs::path("..") / "shared" / "reference" / file_name);
-  // The copy committed beside the sweep files, so a clone or an image without ../shared still compares.
   if (!ec) candidates.push_back(abs.parent_path() / "reference" / file_name);
+  candidates.push_back(fs::path("sweeps") / "reference" / file_name);
   for (const auto& c : candidates)
     if (fs::is_regular_file(c, ec)) return c;
   return std::nullopt;

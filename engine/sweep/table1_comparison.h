@@ -38,9 +38,8 @@ struct Table1Comparison {
   std::size_t passed() const;
 };
 
-//! Where the reference lies: $PLATOON_REFERENCE_DIR, else <repo>/../shared/reference with <repo>
-//! the sweep file's folder's parent, else ../shared/reference from the working folder, else the
-//! copy committed in sweeps/reference/.
+//! Where the reference lies: $PLATOON_REFERENCE_DIR, else reference/ beside the sweep file (the
+//! copy committed in sweeps/reference/), else sweeps/reference/ from the working folder.
 std::optional<std::filesystem::path> find_reference_file(const std::filesystem::path& sweep_file,
                                                          const std::string& file_name);
 

@@ -1,8 +1,9 @@
 #!/bin/bash
-# One MPI job: the sweep's jobs and their sample chunks handed out by rank 0 to every rank, each
-# rank computing on all the cores Slurm gives it (OpenMP). Results on a shared file system; an
-# interrupted (or timed-out) run keeps every finished job: submit it again, with any node count,
-# and it computes only what is left.
+# One MPI job: rank 0 hands out the sweep's blocks (500 samples of one job and D0, the units of the
+# block cache, costliest job first) to every rank, each rank computing on all the cores Slurm
+# gives it (OpenMP), and stores each block as it comes back. Results on a shared file system; an
+# interrupted (or timed-out) run keeps every block it stored: submit it again, with any node
+# count, and it computes only what is left.
 #
 #   sbatch scripts/slurm/mpi_sweep.sh                         # sweeps/paper_fig5-13.json
 #   sbatch --nodes=8 scripts/slurm/mpi_sweep.sh sweeps/my_map.json   # or SWEEP=... in the environment
@@ -22,9 +23,8 @@ PLATOON=${PLATOON:-$PWD/build/platoon}
 # One rank per node (or per socket: --ntasks-per-node=2 and half the cpus), OpenMP inside it.
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 export OMP_PLACES=cores OMP_PROC_BIND=close
-# Samples per chunk (of every D0): 500 by default, about 0.3 s of one core for the paper's jobs;
-# raise it for very cheap samples or thousands of ranks, lower it for few, huge jobs.
-# export PLATOON_CHUNK_SAMPLES=2000
+# Blocks are 500 samples, fixed (the cache's unit, so any rank count gives the same blocks and
+# the same bits): a sweep keeps at most (its samples / 500 per job and D0) ranks busy.
 
 # srun starts the ranks through the site's MpiDefault (PMIx for Debian's Open MPI: see
 # `srun --mpi=list`); SRUN_MPI=pmix (or pmi2) chooses it where MpiDefault is none, since without

@@ -11,9 +11,8 @@
 using namespace platoon;
 
 TEST_CASE("Table I is reproduced within 4 combined standard errors at every D0", "[regression][table1]") {
-  // The shared reference when it is there, else the copy committed beside the sweep files.
-  std::ifstream in(PLATOON_SHARED_DIR "/reference/paper_table1.json");
-  if (!in.good()) in = std::ifstream(PLATOON_SOURCE_DIR "/sweeps/reference/paper_table1.json");
+  // The paper's Table I as committed beside the sweep files.
+  std::ifstream in(PLATOON_SOURCE_DIR "/sweeps/reference/paper_table1.json");
   REQUIRE(in.good());
   const nlohmann::json paper = nlohmann::json::parse(in);
 

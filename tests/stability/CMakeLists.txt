@@ -6,8 +6,7 @@ function(platoon_stability_test name lib)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     PLATOON_BINARY="$<TARGET_FILE:platoon>"
-    PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PLATOON_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   catch_discover_tests(${name} TEST_PREFIX "stability/" PROPERTIES TIMEOUT 600)
 endfunction()

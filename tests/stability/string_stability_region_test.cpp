@@ -1,4 +1,4 @@
-// The closed-form region of Fig. 4 against hand-computed constants (MODEL.md) and its polygon.
+// The closed-form region of Fig. 4 against hand-computed constants (docs/MODEL.md) and its polygon.
 
 #include "stability/string_stability_region.h"
 
@@ -22,8 +22,8 @@ TEST_CASE("the paper's point is barely inside for r = 1 and outside for r = 2, 3
   const StabilityRegion s1 = admissible_region(1, 0.2, 0.86, 0.5);
   const RegionMargins m = region_margins(s1, 0.92, 0.03);
   CHECK(m.lhs1 == Approx(0.92 / 0.96 + 0.03 * 0.86 / 0.96).epsilon(1e-12));
-  CHECK(m.lhs1 == Approx(0.985).margin(5e-4));  // MODEL.md: 0.985 <= 1
-  CHECK(m.lhs2 == Approx(1.003).margin(5e-4));  // MODEL.md: 1.003 >= 1
+  CHECK(m.lhs1 == Approx(0.985).margin(5e-4));  // docs/MODEL.md: 0.985 <= 1
+  CHECK(m.lhs2 == Approx(1.003).margin(5e-4));  // docs/MODEL.md: 1.003 >= 1
   CHECK(inside(s1, 0.92, 0.03));
   CHECK(inside_region(1, 0.2, 0.92, 0.03, 0.86, 0.5));
   for (int r : {2, 3, 4}) {
