@@ -47,7 +47,6 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 2
 fi
 bash scripts/install_deps.sh --with-container
-make platoon BUILD="$BUILD" >/dev/null
 
 work=$(mktemp -d "${TMPDIR:-/var/tmp}/platoon-ci-container.XXXXXX")
 cleanup() {
@@ -179,7 +178,9 @@ echo "ci_container.sh: image $IMAGE built in $((t2 - t1)) s, $((size / 1000000))
      "(the builder stage: $((builder_size / 1000000)) MB)" >&2
 "${podman[@]}" images >&2
 
-# 3. The runs: the version stamp, then two sweeps as two users.
+# 3. The runs: the version stamp, then two sweeps as two users, each also run outside the
+# container by $BUILD/platoon (built here, after the image: a no-op after `make test`).
+make platoon BUILD="$BUILD" >/dev/null
 status=0
 expected=$(git rev-parse --short=12 HEAD)
 [ -z "$(git status --porcelain --untracked-files=no)" ] || expected="$expected-dirty"
