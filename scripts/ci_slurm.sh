@@ -203,8 +203,10 @@ if [ -z "$array_id" ] || [ -z "$merge_id" ]; then
 fi
 if wait_jobs "$array_id" "$merge_id"; then
   for i in $(seq 0 $((shards - 1))); do
-    n=$(find "$work/array/shards/$i/$name/jobs" -name '*.json' 2>/dev/null | wc -l)
-    echo "ci_slurm.sh: shard $i/$shards wrote $n job files" >&2
+    # (|| true: without it, a shard folder find cannot read would end the script under pipefail
+    # before the tables are compared)
+    n=$(find "$work/array/shards/$i/.cache/blocks" -name '*.json' 2>/dev/null | wc -l || true)
+    echo "ci_slurm.sh: shard $i/$shards stored $n blocks" >&2
   done
   same_table "$work/one/$name/table.csv" "$work/array/$name/table.csv" "job array ($shards shards + merge)"
 else

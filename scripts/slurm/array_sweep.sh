@@ -24,6 +24,6 @@ K=${SHARDS:-${SLURM_ARRAY_TASK_COUNT:?run as a job array}}
 
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 # One folder per task (it may also be node-local scratch, copied back afterwards); a shared
-# --results for all tasks works too, since job files are written atomically under their own ids.
+# --results for all tasks works too, since blocks are written atomically under their own names.
 "$PLATOON" sweep "$SWEEP" --shard "$i/$K" --results "$RESULTS/shards/$i" --threads "$OMP_NUM_THREADS" \
   --no-figures

@@ -1,7 +1,8 @@
 #!/bin/bash
-# After the job array (array_sweep.sh): gathers the shards' job files into results/<sweep>/ and
-# writes table.csv and summary.json exactly as one run would. Fails, naming them, if a job is
-# missing (a task that failed or timed out): rerun that task, then this.
+# After the job array (array_sweep.sh): gathers the shards' blocks (their .cache/blocks/) into
+# results/ and writes results/<sweep>/table.csv and summary.json exactly as one run would. Fails,
+# naming them, if a job's blocks are missing (a task that failed or timed out): rerun that task,
+# then this.
 #
 #SBATCH --job-name=platoon-merge
 #SBATCH --ntasks=1
