@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "cli/command_registry.h"
+#include "cli/contrast_figures.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/sweep_figures.h"
@@ -19,6 +20,7 @@
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
 #include "sweep/aggregator.h"
+#include "sweep/contrast.h"
 #include "sweep/figure_script.h"
 #include "sweep/result_layout.h"
 #include "sweep/shard_merge.h"
@@ -51,6 +53,7 @@ int run(const MergeFlags& f) {
     throw FieldError("sweep", f.sweep_file,
                      fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
   const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file));
+  resolve_contrasts(plan);  // checked before anything is merged
   for (const auto& d : f.dirs)
     if (!fs::is_directory(d))
       throw FieldError("dirs", "command line", fmt::format("{} is not a folder", d));
@@ -97,7 +100,9 @@ int run(const MergeFlags& f) {
               f.into, plan.spec.name, plan.spec.name);
   const AggregateResult out = write_sweep_outputs(plan, m.summary.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
-  return f.no_figures ? 0 : draw_sweep_figures(f.sweep_file, layout.sweep_dir());
+  if (f.no_figures) return 0;
+  const int rc = draw_sweep_figures(f.sweep_file, layout.sweep_dir());
+  return std::max(rc, draw_contrast_figures(f.sweep_file, layout.sweep_dir()));
 }
 
 RegisterCommand reg{

@@ -35,6 +35,8 @@
 #include "model/validate.h"
 #include "stability/string_stability_region.h"
 #include "stats/metrics.h"
+#include "sweep/cache_layout.h"
+#include "sweep/precision_target.h"
 
 namespace platoon::cli {
 
@@ -117,6 +119,18 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
       cmd, "--list-fields", "print every field: JSON key, flag, what it takes, default, meaning");
   o["threads"] = add_value(cmd, "--threads", "threads, 0 = all cores (0)");
   o["pmf"] = add_value(cmd, "--pmf", "deceleration pmf JSON file (see --dump-default's pmf)");
+  o["halfwidth"] = add_value(
+      cmd, "--halfwidth",
+      "target precision: sample each D0 in blocks of 500 until the anytime-valid confidence "
+      "sequence of --precision-metric has at most this half-width (or --max-samples); replaces "
+      "--samples");
+  o["precision-metric"] = add_value(
+      cmd, "--precision-metric",
+      "the metric --halfwidth narrows: p_collision | expected_collisions | severity (p_collision)");
+  o["max-samples"] = add_value(cmd, "--max-samples",
+                               "cap on n per D0 under --halfwidth; integer 1..2^40 (100000)");
+  o["target-confidence"] = add_value(cmd, "--target-confidence",
+                                     "confidence of --halfwidth's confidence sequence (0.95)");
   for (const auto& field : experiment_fields()) {
     if (field.flag.empty()) continue;
     const std::string name = "--" + field.flag;
@@ -128,7 +142,8 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
       o[field.flag] = add_value(cmd, name, flag_help(field));
     o[field.flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
-  for (const char* name : {"config", "out", "threads", "pmf"})
+  for (const char* name : {"config", "out", "threads", "pmf", "halfwidth", "precision-metric",
+                           "max-samples", "target-confidence"})
     o[name]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->allow_extras();  // reject_extras names what is left over
 }
@@ -338,6 +353,80 @@ void validate_with_origins(const Experiment& e, const std::string& where,
   }
 }
 
+//! The precision target of --halfwidth and its companions, or nullopt without --halfwidth (the
+//! companions alone are refused, naming the flag).
+std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
+  const std::string* h = f.value("halfwidth");
+  if (!h) {
+    for (const char* name : {"precision-metric", "max-samples", "target-confidence"})
+      if (const std::string* v = f.value(name))
+        flag_error(name, *v, "it goes with --halfwidth H (a precision target); give --halfwidth");
+    return std::nullopt;
+  }
+  PrecisionSpec p;
+  p.halfwidth = parse_number_flag("halfwidth", *h);
+  if (const std::string* m = f.value("precision-metric"))
+    p.metric = static_cast<PrecisionMetric>(
+        parse_choice_flag("precision-metric", *m, precision_metric_names()));
+  if (const std::string* c = f.value("target-confidence"))
+    p.confidence = parse_number_flag("target-confidence", *c);
+  if (const std::string* n = f.value("max-samples"))
+    p.max_samples = parse_integer_flag("max-samples", *n, 1, kMaxSamples);
+  if (!(p.halfwidth > 0 && (p.metric != PrecisionMetric::p_collision || p.halfwidth < 0.5)))
+    flag_error("halfwidth", *h,
+               p.metric == PrecisionMetric::p_collision
+                   ? "a half-width of P in (0, 0.5)"
+                   : "a half-width > 0 in the metric's unit (collisions, m/s)");
+  if (!(p.confidence > 0 && p.confidence < 1))
+    flag_error("target-confidence", *f.value("target-confidence"), "a confidence in (0, 1)");
+  if (f.given("samples"))
+    flag_error("samples", *f.value("samples"),
+               "--samples and --halfwidth both set n: with --halfwidth n is chosen per D0; cap "
+               "it with --max-samples");
+  return p;
+}
+
+//! Samples each D0 block by block, in index order, until its precision target is met
+//! (precision_target.h): every open D0 takes the same block in a round, so the n each stops at
+//! depends only on the seed and the experiment, never on --threads.
+std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
+                                         const RunControl& control,
+                                         std::vector<PrecisionPoint>& points) {
+  const std::size_t m = e.D0_mps2.size();
+  std::vector<Tally> tallies(m, Tally(e.scenario.followers));
+  std::vector<std::vector<BlockSums>> blocks(m);
+  std::vector<bool> open(m, true);
+  for (std::int64_t done = 0;;) {
+    Experiment round = e;
+    round.D0_mps2.clear();
+    std::vector<std::size_t> which;
+    std::int64_t want = done;
+    for (std::size_t p = 0; p < m; ++p) {
+      if (!open[p]) continue;
+      const std::int64_t w = precision_samples_wanted(target, e, e.D0_mps2[p], done, blocks[p]);
+      if (w <= done) {
+        open[p] = false;
+        continue;
+      }
+      want = w;  // the same for every open D0: the end of the next block, capped alike
+      which.push_back(p);
+      round.D0_mps2.push_back(e.D0_mps2[p]);
+    }
+    if (which.empty()) break;
+    const std::vector<Tally> part = simulate_range(round, done, want - done, control);
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      tallies[which[k]].merge(part[k]);
+      blocks[which[k]].emplace_back();
+      blocks[which[k]].back().add(part[k]);
+    }
+    done = want;
+  }
+  points.clear();
+  for (std::size_t p = 0; p < m; ++p)
+    points.push_back(precision_point(target, e, e.D0_mps2[p], blocks[p]));
+  return tallies;
+}
+
 std::string table_text(const Experiment& e, const std::vector<Tally>& tallies) {
   struct Row {
     std::string D0, p, n, s, sc;
@@ -386,7 +475,9 @@ int run(const RunFlags& f) {
   const std::string* out = f.value("out");
   std::string where, config_text, pmf_text;
   Origins origins;
-  const Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
+  const std::optional<PrecisionSpec> target = precision_flags(f);
+  Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
+  if (target) e.samples = target->max_samples;  // n is at most the cap
   validate_with_origins(e, where, config_text, origins, pmf_text);
   if (dump) {
     std::cout << experiment_json_with_docs(e).dump(2) << '\n';
@@ -413,16 +504,58 @@ int run(const RunFlags& f) {
   control.threads = threads;
   control.cancel = &interrupt_flag();
   control.on_samples_done = [&progress](std::int64_t n) { progress.add(n); };
-  const std::vector<Tally> tallies = simulate(e, control);
+  std::vector<PrecisionPoint> points;
+  const std::vector<Tally> tallies =
+      target ? simulate_to_precision(e, *target, control, points) : simulate(e, control);
   progress.finish();
   finish_run(info);
 
   std::cout << table_text(e, tallies) << std::flush;
+  nlohmann::json precision = nullptr;
+  CsvTable csv = experiment_table(e, tallies);
+  if (target) {
+    precision = precision_to_json(*target);
+    precision["points"] = nlohmann::json::array();
+    std::vector<std::string> columns = csv.columns();
+    for (const char* c : {"precision_metric", "precision_halfwidth", "n_used", "cs_lo", "cs_hi",
+                          "cs_halfwidth", "fixed_lo", "fixed_hi", "stopped_by"})
+      columns.push_back(c);
+    CsvTable with(columns);
+    std::int64_t used = 0;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const PrecisionPoint& pp = points[p];
+      used += pp.samples;
+      std::cout << fmt::format(
+          "# D0 = {:g}: n = {} ({}), {} confidence sequence [{:.6g}, {:.6g}] (half-width "
+          "{:.3g}), fixed-n interval [{:.6g}, {:.6g}]\n",
+          e.D0_mps2[p], pp.samples, pp.stopped_by(), precision_metric_name(target->metric),
+          pp.cs.lo, pp.cs.hi, pp.cs.halfwidth(), pp.fixed.lo, pp.fixed.hi);
+      precision["points"].push_back({{"D0", e.D0_mps2[p]},
+                                     {"n_used", pp.samples},
+                                     {"cs", {pp.cs.lo, pp.cs.hi}},
+                                     {"cs_halfwidth", pp.cs.halfwidth()},
+                                     {"fixed", {pp.fixed.lo, pp.fixed.hi}},
+                                     {"stopped_by", pp.stopped_by()}});
+      std::vector<std::string> row = csv.rows().at(p);
+      for (const std::string& cell :
+           {precision_metric_name(target->metric), CsvTable::number(target->halfwidth),
+            std::to_string(pp.samples), CsvTable::number(pp.cs.lo), CsvTable::number(pp.cs.hi),
+            CsvTable::number(pp.cs.halfwidth()), CsvTable::number(pp.fixed.lo),
+            CsvTable::number(pp.fixed.hi), pp.stopped_by()})
+        row.push_back(cell);
+      with.add_row(std::move(row));
+    }
+    precision["samples_used"] = used;
+    csv = std::move(with);
+    std::cout << std::flush;
+    log->info("precision target: {} samples in all over {} D0 value(s)", used, points.size());
+  }
   if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);
+    if (target) doc["precision"] = precision;
     write_file_atomically(files->json, doc.dump(2) + "\n");
-    write_file_atomically(files->csv, experiment_table(e, tallies).to_string());
+    write_file_atomically(files->csv, csv.to_string());
     log->info("wrote {} and {}", files->json, files->csv);
   }
   return 0;

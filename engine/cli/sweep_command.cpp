@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include <optional>
 
 #include "cli/command_registry.h"
+#include "cli/contrast_figures.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
@@ -24,6 +26,7 @@
 #include "kernel/simulate.h"
 #include "model/validate.h"
 #include "sweep/aggregator.h"
+#include "sweep/contrast.h"
 #include "sweep/figure_script.h"
 #include "sweep/mpi_launch.h"
 #include "sweep/mpi_sweep.h"
@@ -147,6 +150,7 @@ int run(const SweepFlags& f) {
 
   const SweepSpec spec = sweep_from_text(text, where);
   const SweepPlan plan = plan_sweep(spec);
+  resolve_contrasts(plan);  // a contrast that selects no job, or two, fails before any work
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
@@ -204,7 +208,10 @@ int run(const SweepFlags& f) {
   const AggregateResult out = write_sweep_outputs(plan, run.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
   int rc = 0;
-  if (!f.no_figures) rc = draw_sweep_figures(agg.sweep_file, layout.sweep_dir());
+  if (!f.no_figures) {
+    rc = draw_sweep_figures(agg.sweep_file, layout.sweep_dir());
+    rc = std::max(rc, draw_contrast_figures(agg.sweep_file, layout.sweep_dir()));
+  }
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (failed)

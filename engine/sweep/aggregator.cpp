@@ -7,7 +7,9 @@
 #include "io/json_text.h"
 #include "io/provenance.h"
 #include "sweep/cache_layout.h"
+#include "sweep/contrast.h"
 #include "sweep/job_file.h"
+#include "sweep/precision_target.h"
 #include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
 
@@ -23,18 +25,46 @@ std::vector<std::string> sweep_table_columns() {
   return c;
 }
 
+std::vector<std::string> precision_table_columns() {
+  return {"precision_metric",
+          "precision_halfwidth",
+          "n_used",
+          "cs_lo",
+          "cs_hi",
+          "cs_halfwidth",
+          "fixed_lo",
+          "fixed_hi",
+          "stopped_by"};
+}
+
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records) {
-  CsvTable table(sweep_table_columns());
+  std::vector<std::string> columns = sweep_table_columns();
+  if (plan.spec.precision)
+    for (auto& c : precision_table_columns()) columns.push_back(c);
+  CsvTable table(columns);
+  std::size_t row_of_job = 0;
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
     const CsvTable part = experiment_table(job.experiment, rec.tallies);
     const JobStability& st = rec.stability;
+    row_of_job = 0;
     for (const auto& cells : part.rows()) {
       std::vector<std::string> row = {job.id, std::to_string(job.index)};
       row.insert(row.end(), cells.begin(), cells.end());
       row.push_back(st.applicable ? (st.inside ? "true" : "false") : "");
       row.push_back(st.applicable ? CsvTable::number(st.lhs1) : "");
       row.push_back(st.applicable ? CsvTable::number(st.lhs2) : "");
+      if (const auto& target = plan.spec.precision) {
+        const std::size_t p = row_of_job++;
+        const PrecisionPoint pp = precision_point(
+            *target, job.experiment, job.experiment.D0_mps2.at(p), rec.block_sums.at(p));
+        for (const std::string& cell :
+             {precision_metric_name(target->metric), CsvTable::number(target->halfwidth),
+              std::to_string(pp.samples), CsvTable::number(pp.cs.lo), CsvTable::number(pp.cs.hi),
+              CsvTable::number(pp.cs.halfwidth()), CsvTable::number(pp.fixed.lo),
+              CsvTable::number(pp.fixed.hi), pp.stopped_by()})
+          row.push_back(cell);
+      }
       table.add_row(std::move(row));
     }
   }
@@ -73,6 +103,54 @@ nlohmann::json table_json(const CsvTable& t, const std::string& file) {
 }
 
 }  // namespace
+
+nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRecord>& records) {
+  const PrecisionSpec& target = *plan.spec.precision;
+  nlohmann::json points = nlohmann::json::array();
+  std::int64_t used = 0, reached = 0, count = 0;
+  for (const JobRecord& rec : records) {
+    const SweepJob& job = plan.jobs.at(rec.index);
+    std::string line;
+    for (std::size_t p = 0; p < job.experiment.D0_mps2.size(); ++p) {
+      const double D0 = job.experiment.D0_mps2[p];
+      const PrecisionPoint pp = precision_point(target, job.experiment, D0, rec.block_sums.at(p));
+      used += pp.samples;
+      reached += pp.reached ? 1 : 0;
+      ++count;
+      points.push_back({{"job_id", job.id},
+                        {"label", job.label()},
+                        {"D0", D0},
+                        {"n_used", pp.samples},
+                        {"cs", {pp.cs.lo, pp.cs.hi}},
+                        {"cs_halfwidth", pp.cs.halfwidth()},
+                        {"fixed", {pp.fixed.lo, pp.fixed.hi}},
+                        {"stopped_by", pp.stopped_by()}});
+      line +=
+          fmt::format("{}{:g}: {}{}", p ? ", " : "", D0, pp.samples, pp.reached ? "" : " (cap)");
+    }
+    sweep_log().info("precision {} {:g}: job {} ({}) took n = {}",
+                     precision_metric_name(target.metric), target.halfwidth, job.label(), job.id,
+                     line);
+  }
+  nlohmann::json out = precision_to_json(target);
+  out["points"] = points;
+  out["samples_used"] = used;
+  out["points_reached"] = reached;
+  out["points_total"] = count;
+  if (target.metric == PrecisionMetric::p_collision) {
+    const std::int64_t fixed = wilson_worst_case_n(target.halfwidth, target.confidence);
+    out["wilson_worst_case_n"] = fixed;
+    out["fixed_n_samples"] = fixed * count;
+    sweep_log().info(
+        "precision: {} of {} point(s) reached half-width {:g} with {} samples in all; a fixed n "
+        "guaranteeing it everywhere (Wilson worst case z^2 / (4 h^2) = {}) would take {}",
+        reached, count, target.halfwidth, used, fixed, fixed * count);
+  } else {
+    sweep_log().info("precision: {} of {} point(s) reached half-width {:g} with {} samples in all",
+                     reached, count, target.halfwidth, used);
+  }
+  return out;
+}
 
 Table1Reference load_table1_reference(const SweepPlan& plan, const AggregateOptions& options) {
   Table1Reference out;
@@ -139,6 +217,18 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
     }
   }
 
+  nlohmann::json contrasts = nullptr;
+  if (!plan.spec.contrasts.empty()) {
+    const ContrastOutput co = write_contrasts(plan, records, layout);
+    contrasts = co.summary;
+    if (co.csv) {
+      tables["contrasts"] = {{"file", "contrasts.csv"}, {"complete", co.complete}};
+      sweep_log().info("wrote {} ({} contrast(s))", co.csv->string(), plan.spec.contrasts.size());
+    }
+  }
+  nlohmann::json precision = nullptr;
+  if (plan.spec.precision) precision = precision_summary(plan, records);
+
   nlohmann::json jobs = nlohmann::json::array();
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
@@ -179,7 +269,9 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                                   {"block_samples", kBlockSamples},
                                   {"jobs", jobs},
                                   {"failed", failed},
-                                  {"tables", tables}};
+                                  {"tables", tables},
+                                  {"contrasts", contrasts},
+                                  {"precision", precision}};
   out.summary_json = dir / "summary.json";
   write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
   return out;

@@ -25,7 +25,18 @@ namespace platoon {
 //! stability_lhs1, stability_lhs2 (empty without coordination).
 std::vector<std::string> sweep_table_columns();
 
-//! The tidy table of the records (plan order, then the experiment's D0 order).
+//! The columns a precision target adds to the table: the metric and half-width asked for, the n
+//! used, the confidence sequence at it, the fixed-n interval (Wilson, normal) at it and what
+//! stopped the point ("halfwidth" or "max_samples").
+std::vector<std::string> precision_table_columns();
+
+//! summary.json's "precision": the target, per (job, D0) the n used and the intervals, the
+//! samples used in all and (for P) the fixed n that would guarantee the target everywhere; logs
+//! the n each point took.
+nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRecord>& records);
+
+//! The tidy table of the records (plan order, then the experiment's D0 order); with a precision
+//! target, precision_table_columns() at the end.
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records);
 
 //! The paper's Table I, found and read before any work starts (so a malformed file fails first).

@@ -16,12 +16,35 @@ void PointAssembly::add(std::int64_t begin, std::int64_t end, Tally tally) {
   if ((next != early_.end() && next->first < end) ||
       (next != early_.begin() && std::prev(next)->second.first > begin))
     throw std::logic_error(fmt::format("samples {}..{} overlap a range already in", begin, end));
+  const auto b = static_cast<std::size_t>(begin / kBlockSamples);
+  if ((end - 1) / kBlockSamples != begin / kBlockSamples)
+    throw std::logic_error(fmt::format("samples {}..{} cross a block boundary", begin, end));
+  if (block_sums_.size() <= b) block_sums_.resize(b + 1);
+  block_sums_[b].add(tally);
   early_.emplace(begin, std::make_pair(end, std::move(tally)));
   for (auto it = early_.find(done_); it != early_.end(); it = early_.find(done_)) {
     merged_.merge(it->second.second);
     done_ = it->second.first;
     early_.erase(it);
   }
+}
+
+std::vector<BlockSums> PointAssembly::blocks() const {
+  const auto merged = static_cast<std::size_t>(blocks_for(done_));
+  std::vector<BlockSums> out(block_sums_.begin(),
+                             block_sums_.begin() + std::min(merged, block_sums_.size()));
+  // A range of the last listed block that waits for an earlier one is counted in it already: the
+  // work list reads the blocks only when nothing waits (sample_policy.h).
+  return out;
+}
+
+void BlockSums::add(const Tally& t) {
+  samples += t.samples;
+  collided += t.collided;
+  collisions += t.collisions;
+  collisions_sq += t.collisions_sq;
+  severity.merge(t.severity);
+  severity_sq.merge(t.severity_sq);
 }
 
 BlockCounts& BlockCounts::operator+=(const BlockCounts& o) {

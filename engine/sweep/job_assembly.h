@@ -20,8 +20,19 @@
 
 namespace platoon {
 
+//! The sums of one block of samples that a precision target (precision_target.h) needs, exact as
+//! the tally's: the confidence sequences of N and S are fed block by block, in sample order.
+struct BlockSums {
+  std::int64_t samples = 0, collided = 0, collisions = 0, collisions_sq = 0;
+  ExactSum severity, severity_sq;  //!< m/s and (m/s)^2, as in Tally
+  //! Adds a tally of samples inside this block.
+  void add(const Tally& t);
+  bool operator==(const BlockSums& o) const = default;
+};
+
 //! One (job, D0)'s tally, from ranges arriving in any order: each merged once the ranges before it
-//! are in (early ones wait), so memory holds only what is out of order.
+//! are in (early ones wait), so memory holds only what is out of order. It also keeps the sums of
+//! each block (ranges never cross a block boundary), for sample policies that decide on them.
 class PointAssembly {
  public:
   explicit PointAssembly(int followers = 0) : merged_(followers) {}
@@ -33,9 +44,13 @@ class PointAssembly {
   std::size_t waiting() const { return early_.size(); }
   //! The tally of samples [0, done()).
   const Tally& tally() const { return merged_; }
+  //! The sums of blocks 0 .. blocks_for(done()) - 1, each over every range of it that arrived
+  //! (exactly samples [0, done()) when waiting() is 0).
+  std::vector<BlockSums> blocks() const;
 
  private:
   Tally merged_;
+  std::vector<BlockSums> block_sums_;  //!< [b]: every range of block b that arrived
   std::int64_t done_ = 0;
   std::map<std::int64_t, std::pair<std::int64_t, Tally>> early_;  //!< begin -> (end, tally)
 };
@@ -53,6 +68,9 @@ struct BlockCounts {
 struct JobRecord {
   std::size_t index = 0;       //!< into SweepPlan::jobs
   std::vector<Tally> tallies;  //!< one per D0, in the experiment's order
+  //! Per D0, the sums of its blocks in sample order (PointAssembly::blocks()): what a precision
+  //! target's confidence sequences are computed from.
+  std::vector<std::vector<BlockSums>> block_sums;
   JobStability stability;
   bool reused = false;  //!< nothing of it was computed in this run
   BlockCounts blocks;

@@ -1,5 +1,7 @@
 #include "sweep/mpi_coordinator.h"
 
+#include "sweep/precision_target.h"
+
 #ifdef PLATOON_HAVE_MPI
 
 #include <fmt/format.h>
@@ -35,7 +37,8 @@ class Coordinator {
         comm_(comm),
         selected_(selected_jobs(plan, options.only)),
         store_(BlockStore::of_results(options.results_dir)),
-        policy_(options.policy ? *options.policy : fixed_),
+        own_policy_(sample_policy_for(plan.spec)),
+        policy_(options.policy ? *options.policy : *own_policy_),
         work_(plan, selected_, store_, policy_, options.force, options.progress),
         ranks_(static_cast<std::size_t>(ranks)) {}
 
@@ -216,7 +219,7 @@ class Coordinator {
   MPI_Comm comm_;
   std::vector<std::size_t> selected_;
   BlockStore store_;
-  FixedSamples fixed_;
+  std::unique_ptr<SamplePolicy> own_policy_;  //!< the sweep's (precision target or fixed n)
   const SamplePolicy& policy_;
   WorkList work_;
   std::vector<Rank> ranks_;  //!< by rank; [0] is this one (its pool is local_)

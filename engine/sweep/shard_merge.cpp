@@ -6,7 +6,7 @@
 #include <system_error>
 
 #include "sweep/cache_layout.h"
-#include "sweep/sample_policy.h"
+#include "sweep/precision_target.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -78,8 +78,8 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
     }
   }
   // The life cycle, computing nothing: what it would compute is what is missing.
-  const FixedSamples fixed;
-  WorkList work(plan, selected_jobs(plan, {}), into, fixed, false, nullptr);
+  const std::unique_ptr<SamplePolicy> policy = sample_policy_for(plan.spec);
+  WorkList work(plan, selected_jobs(plan, {}), into, *policy, false, nullptr);
   if (work.plan_round() > 0) {
     while (const std::optional<BlockTask> t = work.take()) {
       const double D0 = plan.jobs[t->job].experiment.D0_mps2[t->point];

@@ -11,6 +11,7 @@
 #include "sweep/block_store.h"
 #include "sweep/cache_layout.h"
 #include "sweep/job_stability.h"
+#include "sweep/precision_target.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -115,8 +116,8 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
   const std::vector<std::size_t> selected = selected_jobs(plan, options.only);
   log_sweep_warnings(plan, selected);
   const BlockStore store = BlockStore::of_results(options.results_dir);
-  const FixedSamples fixed;
-  const SamplePolicy& policy = options.policy ? *options.policy : fixed;
+  const std::unique_ptr<SamplePolicy> own = sample_policy_for(plan.spec);
+  const SamplePolicy& policy = options.policy ? *options.policy : *own;
   RunInfo info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), options.threads);
   WorkList work(plan, selected, store, policy, options.force, options.progress);
   for (bool first = true;; first = false) {

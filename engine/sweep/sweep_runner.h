@@ -32,9 +32,10 @@ struct SweepRunOptions {
   int threads = 0;     //!< 0 = all cores
   const std::atomic<bool>* cancel = nullptr;
   SweepProgress* progress = nullptr;
-  std::vector<std::size_t> only;         //!< job indices to run, in plan order; empty = all
-  const SamplePolicy* policy = nullptr;  //!< null: FixedSamples (the experiment's n)
-  BlockCompute compute;                  //!< null: compute_block_task
+  std::vector<std::size_t> only;  //!< job indices to run, in plan order; empty = all
+  //! null: the sweep's own (sample_policy_for: its precision target, else FixedSamples)
+  const SamplePolicy* policy = nullptr;
+  BlockCompute compute;  //!< null: compute_block_task
 };
 
 //! Logs, once, the legal-but-unwise choices of the selected jobs (validate.h's warnings, counted)

@@ -18,8 +18,9 @@ namespace platoon {
 
 namespace {
 
-const std::vector<std::string> kSweepKeys = {"name",   "description", "kind",    "base", "axes",
-                                             "groups", "outputs",     "samples", "seed"};
+const std::vector<std::string> kSweepKeys = {"name", "description", "kind",     "base",
+                                             "axes", "groups",      "outputs",  "samples",
+                                             "seed", "contrasts",   "precision"};
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 100 || s[0] == '.' || s[0] == '-') return false;
@@ -172,6 +173,14 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
   } catch (const FieldError& e) {
     throw FieldError("base." + e.field(), where, "base." + e.detail());
   }
+  if (in.has("precision")) {
+    spec.precision = precision_from_json(in.at("precision"), where);
+    if (in.has("samples"))
+      throw FieldError("samples", where,
+                       "samples and precision are both given: with a precision target n is chosen "
+                       "per (job, D0); cap it with precision.max_samples");
+    base.samples = spec.precision->max_samples;
+  }
   if (in.has("samples")) base.samples = read_samples(in);
   if (in.has("seed")) base.seed = read_seed(in);
   spec.base = experiment_to_json(base);
@@ -262,6 +271,8 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
       spec.axes.push_back(std::move(axis));
     }
   }
+
+  if (in.has("contrasts")) spec.contrasts = contrasts_from_json(in.at("contrasts"), where, known);
 
   if (in.has("outputs")) {
     const auto& outputs = require_array(in, "outputs", false);

@@ -9,6 +9,8 @@
 //!    "outputs": ["paper_figs_5_13"], "samples": 2000, "seed": 1}
 //!
 //! "samples" is a whole number in 1..2^40, "seed" one in 0..2^64 - 1 (both override the base's).
+//! Optional "contrasts" (contrast_spec.h) and "precision" (precision_spec.h; it replaces
+//! "samples": n is then chosen per (job, D0) up to precision.max_samples).
 //! n is the same for every job: an axis or group over "samples" is an error (see cache_layout.h).
 //!
 //! Fields are dotted paths into the experiment ("pmf.sigma", "options.integrator"). D0 is special:
@@ -22,6 +24,9 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "sweep/contrast_spec.h"
+#include "sweep/precision_spec.h"
 
 namespace platoon {
 
@@ -47,6 +52,12 @@ struct SweepSpec {
   std::optional<std::vector<double>> D0_mps2;  //!< from an axis over D0, else the base's list
   std::vector<std::string> outputs;
   nlohmann::json source;  //!< the file's JSON as written, echoed in summary.json
+  //! "contrasts": paired comparisons of two jobs each (contrast_spec.h), resolved against the
+  //! plan by resolve_contrasts (contrast.h).
+  std::vector<ContrastSpec> contrasts;
+  //! "precision": sample each (job, D0) until a target half-width (precision_target.h); then
+  //! the sweep's n is precision.max_samples, a cap.
+  std::optional<PrecisionSpec> precision;
 
   //! Whether an output was asked for.
   bool wants(const std::string& output) const;

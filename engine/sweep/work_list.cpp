@@ -57,7 +57,7 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
   bool listed = false;
   for (;;) {
     const std::int64_t done = pt.assembly.done();
-    const std::int64_t want = policy_.samples_wanted(sj, p, done, pt.assembly.tally());
+    const std::int64_t want = policy_.samples_wanted(sj, p, pt.assembly);
     if (want <= done) {
       pt.closed = true;
       return;
@@ -285,7 +285,10 @@ SweepRunSummary WorkList::summary() const {
     const SweepJob& sj = plan_.jobs[job.index];
     JobRecord rec;
     rec.index = job.index;
-    for (const Point& p : job.points) rec.tallies.push_back(p.assembly.tally());
+    for (const Point& p : job.points) {
+      rec.tallies.push_back(p.assembly.tally());
+      rec.block_sums.push_back(p.assembly.blocks());
+    }
     rec.stability = job_stability(sj.experiment);
     rec.blocks = job.blocks;
     rec.reused = job.blocks.computed == 0 && job.blocks.extended == 0;

@@ -1,0 +1,91 @@
+#pragma once
+//! Paired contrasts (issue 8): two jobs of a sweep compared per D0 on the same samples. Jobs with
+//! the same seed draw the same D_i for a sample index (core/rng.h), so they see the same
+//! platoons: the collision indicators, counts and severities of sample i are paired, and the
+//! differences carry far less noise than two independent estimates. Everything is computed from
+//! the per-sample records kept in every cache block (stats/sample_record.h, record_codec.h):
+//! never by running a job again.
+//!
+//! Per contrast and D0: the joint counts of [any collision] and Newcombe's paired interval of
+//! P_A - P_B with McNemar's exact p (stats/paired_proportions.h); the paired mean differences of
+//! N and S with their normal intervals (stats/paired_mean.h); and, against each margin given, the
+//! two one-sided tests (stats/equivalence.h) with their p-values.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/csv_table.h"
+#include "stats/interval.h"
+#include "stats/sample_record.h"
+#include "sweep/block_store.h"
+#include "sweep/contrast_spec.h"
+#include "sweep/job_assembly.h"
+#include "sweep/result_layout.h"
+#include "sweep/sweep_plan.h"
+
+namespace platoon {
+
+//! A contrast with its two jobs found in the plan.
+struct ResolvedContrast {
+  ContrastSpec spec;
+  std::size_t a = 0, b = 0;  //!< indices into SweepPlan::jobs
+};
+
+//! Finds each contrast's jobs: exactly one job must match each side's field values (numbers
+//! compared as numbers), the two must differ, and share the seed, n and D0 list (else they do not
+//! see the same samples). Throws FieldError naming "contrasts[k].a" (or .b) and the sweep file.
+std::vector<ResolvedContrast> resolve_contrasts(const SweepPlan& plan);
+
+//! One side of a metric's comparison: the difference A - B, its interval and its equivalence test.
+struct PairedComparison {
+  double a = 0, b = 0, diff = 0;  //!< the two means and A - B
+  Interval ci{0, 0};              //!< two-sided interval of A - B at the contrast's confidence
+  std::optional<double> margin;   //!< the equivalence margin, when given
+  //! TOST p-values of H0: A - B <= -margin and H0: A - B >= margin (NaN without a margin).
+  double p_tost_lo = 0, p_tost_hi = 0;
+  //! "equivalent", "a_lower", "a_higher" or "inconclusive" (stats/equivalence.h); without a
+  //! margin only the last three, from the two-sided interval.
+  std::string verdict;
+};
+
+//! A contrast at one D0.
+struct ContrastRow {
+  double D0_mps2 = 0;
+  std::int64_t n = 0, n11 = 0, n10 = 0, n01 = 0, n00 = 0;  //!< joint counts of [collided]
+  double mcnemar_p = 1;
+  PairedComparison p, N, S;  //!< P, N (collisions), S (m/s)
+};
+
+//! Compares the records of the two sides sample by sample (equal lengths; throws
+//! std::invalid_argument otherwise).
+ContrastRow compare_samples(const std::vector<SampleRecord>& a, const std::vector<SampleRecord>& b,
+                            const ContrastSpec& spec, double D0_mps2);
+
+//! The columns of contrasts.csv.
+std::vector<std::string> contrast_table_columns();
+
+//! Rows of contrasts.csv for one contrast.
+void add_contrast_rows(CsvTable& table, const SweepPlan& plan, const ResolvedContrast& c,
+                       const std::vector<ContrastRow>& rows);
+
+//! What write_contrasts did: its JSON for summary.json (per contrast the jobs, the file, or an
+//! error) and whether every contrast was written.
+struct ContrastOutput {
+  nlohmann::json summary = nlohmann::json::array();
+  bool complete = true;
+  std::optional<std::filesystem::path> csv;  //!< contrasts.csv, when any contrast was written
+};
+
+//! Computes every contrast of the plan whose two jobs are among `records` from the per-sample
+//! records in the store, over the samples both have at each D0 (for a precision target the
+//! smaller n), and writes layout.sweep_dir()/contrasts.csv. A contrast whose job failed or whose
+//! records cannot be read is logged as an error naming it and what is missing, and skipped.
+ContrastOutput write_contrasts(const SweepPlan& plan, const std::vector<JobRecord>& records,
+                               const ResultLayout& layout);
+
+}  // namespace platoon

@@ -1,0 +1,127 @@
+#include "sweep/contrast_spec.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "io/json_fields.h"
+#include "model/validate.h"
+
+namespace platoon {
+
+namespace {
+
+bool valid_contrast_name(const std::string& s) {
+  if (s.empty() || s.size() > 100 || s[0] == '.' || s[0] == '-') return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+  });
+}
+
+nlohmann::json read_selector(const JsonObjectReader& in, const std::string& key,
+                             const std::vector<std::string>& known) {
+  const std::string f = in.field(key);
+  if (!in.has(key))
+    throw FieldError(f, in.where(),
+                     fmt::format("{} is missing: expected {{field: value, ...}} selecting one job "
+                                 "(e.g. {{\"r\": 2, \"d\": 4}})",
+                                 f));
+  const nlohmann::json& v = in.at(key);
+  if (!v.is_object() || v.empty())
+    throw FieldError(f, in.where(),
+                     fmt::format("{} = {}: expected a non-empty object {{field: value, ...}} "
+                                 "selecting one job",
+                                 f, json_excerpt(v)));
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    if (it.key() == "D0")
+      throw FieldError(f + ".D0", in.where(),
+                       fmt::format("{}.D0: a contrast compares every D0 of its two jobs; select "
+                                   "the jobs by other fields",
+                                   f));
+    if (std::find(known.begin(), known.end(), it.key()) == known.end())
+      throw FieldError(f + "." + it.key(), in.where(),
+                       fmt::format("{}: \"{}\" is not a field of the experiment (did you mean "
+                                   "\"{}\"?)",
+                                   f, it.key(), nearest_key(it.key(), known)));
+  }
+  return v;
+}
+
+std::optional<double> read_margin(const JsonObjectReader& in, const std::string& key) {
+  if (!in.has(key)) return std::nullopt;
+  const double m = json_number(in.at(key), in.where(), in.field(key));
+  if (!(m > 0 && std::isfinite(m)))
+    throw FieldError(in.field(key), in.where(),
+                     fmt::format("{} = {} is not allowed: an equivalence margin must be > 0 and "
+                                 "finite (in the metric's unit)",
+                                 in.field(key), json_excerpt(in.at(key))));
+  return m;
+}
+
+}  // namespace
+
+std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const std::string& where,
+                                              const std::vector<std::string>& known_paths) {
+  if (!list.is_array())
+    throw FieldError("contrasts", where,
+                     fmt::format("contrasts = {} has the wrong type ({}): expected a list [...]",
+                                 json_excerpt(list), json_type_phrase(list)));
+  std::vector<ContrastSpec> out;
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ContrastSpec c;
+    c.origin = fmt::format("contrasts[{}]", k);
+    JsonObjectReader in(list[k], where, c.origin);
+    in.reject_unknown({"name", "a", "b", "margin", "confidence"});
+    if (!in.has("name"))
+      throw FieldError(in.field("name"), where,
+                       fmt::format("{}.name is missing: expected the contrast's name", c.origin));
+    in.read("name", c.name);
+    if (!valid_contrast_name(c.name))
+      throw FieldError(in.field("name"), where,
+                       fmt::format("{}.name = \"{}\" is not allowed: expected letters, digits, "
+                                   "'_', '-' and '.' (it names figures/contrast_<name>)",
+                                   c.origin, c.name));
+    if (!names.insert(c.name).second)
+      throw FieldError(
+          in.field("name"), where,
+          fmt::format("{}.name = \"{}\" is used by an earlier contrast", c.origin, c.name));
+    c.a = read_selector(in, "a", known_paths);
+    c.b = read_selector(in, "b", known_paths);
+    if (in.has("margin")) {
+      JsonObjectReader m(in.at("margin"), where, in.field("margin"));
+      m.reject_unknown({"p_collision", "expected_collisions", "severity"});
+      c.margin.p_collision = read_margin(m, "p_collision");
+      c.margin.expected_collisions = read_margin(m, "expected_collisions");
+      c.margin.severity = read_margin(m, "severity");
+      if (c.margin.p_collision && *c.margin.p_collision >= 1)
+        throw FieldError(m.field("p_collision"), where,
+                         fmt::format("{} = {} is not allowed: a margin of P must be below 1",
+                                     m.field("p_collision"), *c.margin.p_collision));
+    }
+    if (in.has("confidence")) {
+      c.confidence = json_number(in.at("confidence"), where, in.field("confidence"));
+      if (!(c.confidence >= 0.5 && c.confidence < 1))
+        throw FieldError(in.field("confidence"), where,
+                         fmt::format("{} = {} is not allowed: expected a confidence in [0.5, 1) "
+                                     "(the equivalence test runs at 1 - 2 (1 - confidence))",
+                                     in.field("confidence"), c.confidence));
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+nlohmann::json contrast_to_json(const ContrastSpec& c) {
+  nlohmann::json margin = nlohmann::json::object();
+  if (c.margin.p_collision) margin["p_collision"] = *c.margin.p_collision;
+  if (c.margin.expected_collisions) margin["expected_collisions"] = *c.margin.expected_collisions;
+  if (c.margin.severity) margin["severity"] = *c.margin.severity;
+  return {
+      {"name", c.name}, {"a", c.a}, {"b", c.b}, {"margin", margin}, {"confidence", c.confidence}};
+}
+
+}  // namespace platoon

@@ -1,0 +1,46 @@
+#pragma once
+//! A precision target, as a sweep file's "precision" key or `platoon run --halfwidth` states it:
+//! sample each (job, D0) block by block until the anytime-valid confidence sequence of one metric
+//! is at most `halfwidth` wide on each side, or `max_samples` are in (precision_target.h).
+//!
+//!   "precision": {"metric": "p_collision", "halfwidth": 0.01, "confidence": 0.95,
+//!                 "max_samples": 100000}
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace platoon {
+
+//! The metric whose interval a precision target narrows.
+enum class PrecisionMetric { p_collision, expected_collisions, severity };
+
+//! "p_collision", "expected_collisions", "severity", in the enum's order (the table's column
+//! names).
+const std::vector<std::string>& precision_metric_names();
+
+struct PrecisionSpec {
+  PrecisionMetric metric = PrecisionMetric::p_collision;
+  double halfwidth = 0.01;  //!< in the metric's unit (1, collisions, m/s); > 0
+  double confidence = 0.95;
+  std::int64_t max_samples = 100000;  //!< cap on n per (job, D0), 1..2^40
+};
+
+//! "p_collision" etc.
+const std::string& precision_metric_name(PrecisionMetric m);
+
+//! Checks a target (halfwidth > 0 and finite, below 0.5 for p_collision; confidence in (0, 1);
+//! max_samples in 1..2^40); throws FieldError naming `field_prefix` + ".halfwidth" etc. and
+//! `where`.
+void check_precision(const PrecisionSpec& p, const std::string& where,
+                     const std::string& field_prefix);
+
+//! Reads a sweep's "precision" object (keys metric, halfwidth, confidence, max_samples; halfwidth
+//! required); throws FieldError naming "precision.<key>" and `where`.
+PrecisionSpec precision_from_json(const nlohmann::json& j, const std::string& where);
+
+//! The target as JSON (for summary.json and result files).
+nlohmann::json precision_to_json(const PrecisionSpec& p);
+
+}  // namespace platoon

@@ -1,0 +1,204 @@
+// Paired contrasts: joint counts from the cached per-sample records equal those counted sample by
+// sample through the scalar reference, the edges P = 0 and 1 stay sensible, and contrasts that do
+// not select exactly one job each (or pair jobs that do not share samples) are refused.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/pmf.h"
+#include "kernel/reference.h"
+#include "model/validate.h"
+#include "sweep/block_store.h"
+#include "sweep/contrast.h"
+#include "sweep/job_assembly.h"
+#include "sweep/sweep_plan.h"
+#include "sweep/sweep_runner.h"
+#include "sweep/sweep_spec.h"
+#include "sweep_test_util.h"
+
+using namespace platoon;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+json two_jobs(std::int64_t samples) {
+  json j = json::parse(R"({"name": "pairs",
+    "base": {"coordination": "cacc", "followers": 4, "T": 6, "h": 0.02, "d": 2},
+    "axes": [{"field": "r", "values": [1, 2]}, {"field": "D0", "values": [6.25, 9.25]}],
+    "contrasts": [{"name": "r2_vs_r1", "a": {"r": 2}, "b": {"r": 1},
+                   "margin": {"p_collision": 0.1, "expected_collisions": 0.5}}],
+    "seed": 3})");
+  j["samples"] = samples;
+  return j;
+}
+
+SampleRecord record(int collisions, double severity_mps) {
+  return {collisions, static_cast<std::int64_t>(ExactSum::fixed(severity_mps))};
+}
+
+}  // namespace
+
+TEST_CASE("contrast joint counts equal the scalar reference's, sample by sample",
+          "[sweep][contrast]") {
+  sweep_test::TempDir dir("contrast-ref");
+  const std::int64_t n = 700;  // two blocks, the second partial
+  const SweepPlan plan = plan_sweep(sweep_from_json(two_jobs(n), "pairs.json"));
+  SweepRunOptions o;
+  o.results_dir = dir.path();
+  o.threads = 2;
+  const SweepRunSummary run = run_sweep(plan, o);
+  REQUIRE(run.records.size() == 2);
+  const std::vector<ResolvedContrast> cs = resolve_contrasts(plan);
+  REQUIRE(cs.size() == 1);
+  const SweepJob& a = plan.jobs[cs[0].a];
+  const SweepJob& b = plan.jobs[cs[0].b];
+  CHECK(a.experiment.scenario.r == 2);
+  CHECK(b.experiment.scenario.r == 1);
+  const BlockStore store = BlockStore::of_results(dir.path());
+  std::int64_t discordant = 0;
+  for (std::size_t p = 0; p < a.experiment.D0_mps2.size(); ++p) {
+    const double D0 = a.experiment.D0_mps2[p];
+    const ContrastRow row = compare_samples(load_sample_records(store, a, p, n),
+                                            load_sample_records(store, b, p, n), cs[0].spec, D0);
+    std::int64_t n11 = 0, n10 = 0, n01 = 0, n00 = 0, na = 0, nb = 0;
+    const Pmf pa(a.experiment.scenario.decel), pb(b.experiment.scenario.decel);
+    for (std::int64_t i = 0; i < n; ++i) {
+      const SampleOutcome ra = reference_sample(a.experiment.scenario, pa, D0, a.experiment.seed,
+                                                static_cast<std::uint64_t>(i));
+      const SampleOutcome rb = reference_sample(b.experiment.scenario, pb, D0, b.experiment.seed,
+                                                static_cast<std::uint64_t>(i));
+      const bool ca = ra.collisions() > 0, cb = rb.collisions() > 0;
+      (ca ? (cb ? n11 : n10) : (cb ? n01 : n00)) += 1;
+      na += ra.collisions();
+      nb += rb.collisions();
+    }
+    CHECK(row.n == n);
+    CHECK(row.n11 == n11);
+    CHECK(row.n10 == n10);
+    CHECK(row.n01 == n01);
+    CHECK(row.n00 == n00);
+    CHECK(row.N.a == Approx(static_cast<double>(na) / n).epsilon(1e-15));
+    CHECK(row.N.b == Approx(static_cast<double>(nb) / n).epsilon(1e-15));
+    CHECK(row.p.diff == Approx(static_cast<double>(n10 - n01) / n).margin(1e-15));
+    CHECK(row.p.ci.contains(row.p.diff));
+    discordant += n10 + n01;
+  }
+  CHECK(discordant > 0);  // the two jobs differ somewhere, so the counts were put to the test
+
+  // The same through the sweep's outputs: contrasts.csv and summary's echo.
+  fs::create_directories(dir.path() / "pairs");
+  const ContrastOutput written =
+      write_contrasts(plan, run.records, ResultLayout{dir.path(), "pairs"});
+  REQUIRE(written.csv);
+  CHECK(written.complete);
+  const std::string csv = sweep_test::read_file(*written.csv);
+  CHECK(csv.rfind("contrast,a_label,b_label,a_job_id,b_job_id,D0,n,n11,n10,n01,n00", 0) == 0);
+  CHECK(written.summary.at(0).at("a_job").at("id") == a.id);
+}
+
+TEST_CASE("a contrast at P = 0 or 1 on both sides stays sensible", "[sweep][contrast]") {
+  ContrastSpec spec;
+  spec.name = "edge";
+  spec.margin.p_collision = 0.05;
+  spec.margin.expected_collisions = 0.25;
+  spec.margin.severity = 0.5;
+  for (const bool all : {false, true}) {
+    const std::vector<SampleRecord> recs(2000, all ? record(2, 3.5) : record(0, 0.0));
+    const ContrastRow row = compare_samples(recs, recs, spec, 7.25);
+    CHECK(row.n11 == (all ? 2000 : 0));
+    CHECK(row.n00 == (all ? 0 : 2000));
+    CHECK(row.mcnemar_p == 1.0);
+    for (const PairedComparison* m : {&row.p, &row.N, &row.S}) {
+      CHECK(std::isfinite(m->ci.lo));
+      CHECK(std::isfinite(m->ci.hi));
+      CHECK(m->ci.contains(0.0));
+      CHECK(m->diff == 0.0);
+      CHECK(m->verdict == "equivalent");  // identical outcomes, n = 2000: inside any margin
+      CHECK(m->p_tost_lo < 0.05);
+      CHECK(m->p_tost_hi < 0.05);
+    }
+    CHECK(row.p.ci.hi < 0.01);  // Newcombe's interval stays narrow around 0, unlike no interval
+  }
+  // Without margins the verdict can only say whether a difference is shown.
+  ContrastSpec bare;
+  bare.name = "bare";
+  const std::vector<SampleRecord> none(500, record(0, 0.0)), all(500, record(1, 2.0));
+  const ContrastRow same = compare_samples(none, none, bare, 5);
+  CHECK(same.p.verdict == "inconclusive");
+  CHECK(std::isnan(same.p.p_tost_lo));
+  const ContrastRow apart = compare_samples(none, all, bare, 5);
+  CHECK(apart.p.verdict == "a_lower");
+  CHECK(apart.p.diff == -1.0);
+  CHECK(apart.p.ci.lo >= -1.0);
+  CHECK(apart.mcnemar_p < 1e-100);
+  CHECK(apart.S.diff == Approx(-2.0));
+}
+
+TEST_CASE("TOST p-values agree with the verdict", "[sweep][contrast]") {
+  ContrastSpec spec;
+  spec.name = "tost";
+  spec.margin.p_collision = 0.05;
+  // 1000 samples, A collides in 30 more than B: p_diff = 0.03, near the margin.
+  std::vector<SampleRecord> a(1000, record(0, 0)), b(1000, record(0, 0));
+  for (int i = 0; i < 200; ++i) a[i] = b[i] = record(1, 1.0);
+  for (int i = 200; i < 240; ++i) a[i] = record(1, 1.0);
+  for (int i = 240; i < 250; ++i) b[i] = record(1, 1.0);
+  const ContrastRow row = compare_samples(a, b, spec, 6);
+  CHECK(row.p.diff == Approx(0.03));
+  const bool tost_rejects = std::max(row.p.p_tost_lo, row.p.p_tost_hi) < 0.05;
+  CHECK(tost_rejects == (row.p.verdict == "equivalent"));
+  CHECK(row.p.p_tost_lo < row.p.p_tost_hi);  // the difference is positive: the upper test is hard
+}
+
+TEST_CASE("contrasts that do not select one job each, or jobs without shared samples, are refused",
+          "[sweep][contrast]") {
+  const auto refused = [](json j, const std::string& field, const std::string& words) {
+    const SweepPlan plan = plan_sweep(sweep_from_json(j, "bad.json"));
+    try {
+      resolve_contrasts(plan);
+      FAIL("accepted");
+    } catch (const FieldError& e) {
+      CHECK(e.field() == field);
+      CHECK_THAT(e.what(), Catch::Contains(words));
+      CHECK_THAT(e.what(), Catch::Contains("bad.json"));
+    }
+  };
+  json none = two_jobs(100);
+  none["contrasts"][0]["a"] = {{"r", 3}};
+  refused(none, "contrasts[0].a", "matches none");
+  json several = two_jobs(100);
+  several["contrasts"][0]["b"] = {{"d", 2}};
+  refused(several, "contrasts[0].b", "matches 2 jobs");
+  json same = two_jobs(100);
+  same["contrasts"][0]["b"] = {{"r", 2}};
+  refused(same, "contrasts[0].b", "the same job");
+  json seeds = two_jobs(100);
+  seeds["groups"] = json::parse(R"([{"fields": ["seed", "d"], "values": [[3, 2], [4, 3]]}])");
+  seeds["contrasts"][0]["a"] = {{"r", 2}, {"seed", 3}};
+  seeds["contrasts"][0]["b"] = {{"r", 1}, {"seed", 4}};
+  refused(seeds, "contrasts[0].b", "differ in seed");
+
+  // Malformed contrasts fail when the file is read.
+  const auto bad_file = [](json j, const std::string& field) {
+    try {
+      sweep_from_json(j, "bad.json");
+      FAIL("accepted");
+    } catch (const FieldError& e) {
+      CHECK(e.field() == field);
+    }
+  };
+  json unknown = two_jobs(100);
+  unknown["contrasts"][0]["a"] = {{"rr", 2}};
+  bad_file(unknown, "contrasts[0].a.rr");
+  json margin = two_jobs(100);
+  margin["contrasts"][0]["margin"]["p_collision"] = -0.1;
+  bad_file(margin, "contrasts[0].margin.p_collision");
+  json dup = two_jobs(100);
+  dup["contrasts"].push_back(dup["contrasts"][0]);
+  bad_file(dup, "contrasts[1].name");
+  json extra = two_jobs(100);
+  extra["contrasts"][0]["colour"] = "red";
+  bad_file(extra, "contrasts[0].colour");
+}
