@@ -123,7 +123,10 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
   for (bool first = true;; first = false) {
     const std::size_t tasks = work.plan_round();
     if (first) {
-      log_work_plan(plan, selected.size(), work, options.force);
+      log_work_plan(plan, selected.size(), work, options.force,
+                    plan.spec.precision ? "; a precision target: the first block of each point, "
+                                          "more follow until each is precise enough"
+                                        : "");
       if (options.progress) options.progress->begin(tasks, work.queued().samples);
     }
     if (tasks == 0) break;

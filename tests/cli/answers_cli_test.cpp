@@ -3,6 +3,8 @@
 // `platoon run --halfwidth` stops each D0 at the same n whatever --threads; a sweep with contrasts
 // writes contrasts.csv, echoes them in summary.json and draws their figure.
 
+#include <stdlib.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +59,8 @@ TEST_CASE("sweep: a contrast that selects no job or several exits 2 naming it, w
 TEST_CASE("sweep: contrasts.csv, the summary's echo and the contrast figure", "[cli][contrast]") {
   platoon::test::TempDir dir("answers-good");
   write(dir.path / "pairs.json", small_sweep());
+  // The sweep file lies outside the repository: the figure scripts are found through this.
+  ::setenv("PLATOON_SOURCE_DIR", PLATOON_SOURCE_DIR, 1);
   std::string out, err;
   REQUIRE(run_platoon(dir.path, "sweep pairs.json --results res", out, err) == 0);
   const fs::path s = dir.path / "res" / "pairs";

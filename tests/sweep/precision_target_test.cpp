@@ -47,16 +47,16 @@ TEST_CASE("a precision target asks for one block at a time until the sequence is
   Experiment e;
   e.scenario.followers = 4;
   PrecisionSpec t;
-  t.halfwidth = 0.05;
+  t.halfwidth = 0.02;  // the sequence at P = 1/2 needs some 6000 samples for it
   t.max_samples = 1200;
   CHECK(precision_samples_wanted(t, e, 6, 0, {}) == 500);
-  BlockSums half;  // P = 1/2 in one block: the sequence is wider than 0.05
+  BlockSums half;  // P = 1/2 in one block: the sequence is wider than 0.02
   half.samples = 500;
   half.collided = 250;
   CHECK(precision_samples_wanted(t, e, 6, 500, {half}) == 1000);
   CHECK(precision_samples_wanted(t, e, 6, 1000, {half, half}) == 1200);        // capped
   CHECK(precision_samples_wanted(t, e, 6, 1200, {half, half, half}) == 1200);  // closed
-  BlockSums none;  // P = 0 in 500 samples: the sequence is [0, ~0.01]
+  BlockSums none;  // P = 0 in 500 samples: the sequence is [0, ~0.016]
   none.samples = 500;
   CHECK(precision_samples_wanted(t, e, 6, 500, {none}) == 500);
   const PrecisionPoint p = precision_point(t, e, 6, {none});
