@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Copies the small outputs of finished sweeps (table, comparison, summary, PNG figures) from
+# Copies the small outputs of finished sweeps (table with its dictionary and provenance,
+# comparison, contrasts, PNG figures) from
 # results/<sweep>/ to results/published/<sweep>/, the committed reproduction the README points to.
 # Usage: scripts/publish_results.sh SWEEP... (default: paper_table1 paper_fig5-13 paper_fig14-15)
 set -euo pipefail
@@ -16,7 +17,7 @@ for s in "${sweeps[@]}"; do
   rm -rf "$dst"
   mkdir -p "$dst/figures"
   cp "$src/table.csv" "$dst/"
-  for f in comparison.md comparison.csv; do
+  for f in table.columns.json table.provenance.json comparison.md comparison.csv contrasts.csv; do
     [ -f "$src/$f" ] && cp "$src/$f" "$dst/"
   done
   cp "$src"/figures/*.png "$dst/figures/" 2>/dev/null || true

@@ -31,8 +31,19 @@ std::vector<std::string> sweep_table_columns(int links);
 //! The number of link_collisions_<l> columns of a sweep's table: its largest platoon's followers.
 int sweep_link_columns(const SweepPlan& plan);
 
+//! The columns a precision target adds to the table: the metric and half-width asked for, the n
+//! used, the confidence sequence at it, the fixed-n interval (Wilson, normal) at it and what
+//! stopped the point ("halfwidth" or "max_samples").
+std::vector<std::string> precision_table_columns();
+
+//! summary.json's "precision": the target, per (job, D0) the n used and the intervals, the
+//! samples used in all and (for P) the fixed n that would guarantee the target everywhere; logs
+//! the n each point took.
+nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRecord>& records);
+
 //! The tidy table of the records (plan order, then the experiment's D0 order), every column of
-//! sweep_table_columns(sweep_link_columns(plan)), the empty ones included.
+//! sweep_table_columns(sweep_link_columns(plan)), the empty ones included; with a precision
+//! target, precision_table_columns() at the end.
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records);
 
 //! The unit and meaning of a column of sweep_table, for the data dictionary; throws

@@ -10,6 +10,8 @@
 //!    "figures": [{"name": "P_by_d", "x": "D0", "y": "p_collision", "color": "r", "facet": "d"}]}
 //!
 //! "samples" is a whole number in 1..2^40, "seed" one in 0..2^64 - 1 (both override the base's).
+//! Optional "contrasts" (contrast_spec.h) and "precision" (precision_spec.h; it replaces
+//! "samples": n is then chosen per (job, D0) up to precision.max_samples).
 //! n is the same for every job: an axis or group over "samples" is an error (see cache_layout.h).
 //!
 //! Fields are dotted paths into the experiment ("pmf.sigma", "options.integrator"). D0 is special:
@@ -24,7 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "sweep/contrast_spec.h"
 #include "sweep/figure_spec.h"
+#include "sweep/precision_spec.h"
 
 namespace platoon {
 
@@ -51,6 +55,12 @@ struct SweepSpec {
   std::vector<std::string> outputs;
   std::vector<FigureSpec> figures;  //!< the "figures" list (sweep/figure_spec.h)
   nlohmann::json source;            //!< the file's JSON as written, echoed in summary.json
+  //! "contrasts": paired comparisons of two jobs each (contrast_spec.h), resolved against the
+  //! plan by resolve_contrasts (contrast.h).
+  std::vector<ContrastSpec> contrasts;
+  //! "precision": sample each (job, D0) until a target half-width (precision_target.h); then
+  //! the sweep's n is precision.max_samples, a cap.
+  std::optional<PrecisionSpec> precision;
 
   //! Whether an output was asked for.
   bool wants(const std::string& output) const;
