@@ -220,15 +220,17 @@ void BatchKernel::init_informed(std::uint64_t first, int count) {
     rows.sample_hi[j] = static_cast<std::uint32_t>(sample >> 32) & 0xffu;
   }
   // The steady past (model/information_channel.h): message m < 0 of vehicle i was sent at step
-  // m B with x = x_i(0) + v0 (m B h), v = v0, a = 0. The ring holds m = -C .. -1 (C slots), each
-  // link the newest that arrived before step 0, m = floor((-1 - L) / B) = -C.
+  // m B with x = x_i(0) + v0 (m B h), v = v0, a = 0. The ring holds m = -S .. -1 (its S slots,
+  // kernel/informed_config.cpp), each link the newest that arrived before step 0,
+  // m = floor((-1 - L) / B) = -C.
   const std::int64_t B = info.beacon_steps;
   const std::int64_t C = info.latency_steps / B + 1;
+  const std::int64_t S = info.ring_slots;
   const auto past = [&](int i, std::int64_t m) {
     return -i * gap0_m_ + v0_mps_ * (static_cast<double>(m * B) * h);
   };
-  for (std::int64_t m = -C; m < 0 && info.ring_slots > 0; ++m) {
-    const std::int64_t slot = m + C;  // m mod C for m in -C .. -1
+  for (std::int64_t m = -S; m < 0; ++m) {
+    const std::int64_t slot = m + S;  // m mod S for m in -S .. -1
     for (int i = 0; i <= N; ++i) {
       const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + i) * L;
       std::fill_n(rows.ring_x.begin() + at, L, past(i, m));

@@ -27,10 +27,13 @@ InformedConfig InformedConfig::make(const Scenario& s, std::uint64_t seed) {
     c.feed = Feed::delayed;
   else
     c.feed = Feed::direct;
-  // A ring holds the messages a sender still has in flight: floor(L / B) + 1 of them. The lossy
-  // feed without latency reads a message from its sender's current state, at the step it is sent.
+  // A ring holds the messages a sender still has in flight: at step k the one in use, sent at
+  // beacon floor((k - L) / B), up to the newest, floor(k / B): ceil(L / B) + 1 of them (when B
+  // does not divide L, the message of the last beacon is in flight beside the one in use). The
+  // lossy feed without latency reads a message from its sender's current state, at the step it
+  // is sent.
   const bool ring = c.feed == Feed::delayed || (c.feed == Feed::lossy && c.latency_steps > 0);
-  c.ring_slots = ring ? c.latency_steps / c.beacon_steps + 1 : 0;
+  c.ring_slots = ring ? (c.latency_steps + c.beacon_steps - 1) / c.beacon_steps + 1 : 0;
   c.key0 = static_cast<std::uint32_t>(seed);
   c.key1 = static_cast<std::uint32_t>(seed >> 32);
   return c;

@@ -31,7 +31,7 @@ struct InformedConfig {
   bool mixed = false;  //!< some follower may be unconnected
   double gap_noise_m = 0, rel_speed_noise_mps = 0;
   std::int64_t beacon_steps = 1, latency_steps = 0;
-  std::int64_t ring_slots = 0;  //!< messages kept per sender: floor(L / B) + 1, 0 without a ring
+  std::int64_t ring_slots = 0;  //!< messages kept per sender: ceil(L / B) + 1, 0 without a ring
   std::int64_t max_age_steps = 0;
   bool degrade = false;    //!< on_loss degrade
   bool kinematic = false;  //!< compensation kinematic

@@ -58,6 +58,22 @@ std::vector<Mode> informed_modes() {
   });
   add("beacon 0.1", [](Scenario& s) { s.comms.beacon_s = 0.1; });
   add("latency 0.05", [](Scenario& s) { s.comms.latency_s = 0.05; });
+  // Latencies that are not a multiple of the beacon period: messages of several beacons are in
+  // flight at once (L < B: the one sent at the last beacon and the one before it).
+  add("beacon 0.1 latency 0.05", [](Scenario& s) {
+    s.comms.beacon_s = 0.1;
+    s.comms.latency_s = 0.05;
+  });
+  add("beacon 0.1 latency 0.15", [](Scenario& s) {
+    s.comms.beacon_s = 0.1;
+    s.comms.latency_s = 0.15;
+  });
+  add("beacon 0.03 latency 0.07 bernoulli 0.2", [](Scenario& s) {
+    s.comms.beacon_s = 0.03;
+    s.comms.latency_s = 0.07;
+    s.comms.loss = LossModel::bernoulli;
+    s.comms.loss_p = 0.2;
+  });
   add("beacon 0.05 latency 0.12 degrade 0.1 kinematic", [](Scenario& s) {
     s.comms.beacon_s = 0.05;
     s.comms.latency_s = 0.12;

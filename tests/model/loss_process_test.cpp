@@ -70,7 +70,8 @@ TEST_CASE("gilbert_elliott: loss rate and mean burst length", "[loss]") {
   CHECK(c.mean_loss() == Approx(1.0 / 6));
   // Burst lengths are geometric with mean 1/p_bg and variance (1 - p_bg)/p_bg^2.
   const double burst = static_cast<double>(burst_messages) / static_cast<double>(bursts);
-  CHECK(std::abs(burst - 1 / c.p_bg) < 4 * std::sqrt((1 - c.p_bg) / (c.p_bg * c.p_bg) / static_cast<double>(bursts)));
+  CHECK(std::abs(burst - 1 / c.p_bg) <
+        4 * std::sqrt((1 - c.p_bg) / (c.p_bg * c.p_bg) / static_cast<double>(bursts)));
 }
 
 TEST_CASE("gilbert_elliott: losses are monotone in e_bad given the chain", "[loss]") {
@@ -111,11 +112,11 @@ TEST_CASE("loss draws depend on the link and the message, not only the sample", 
 namespace {
 
 struct Measured {
-  double rate = 0, rate_se = 0;      //!< the fraction lost, and its se from the links' spread
-  double burst = 0;                  //!< the mean length of the runs of losses (whole runs only)
-  std::int64_t bursts = 0;           //!< how many runs were measured
-  double bad_fraction = 0;           //!< Gilbert-Elliott: the fraction of messages sent in Bad
-  double bad_sojourn = 0;            //!< Gilbert-Elliott: the mean length of the runs in Bad
+  double rate = 0, rate_se = 0;  //!< the fraction lost, and its se from the links' spread
+  double burst = 0;              //!< the mean length of the runs of losses (whole runs only)
+  std::int64_t bursts = 0;       //!< how many runs were measured
+  double bad_fraction = 0;       //!< Gilbert-Elliott: the fraction of messages sent in Bad
+  double bad_sojourn = 0;        //!< Gilbert-Elliott: the mean length of the runs in Bad
   std::int64_t sojourns = 0;
 };
 
