@@ -1,0 +1,85 @@
+// Reduction: with every extension of the information model at its default, the kernel gives the
+// published reproduction's numbers (results/published/paper_fig5-13/table.csv, committed with the
+// repository) to the last bit: P, N, S and S | collision of every row at d = 4 m, r = 1, 2, 3.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "kernel/simulate.h"
+#include "stats/metrics.h"
+
+using namespace platoon;
+
+namespace {
+
+//! The published table as rows of column -> text (the file has no quoted cells).
+std::vector<std::map<std::string, std::string>> read_table(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::map<std::string, std::string> row;
+    for (const std::string& h : header) {
+      if (!std::getline(ss, cell, ',')) cell.clear();
+      row[h] = cell;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number(const std::string& text) {
+  return std::strtod(text.c_str(), nullptr);
+}
+
+}  // namespace
+
+TEST_CASE("defaults reproduce the published Figs. 5-13 table bit for bit (d = 4)",
+          "[kernel][published]") {
+  const auto rows =
+      read_table(std::string(PLATOON_SOURCE_DIR) + "/results/published/paper_fig5-13/table.csv");
+  for (int r = 1; r <= 3; ++r) {
+    Experiment e;  // every field at its default: the paper's scenario, d = 6, r = 1
+    e.scenario.d_m = 4;
+    e.scenario.r = r;
+    e.samples = 2000;
+    e.seed = 1;
+    e.D0_mps2.clear();  // the table's D0 values, in its order
+    std::vector<const std::map<std::string, std::string>*> mine;
+    for (const auto& row : rows)
+      if (number(row.at("d")) == 4 && number(row.at("r")) == r) {
+        e.D0_mps2.push_back(number(row.at("D0")));
+        mine.push_back(&row);
+      }
+    REQUIRE(mine.size() == 11);
+    const std::vector<Tally> tallies = simulate(e);
+    REQUIRE(tallies.size() == mine.size());
+    int colliding = 0;
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      const auto& row = *mine[k];
+      const Metrics m = summarize(tallies[k]);
+      INFO("r = " << r << " D0 = " << row.at("D0"));
+      CHECK(m.colliding_samples == std::stoll(row.at("colliding_samples")));
+      CHECK(m.p_collision.mean == number(row.at("p_collision")));
+      CHECK(m.expected_collisions.mean == number(row.at("expected_collisions")));
+      CHECK(m.severity.mean == number(row.at("severity")));
+      CHECK(m.severity_given_collision.mean == number(row.at("severity_given_collision")));
+      colliding += static_cast<int>(m.colliding_samples);
+    }
+    CHECK(colliding > 0);
+  }
+}
