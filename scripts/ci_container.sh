@@ -271,7 +271,9 @@ at = [new_head.index(c) for c in head]
 bad = [(i, c) for i, (a, b) in enumerate(zip(published[1:], ours[1:]), 1)
        for c, j in zip(head, at) if len(a) != len(head) or a[head.index(c)] != b[j]]
 if bad:
-    print(f"  {len(bad)} values differ, first: row {bad[0][0]} column {bad[0][1]}", file=sys.stderr)
+    columns = sorted({c for _, c in bad})
+    print(f"  {len(bad)} values differ (first: row {bad[0][0]} column {bad[0][1]}), in the columns "
+          + ", ".join(columns) + ": the published table is stale, regenerate it", file=sys.stderr)
     sys.exit(1)
 print(f"  same values in all {len(head)} published columns ({len(new_head) - len(head)} columns are newer: "
       + ", ".join(c for c in new_head if c not in head) + ")", file=sys.stderr)
