@@ -19,7 +19,8 @@ results/<sweep>/figures/:
                      D0; past six jobs one panel per value of the slower fields (metrics_P_2, ...
                      when more than nine panels)
   (always)           distributions_1, ...: per job (six a page) the histograms of the collision
-                     times and impact speeds, a line per D0
+                     times and impact speeds, a line per D0; at most four pages (the first 24
+                     jobs; table.csv's quantile columns hold every job)
   "figures"          <name>: the sweep's own line figures and maps (docs/SWEEPS.md)
 
 Every figure states n, the seed, the intervals drawn (95% Wilson for P, 95% normal for N and S) and
@@ -60,6 +61,8 @@ PAPER_D = [2, 4, 6]
 PAPER_GAINS = (0.92, 0.03)  # the paper's kv, kp
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">", "h", "p"]
 JOBS_PER_PAGE = 6
+# At most this many pages of distributions_* per sweep (the first jobs of the plan).
+MAX_DISTRIBUTION_PAGES = 4
 PANELS_PER_PAGE = 9
 
 
@@ -565,6 +568,13 @@ def distributions(ctx, jobs, out_dir, formats, written):
     cmap = plt.get_cmap("viridis")
     norm = matplotlib.colors.Normalize(vmin=min(D0s), vmax=max(D0s) if max(D0s) > min(D0s) else min(D0s) + 1)
     pages = [jobs[i:i + JOBS_PER_PAGE] for i in range(0, len(jobs), JOBS_PER_PAGE)]
+    if len(pages) > MAX_DISTRIBUTION_PAGES:
+        # A map of hundreds of jobs would give hundreds of pages: the first ones show the shapes,
+        # and the quantile columns of table.csv hold every job's distribution.
+        print("plot_figures: distributions of the first %d of %d jobs (the quantile columns of "
+              "table.csv hold every job)" % (MAX_DISTRIBUTION_PAGES * JOBS_PER_PAGE, len(jobs)),
+              file=sys.stderr)
+        pages = pages[:MAX_DISTRIBUTION_PAGES]
     for page_index, page in enumerate(pages):
         fig, axes = plt.subplots(len(page), 2, figsize=(10, 2.1 * len(page) + 0.6), squeeze=False)
         for row_index, s in enumerate(page):

@@ -20,6 +20,14 @@ for s in "${sweeps[@]}"; do
   for f in table.columns.json table.provenance.json comparison.md comparison.csv contrasts.csv; do
     [ -f "$src/$f" ] && cp "$src/$f" "$dst/"
   done
-  cp "$src"/figures/*.png "$dst/figures/" 2>/dev/null || true
+  # Every PNG but the continuation pages of the generic figures (metrics_P_2, distributions_2, ...:
+  # a gain map of 975 jobs has dozens), which `make sweep SWEEP=...` draws again in seconds.
+  for f in "$src"/figures/*.png; do
+    [ -e "$f" ] || continue
+    case $(basename "$f") in
+    metrics_*_[0-9].png | metrics_*_[0-9][0-9].png | distributions_[2-9].png | distributions_[0-9][0-9].png) ;;
+    *) cp "$f" "$dst/figures/" ;;
+    esac
+  done
   echo "published $dst" >&2
 done
