@@ -96,7 +96,7 @@ RUN missing=""; \
     && if ldd /usr/local/bin/platoon | grep 'not found'; then exit 1; fi \
     && dpkg-query -W -f='${Package} ${Version}\n' | sort >/usr/local/share/platoon/packages-runtime.txt
 COPY --from=builder /src/sweeps/ /opt/platoon/sweeps/
-COPY --from=builder /src/scripts/plot_figures.py /src/scripts/plot_fig4.py /opt/platoon/scripts/
+COPY --from=builder /src/scripts/plot_figures.py /src/scripts/plot_fig4.py /src/scripts/plot_contrasts.py /opt/platoon/scripts/
 # /results is open to every user (1777), so any --user can write there when nothing is mounted;
 # a bind mount brings the host folder's own owner and mode (it must be writable by that user).
 # HOME and matplotlib's cache go to /tmp, writable by anyone.

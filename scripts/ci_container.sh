@@ -253,6 +253,9 @@ check_run() {
   fi
   for f in "$published"/*; do
     [ -f "$f" ] || continue
+    # The provenance sidecar says when, where and by which build a table was made: it differs
+    # by design (the data files beside it are what must be identical).
+    [ "$(basename "$f")" = table.provenance.json ] && continue
     if cmp -s "$f" "$out/$sweep/$(basename "$f")"; then
       echo "ci_container.sh: $label: $(basename "$f") identical to $f" >&2
     elif python3 - "$f" "$out/$sweep/$(basename "$f")" <<'PY'
