@@ -31,9 +31,9 @@ note() { echo "[$CASE] $*"; }
 now_ns() { date +%s%N; }
 
 # A sweep of 30 short jobs (a few seconds in all), so a signal lands between and inside jobs.
-write_sweep() {  # file name samples
+write_sweep() {  # file name samples [T, default 20 s]
   cat >"$1" <<EOF
-{"name": "$2", "base": {"coordination": "cacc", "followers": 8, "T": 20, "h": 0.01, "D0": [6.25, 8.25]},
+{"name": "$2", "base": {"coordination": "cacc", "followers": 8, "T": ${4:-20}, "h": 0.01, "D0": [6.25, 8.25]},
  "axes": [{"field": "d", "values": [2, 3, 4, 5, 6]}, {"field": "r", "values": [1, 2, 3]},
           {"field": "seed", "values": [1, 2]}],
  "samples": $3, "seed": 1}
@@ -124,7 +124,7 @@ expect_plan() {  # log reused to_compute
 case "$CASE" in
 
 kill9_resume)
-  write_sweep faults.json faults 256
+  write_sweep faults.json faults 256 100
   reference_table faults.json
   "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 &
   pid=$!
@@ -150,7 +150,8 @@ kill9_resume)
 
 sigint | sigterm)
   if [ "$CASE" = sigint ]; then sig=INT rc_expected=130; else sig=TERM rc_expected=143; fi
-  write_sweep faults.json faults 256
+  # T = 100 s: with the r = 1 early exit the 20 s sweep could end before the signal (seen once).
+  write_sweep faults.json faults 256 100
   signal_mid_sweep faults.json res "$sig" "$rc_expected"
   kept=$(count_blocks res)
   [ "$kept" -ge 1 ] || fail "no finished block kept"
