@@ -15,8 +15,11 @@ JOBS=${JOBS:-2}
 #  - the flat-memory case: ASan's quarantine and shadow memory make RSS meaningless;
 #  - the kernel-vs-reference comparison in every mode and ISA: ~180 s under ASan on 2 cores, the
 #    long pole of the run; the kernels still run under ASan in the invariance, regression, sweep
-#    and fault tests. Run it with SANITIZE_EXCLUDE=faults/many_jobs_flat_memory.
-SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|kernel/kernel matches the reference sample by sample}
+#    and fault tests. The informed path's twin of it (every loss, latency, noise and lag mode,
+#    r = 1..4 against the scalar reference, 21 s in Release) is left out for the same reason;
+#    the informed kernel still runs under ASan in its hand cases and the simulate tests.
+#    Run them with SANITIZE_EXCLUDE=faults/many_jobs_flat_memory.
+SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|kernel/kernel matches the reference sample by sample|kernel/informed kernel matches the reference sample by sample}
 
 start=$(date +%s)
 reports="$root/$BUILD/sanitizer-reports"
