@@ -11,15 +11,16 @@ namespace platoon::cli {
 
 namespace fs = std::filesystem;
 
-int draw_sweep_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
+int run_sweep_script(const fs::path& sweep_file, const fs::path& sweep_dir, const char* script_path,
+                     const char* what) {
   auto log = spdlog::get(kLoggerName);
-  const auto script = find_source_file(sweep_file, "scripts/plot_figures.py");
+  const auto script = find_source_file(sweep_file, script_path);
   if (!script) {
-    log->warn("scripts/plot_figures.py not found (set PLATOON_SOURCE_DIR): no figures drawn");
+    log->warn("{} not found (set PLATOON_SOURCE_DIR): no {} drawn", script_path, what);
     return 0;
   }
   if (!fs::exists(kFigurePython)) {
-    log->warn("{} not found: no figures drawn (install python3-matplotlib)", kFigurePython);
+    log->warn("{} not found: no {} drawn (install python3-matplotlib)", kFigurePython, what);
     return 0;
   }
   // On SIGINT/SIGTERM the script is stopped at once (not waited for) and the sweep ends
@@ -31,8 +32,12 @@ int draw_sweep_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
                sweep_dir.string(), rc);
     return 1;
   }
-  log->info("figures in {}", (sweep_dir / "figures").string());
+  log->info("{} in {}", what, (sweep_dir / "figures").string());
   return 0;
+}
+
+int draw_sweep_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
+  return run_sweep_script(sweep_file, sweep_dir, "scripts/plot_figures.py", "figures");
 }
 
 }  // namespace platoon::cli

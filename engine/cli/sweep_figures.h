@@ -8,6 +8,13 @@ namespace platoon::cli {
 //! The interpreter with Debian's matplotlib (never the python3 first on PATH).
 inline constexpr const char* kFigurePython = "/usr/bin/python3";
 
+//! Runs `script` (a path inside the repository, e.g. "scripts/plot_figures.py") on
+//! results/<sweep>/, found from the sweep file's repository; `what` names its figures in the log.
+//! 0 when done or skipped with a warning (no script, no interpreter), 1 when the script failed;
+//! throws Cancelled when interrupted meanwhile (the script is stopped, not waited for).
+int run_sweep_script(const std::filesystem::path& sweep_file,
+                     const std::filesystem::path& sweep_dir, const char* script, const char* what);
+
 //! Runs the figure script on results/<sweep>/ (found from the sweep file's repository); 0 when
 //! done or skipped with a warning (no script, no interpreter), 1 when the script failed; throws
 //! Cancelled when interrupted meanwhile (the script is stopped, not waited for).

@@ -18,7 +18,8 @@ Interval metric_value_range(PrecisionMetric metric, const Experiment& e, double 
       return {0.0, static_cast<double>(std::max(1, e.scenario.followers))};
     case PrecisionMetric::severity: {
       double dmax = D0_mps2;
-      for (const double x : Pmf(e.scenario.decel).values()) dmax = std::max(dmax, x);
+      const Pmf pmf(e.scenario.decel);  // a named object: values() of a temporary would dangle
+      for (const double x : pmf.values()) dmax = std::max(dmax, x);
       const double vb = e.scenario.v0_mps + dmax * e.scenario.T_s;
       return {-2 * vb, 2 * vb};
     }
