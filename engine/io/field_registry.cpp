@@ -486,10 +486,8 @@ json check_field_value(const FieldSpec& f, const json& v, const std::string& whe
   return v;
 }
 
-std::string field_csv_cell(const FieldSpec& f, const Experiment& e) {
-  if (!f.is_present(e)) return "";
-  const json v = f.get(e);
-  switch (f.kind) {
+std::string field_value_cell(FieldKind kind, const json& v) {
+  switch (kind) {
     case FieldKind::number:
       return number_cell(v);
     case FieldKind::integer:
@@ -503,12 +501,16 @@ std::string field_csv_cell(const FieldSpec& f, const Experiment& e) {
     case FieldKind::integer_list: {
       std::string s;
       for (const auto& x : v)
-        s +=
-            (s.empty() ? "" : ";") + (f.kind == FieldKind::number_list ? number_cell(x) : x.dump());
+        s += (s.empty() ? "" : ";") + (kind == FieldKind::number_list ? number_cell(x) : x.dump());
       return s;
     }
   }
   return "";
+}
+
+std::string field_csv_cell(const FieldSpec& f, const Experiment& e) {
+  if (!f.is_present(e)) return "";
+  return field_value_cell(f.kind, f.get(e));
 }
 
 json field_docs() {

@@ -81,6 +81,8 @@ nlohmann::json check_field_value(const FieldSpec& f, const nlohmann::json& v,
 //! The field's value as a CSV cell: numbers in their shortest round-trip form, lists
 //! ';'-separated, booleans true/false; "" when the field is not present in this experiment.
 std::string field_csv_cell(const FieldSpec& f, const Experiment& e);
+//! A canonical JSON value of a field of this kind as a CSV cell (what field_csv_cell writes).
+std::string field_value_cell(FieldKind kind, const nlohmann::json& v);
 
 //! {key path: "unit - help"} for every input field: the "_doc" object of --dump-default.
 nlohmann::json field_docs();

@@ -54,30 +54,6 @@ const FieldSpec* field_of_column(const std::string& column) {
   return nullptr;
 }
 
-//! A canonical JSON value as table.csv writes it (as field_csv_cell does).
-std::string value_cell(FieldKind kind, const json& v) {
-  switch (kind) {
-    case FieldKind::number:
-      return CsvTable::number(v.get<double>());
-    case FieldKind::integer:
-    case FieldKind::unsigned_integer:
-      return v.dump();
-    case FieldKind::boolean:
-      return v.get<bool>() ? "true" : "false";
-    case FieldKind::choice:
-      return v.get<std::string>();
-    case FieldKind::number_list:
-    case FieldKind::integer_list: {
-      std::string s;
-      for (const auto& x : v)
-        s += (s.empty() ? "" : ";") +
-             (kind == FieldKind::number_list ? CsvTable::number(x.get<double>()) : x.dump());
-      return s;
-    }
-  }
-  return "";
-}
-
 bool is_number_cell(const std::string& cell) {
   if (cell.empty() || cell == "NA") return false;
   char* end = nullptr;
@@ -159,7 +135,7 @@ class FigureReader {
   std::string where_cell(const FigureField& field, const json& v, const std::string& fo) const {
     if (field.column == "D0") return CsvTable::number(json_number(v, spec_.where, fo));
     const FieldSpec* f = field_of_column(field.column);
-    if (f->is_input()) return value_cell(f->kind, check_field_value(*f, v, spec_.where, fo));
+    if (f->is_input()) return field_value_cell(f->kind, check_field_value(*f, v, spec_.where, fo));
     if (f->kind == FieldKind::number) return CsvTable::number(json_number(v, spec_.where, fo));
     if (!v.is_string()) json_type_error(spec_.where, fo, v, "a string (" + f->help + ")");
     return v.get<std::string>();
