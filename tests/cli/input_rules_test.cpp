@@ -432,8 +432,13 @@ TEST_CASE("Ctrl-C while the config is read from stdin exits 130", "[cli][rules]"
   close(fds[0]);
   // Half a document, and the pipe stays open: the command waits for the rest.
   REQUIRE(write(fds[1], "{\"r\": ", 6) == 6);
-  // Wait until its SIGINT handler is installed (SigCgt in /proc), so the signal reaches it.
+  // Wait until its SIGINT handler is installed (SigCgt in /proc), so the signal reaches it. Only
+  // after the exec: the forked child still has the test's own handlers (Catch2 catches SIGINT),
+  // and under ASan the binary takes longer to start than any fixed wait.
   const auto caught = [pid] {
+    std::error_code ec;
+    const auto exe = fs::read_symlink("/proc/" + std::to_string(pid) + "/exe", ec);
+    if (ec || !fs::equivalent(exe, PLATOON_BINARY, ec) || ec) return false;
     std::ifstream status("/proc/" + std::to_string(pid) + "/status");
     std::string line;
     while (std::getline(status, line))

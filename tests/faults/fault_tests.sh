@@ -271,7 +271,10 @@ odd_cache_entries)
   # abort; each is reported, computed again and replaced.
   [ -x /usr/bin/time ] || skip "/usr/bin/time is missing (scripts/install_deps.sh installs package time)"
   write_sweep faults.json faults 64
-  "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 || fail "first run failed"
+  # The first run's peak RSS is the yardstick (a fixed bound fails under ASan's shadow memory):
+  # reading /dev/zero up to the 64 MiB block-file bound would add at least that much.
+  /usr/bin/time -f '%M' -o rss1.txt "$BIN" sweep faults.json --results res --no-figures >run1.log 2>&1 ||
+    fail "first run failed"
   cp res/faults/table.csv table_before.csv
   mapfile -t files < <(block_files res)
   rm "${files[0]}" "${files[1]}" "${files[2]}"
@@ -282,8 +285,11 @@ odd_cache_entries)
   rc=$?
   [ "$rc" -ne 124 ] || fail "the sweep hung on the odd cache entries"
   [ "$rc" -eq 0 ] || fail "the sweep failed (status $rc) on the odd cache entries"
-  note "peak RSS $(tail -1 rss.txt) KiB"
-  [ "$(tail -1 rss.txt)" -lt 200000 ] || fail "the sweep used $(tail -1 rss.txt) KiB: /dev/zero was read"
+  rss1=$(tail -1 rss1.txt)
+  rss2=$(tail -1 rss.txt)
+  note "peak RSS $rss2 KiB (first run $rss1 KiB)"
+  [ "$rss2" -lt $((rss1 + 49152)) ] ||
+    fail "the sweep used $rss2 KiB, $((rss2 - rss1)) KiB more than the first run: /dev/zero was read"
   grep -q "is a FIFO, not a regular file" run2.log || fail "the FIFO is not reported"
   grep -q "is a character device, not a regular file" run2.log || fail "the link to /dev/zero is not reported"
   grep -q "is a folder, not a regular file" run2.log || fail "the folder is not reported"
