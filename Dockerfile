@@ -1,7 +1,7 @@
 # platoon in a container: Debian 12, two stages.
 #   builder  the toolchain (scripts/install_deps.sh); builds platoon and every test suite with the
 #            README's make targets, runs the tests but the `faults` label (a failing test fails
-#            the build),
+#            the build; --build-arg TESTS=all|none, below),
 #            and collects the binary, the packages its libraries come from and two package lists
 #   runtime  debian:12 with those libraries and matplotlib, /usr/local/bin/platoon, the sweeps and
 #            the figure scripts; no compiler, no build folder, no apt lists; runs as any user
@@ -44,18 +44,23 @@ COPY . .
 # -DPLATOON_MPI=OFF: one container is one process (OpenMP on its cores); MPI across machines uses
 # the site's MPI and launcher (docs/CLUSTER.md), not a copy inside an image, and the runtime stays
 # free of Open MPI. `--shard` and `platoon merge` work without MPI.
+# TESTS: empty (the default) builds every suite and runs every unit, regression and sweep test but
+# the `faults` label (real signals, kill -9, full disks, timing-bound and serial: CI's `test`
+# stage runs them on the same commit, outside the container); `all` runs those too, as `make test`
+# does; `none` builds the binary alone (`make platoon`) and runs nothing: CI uses it, since its
+# `test` stage has just built and run every suite on the same commit, and the suites' build is
+# a third of the image's build time (CI's 90 minutes).
 ARG JOBS=
+ARG TESTS=
 RUN if [ -n "$(git status --porcelain --untracked-files=no)" ]; then \
       echo "Dockerfile: tracked files differ from the commit; the version stamp will say -dirty:"; \
       git status --short --untracked-files=no; \
     fi \
-    && make build BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
+    && case "$TESTS" in ""|all) target=build ;; none) target=platoon ;; \
+         *) echo "Dockerfile: TESTS must be empty, all or none, not '$TESTS'"; exit 2 ;; esac \
+    && make "$target" BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
     && /build/platoon --version
-# Every unit, regression and sweep test; not the `faults` label (real signals, kill -9, full
-# disks, timing-bound and serial: CI's `test` stage runs them on the same commit, outside the
-# container). `make test` runs them all: `podman build --build-arg TESTS=all`.
-ARG TESTS=
-RUN if [ "$TESTS" = all ]; then exclude=; else exclude="-LE faults"; fi \
+RUN case "$TESTS" in none) exit 0 ;; all) exclude= ;; *) exclude="-LE faults" ;; esac \
     && ctest --test-dir /build --output-on-failure -j"${JOBS:-$(nproc)}" $exclude
 # The binary, and the Debian packages its shared libraries come from (the runtime installs them).
 RUN install -m 0755 /build/platoon /out/bin/platoon \

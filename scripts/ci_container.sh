@@ -3,8 +3,9 @@
 #  1. base: a debian:12 (bookworm) made with debootstrap --variant=minbase from the Debian mirror
 #     apt uses on this machine, imported with `podman import` as docker.io/library/debian:12, so
 #     the Dockerfile's FROM resolves to it (podman build --pull=never);
-#  2. image: `podman build` of the Dockerfile (the builder stage builds and runs every test); the
-#     steps' durations and the image's size are printed, and the runtime stage's package list;
+#  2. image: `podman build` of the Dockerfile (the builder stage builds and runs every test but
+#     the `faults` label, or what CONTAINER_TESTS says); the steps' durations and the image's size
+#     are printed, and the runtime stage's package list;
 #  3. run: the version stamp must be this checkout's commit; then the default command
 #     (paper_table1) as a user and group that exist nowhere in the image, and
 #     `sweep sweeps/paper_fig5-13.json` as the image's default user, each into a bind-mounted
@@ -33,6 +34,9 @@
 #   BUILD_TIMEOUT  seconds for `podman build` (4500: about 30 min are needed on 2 idle cores, and
 #                  53 were on the shared 2-core VM at load 11 to 15)
 #   KEEP=0         remove the image, the base and the build cache at the end
+#   CONTAINER_TESTS the Dockerfile's TESTS: empty (its default: every suite built, all tests run
+#                  but `faults`), all, or none (the binary alone; .ci/run, whose test stage has
+#                  just built and run every suite on the same commit)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 IMAGE=${IMAGE:-platoon:ci}
@@ -159,7 +163,7 @@ echo "ci_container.sh: podman build -t $IMAGE (log: $work/build.log while it run
 # Each line of the log starts with the time it came (seconds), for the steps' durations below.
 stamp_lines() { while IFS= read -r line; do printf '%(%s)T %s\n' -1 "$line"; done; }
 if ! timeout "$BUILD_TIMEOUT" "${podman[@]}" build --pull=never "${ulimits[@]}" -t "$IMAGE" \
-     -f Dockerfile . 2>&1 | stamp_lines >"$work/build.log"; then
+     --build-arg TESTS="${CONTAINER_TESTS:-}" -f Dockerfile . 2>&1 | stamp_lines >"$work/build.log"; then
   tail -80 "$work/build.log" >&2
   echo "ci_container.sh: podman build failed (or ran past $BUILD_TIMEOUT s)" >&2
   exit 1
