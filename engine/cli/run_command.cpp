@@ -427,7 +427,10 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
   return tallies;
 }
 
-std::string table_text(const Experiment& e, const std::vector<Tally>& tallies) {
+//! The run's table as text. `target`: n was chosen per D0 (the header says so and the cap, rather
+//! than e.samples, which is only the cap; the rows' n follows).
+std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
+                       const std::optional<PrecisionSpec>& target) {
   struct Row {
     std::string D0, p, n, s, sc;
   };
@@ -454,7 +457,10 @@ std::string table_text(const Experiment& e, const std::vector<Tally>& tallies) {
       "semantics {}\n",
       coordination_name(s.coordination),
       s.coordination == Coordination::cacc ? fmt::format(" (r = {})", s.r) : "", s.followers, s.d_m,
-      s.hw_s, s.v0_mps, e.samples, e.seed, semantics_name(s.options));
+      s.hw_s, s.v0_mps,
+      target ? fmt::format("chosen per D0 (at most {}, see below)", target->max_samples)
+             : std::to_string(e.samples),
+      e.seed, semantics_name(s.options));
   for (const auto& r : rows)
     out += fmt::format("{:>{}}  {:<{}}  {:>{}}  {:>{}}  {:>{}}\n", r.D0, w[0], r.p, w[1], r.n, w[2],
                        r.s, w[3], r.sc, w[4]);
@@ -510,7 +516,7 @@ int run(const RunFlags& f) {
   progress.finish();
   finish_run(info);
 
-  std::cout << table_text(e, tallies) << std::flush;
+  std::cout << table_text(e, tallies, target) << std::flush;
   nlohmann::json precision = nullptr;
   CsvTable csv = experiment_table(e, tallies);
   if (target) {

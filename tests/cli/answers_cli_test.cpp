@@ -113,6 +113,9 @@ TEST_CASE("run --halfwidth: the n each D0 stops at does not depend on --threads"
   REQUIRE(run_platoon(dir.path, args + " --threads 2 --out b", out2, err) == 0);
   CHECK(slurp(dir.path / "a.csv") == slurp(dir.path / "b.csv"));
   CHECK_THAT(out1, Catch::Contains("# D0 = 4.75: n = "));
+  // The header does not give the cap as if it were n.
+  CHECK_THAT(out1, Catch::Contains("n = chosen per D0 (at most 20000"));
+  CHECK_THAT(out1, !Catch::Contains("n = 20000,"));
   const json doc = json::parse(slurp(dir.path / "a.json"));
   for (const auto& p : doc.at("precision").at("points")) {
     CHECK(p.at("cs_halfwidth").get<double>() <= 0.03);
