@@ -8,7 +8,8 @@
 //   3. followers back to front: the measured state (radar + noise for q = 1, the held or ringed
 //      message for q >= 2, masks for connectivity and age), the law term by term in the reference's
 //      order, saturation, the follower's own lag, stopping, freezing, the collision check;
-//   4. the leader.
+//   4. the leader;
+//   5. on the rare steps where some pair hit, CS, RV and CT of the hit pairs (record_hits).
 // Lane loops have no lane-dependent branches; what is on (feed, noise, mixed platoon, integrator,
 // number of terms) is a template parameter, the rest (degrade, kinematic, followers_stop_at_rest,
 // leader_lag) is the same for every lane and step and costs a select.
@@ -33,14 +34,12 @@ inline std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
   return a - floor_div(a, b) * b;
 }
 
-//! The pair (i + 1, i) after vehicle i moved: the fast path's PLATOON_CHECK_PAIR, the same logic.
-#define PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new)          \
-  do {                                                        \
-    const bool hit = (cs_behind == 0.0) & (xb[j] >= (x_new)); \
-    csb[j] = cs_behind + (hit ? 1.0 : 0.0);                   \
-    rvb[j] = rvb[j] + (hit ? vb[j] - (v_new) : 0.0);          \
-    ctb[j] = ctb[j] + (hit ? step1 : 0.0);                    \
-  } while (0)
+//! The pair (i + 1, i) after vehicle i moved: counts the lanes where it hit. Hits are rare, so
+//! CS, RV and CT are written by record_hits() after the step, only on steps where some lane hit,
+//! from the same state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by
+//! nobody later in the step: row i + 1 and row i read it before), as the fast path does.
+#define PLATOON_INFORMED_COUNT_HIT(j, x_new) \
+  hits += ((cs_behind == 0.0) & (xb[j] >= (x_new))) ? 1.0 : 0.0
 
 //! What is the same for every follower within one step.
 struct StepView {
@@ -190,12 +189,13 @@ PLATOON_INLINE double v2v_term(const LaneConstants& c, const TermSource& t, cons
 
 //! Moves follower i one step. M = 1..3: M terms in one lane loop; M = -1: any number, summed into
 //! s.u first (the same sum in the same order).
+//! Returns the number of lanes where the pair (i + 1, i) hit.
 template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
-void informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
+double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   const int L = s.stride;
   const LaneConstants c = LaneConstants::make(k, s, view, i);
-  const double h = k.step.h, half_h2 = k.step.half_h2, step1 = view.step1;
+  const double h = k.step.h, half_h2 = k.step.half_h2;
   const bool stop = k.options.followers_stop_at_rest;
   double* __restrict xi = s.row(s.x, i);
   double* __restrict vi = s.row(s.v, i);
@@ -205,11 +205,8 @@ void informed_row(const KernelConfig& k, BatchState& s, const StepView& view, in
   const double* __restrict g1 = I == Integrator::exact ? s.row(s.info.gain1, i) : g0;
   const double* __restrict g2 = I == Integrator::exact ? s.row(s.info.gain2, i) : g0;
   const double* __restrict csi = s.row(s.cs, i);
-  double* __restrict csb = s.row(s.cs, i + 1);
-  double* __restrict rvb = s.row(s.rv, i + 1);
-  double* __restrict ctb = s.row(s.ct, i + 1);
+  const double* __restrict csb = s.row(s.cs, i + 1);
   const double* __restrict xb = s.row(s.x, i + 1);
-  const double* __restrict vb = s.row(s.v, i + 1);
   const double* __restrict xr = s.row(s.x, i - 1);  // the radar's target, at step k
   const double* __restrict vr = s.row(s.v, i - 1);
   const double* __restrict conn_i = Mixed ? s.row(s.info.connected, i) : nullptr;
@@ -231,7 +228,8 @@ void informed_row(const KernelConfig& k, BatchState& s, const StepView& view, in
     }
   }
 
-#pragma omp simd
+  double hits = 0;
+#pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
     const double x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
     const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
@@ -260,25 +258,25 @@ void informed_row(const KernelConfig& k, BatchState& s, const StepView& view, in
     xi[j] = x_new;
     vi[j] = v_new;
     ai[j] = frozen ? 0.0 : an;
-    PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new);
+    PLATOON_INFORMED_COUNT_HIT(j, x_new);
   }
+  return hits;
 }
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
+//! Returns the number of lanes where the pair (1, 0) hit.
 template <Integrator I, bool LeaderLag>
-void informed_leader(const KernelConfig& k, BatchState& s, double step1) {
+double informed_leader(const KernelConfig& k, BatchState& s) {
   const int L = s.stride;
   const StepConstants c = k.step;
   const double D0 = k.D0_mps2;
   double* __restrict xi = s.row(s.x, 0);
   double* __restrict vi = s.row(s.v, 0);
   double* __restrict ai = s.row(s.a, 0);
-  double* __restrict csb = s.row(s.cs, 1);
-  double* __restrict rvb = s.row(s.rv, 1);
-  double* __restrict ctb = s.row(s.ct, 1);
+  const double* __restrict csb = s.row(s.cs, 1);
   const double* __restrict xb = s.row(s.x, 1);
-  const double* __restrict vb = s.row(s.v, 1);
-#pragma omp simd
+  double hits = 0;
+#pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
     const double x = xi[j], v = vi[j], cs_behind = csb[j];
     const bool frozen = cs_behind != 0.0;
@@ -303,11 +301,35 @@ void informed_leader(const KernelConfig& k, BatchState& s, double step1) {
     xi[j] = x_new;
     vi[j] = v_new;
     ai[j] = frozen ? 0.0 : an;
-    PLATOON_INFORMED_CHECK_PAIR(j, x_new, v_new);
+    PLATOON_INFORMED_COUNT_HIT(j, x_new);
   }
+  return hits;
 }
 
-#undef PLATOON_INFORMED_CHECK_PAIR
+#undef PLATOON_INFORMED_COUNT_HIT
+
+//! A first hit of pair l (follower l reaches vehicle l - 1) in the step that ends at step count
+//! step1 sets CS, RV and CT from the state after the step (the values the rows' checks saw); RV
+//! and CT were 0 until then, so adding is setting.
+__attribute__((noinline)) void record_hits(BatchState& s, double step1) {
+  const int L = s.stride, N = s.followers;
+  for (int l = 1; l <= N; ++l) {
+    double* __restrict cs = s.row(s.cs, l);
+    double* __restrict rv = s.row(s.rv, l);
+    double* __restrict ct = s.row(s.ct, l);
+    const double* __restrict x = s.row(s.x, l);
+    const double* __restrict v = s.row(s.v, l);
+    const double* __restrict xa = s.row(s.x, l - 1);
+    const double* __restrict va = s.row(s.v, l - 1);
+#pragma omp simd
+    for (int j = 0; j < L; ++j) {
+      const bool hit = (cs[j] == 0.0) & (x[j] >= xa[j]);
+      cs[j] = cs[j] + (hit ? 1.0 : 0.0);
+      rv[j] = rv[j] + (hit ? v[j] - va[j] : 0.0);
+      ct[j] = ct[j] + (hit ? step1 : 0.0);
+    }
+  }
+}
 
 //! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
 void broadcast(BatchState& s, std::int64_t slot) {
@@ -449,27 +471,29 @@ void informed_loop(const KernelConfig& k, BatchState& s) {
       }
     }
     // Back to front, as the fast path: follower i reads its predecessors' step-k state in place.
+    double hits = 0;
     for (int i = N; i >= 1; --i) {
       const bool stale = F == Feed::delayed && !view.fresh;
       switch (stale ? 1 : k.r < i ? k.r : i) {
         case 1:
-          informed_row<F, Noise, Mixed, I, 1>(k, s, view, i);
+          hits += informed_row<F, Noise, Mixed, I, 1>(k, s, view, i);
           break;
         case 2:
-          informed_row<F, Noise, Mixed, I, 2>(k, s, view, i);
+          hits += informed_row<F, Noise, Mixed, I, 2>(k, s, view, i);
           break;
         case 3:
-          informed_row<F, Noise, Mixed, I, 3>(k, s, view, i);
+          hits += informed_row<F, Noise, Mixed, I, 3>(k, s, view, i);
           break;
         default:
-          informed_row<F, Noise, Mixed, I, -1>(k, s, view, i);
+          hits += informed_row<F, Noise, Mixed, I, -1>(k, s, view, i);
           break;
       }
     }
     if (k.options.leader_lag)
-      informed_leader<I, true>(k, s, view.step1);
+      hits += informed_leader<I, true>(k, s);
     else
-      informed_leader<I, false>(k, s, view.step1);
+      hits += informed_leader<I, false>(k, s);
+    if (hits > 0) record_hits(s, view.step1);
   }
 }
 
