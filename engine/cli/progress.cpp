@@ -62,7 +62,7 @@ std::string Progress::render(std::int64_t done, double elapsed_s, bool with_bar)
   if (with_bar) {
     constexpr int width = 28;
     const int full = static_cast<int>(frac * width);
-    bar = "[" + std::string(full, '#') + std::string(width - full, '.') + "] ";
+    bar = fmt::format("[{:#<{}}{:.<{}}] ", "", full, "", width - full);
   }
   return fmt::format("{}: {}{:5.1f}%  {}/{} {}  {}/s  {} left", label_, bar, 100 * frac,
                      short_count(static_cast<double>(done)),
@@ -102,6 +102,11 @@ void Progress::add(std::int64_t items) {
     last_draw_ = now;
     draw_locked(false);
   }
+}
+
+void Progress::add_total(std::int64_t items) {
+  std::lock_guard lock(mutex_);
+  total_ += items;
 }
 
 void Progress::finish() {

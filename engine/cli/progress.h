@@ -24,6 +24,8 @@ class Progress {
 
   //! Records `items` more done; redraws at most every 100 ms (terminal) or `log_interval` (log).
   void add(std::int64_t items);
+  //! `items` more to do than the total said (work found on the way: a precision target's rounds).
+  void add_total(std::int64_t items);
   //! Clears the bar (terminal) or logs the final line (log); idempotent.
   void finish();
   std::int64_t done() const;

@@ -59,6 +59,10 @@ class CommandProgress : public SweepProgress {
   void begin(std::size_t blocks, std::int64_t samples) override {
     if (blocks > 0) bar_ = std::make_unique<Progress>("sweep", samples, "samples");
   }
+  void more(std::size_t blocks, std::int64_t samples) override {
+    if (!bar_ && blocks > 0) bar_ = std::make_unique<Progress>("sweep", 0, "samples");
+    if (bar_) bar_->add_total(samples);
+  }
   void samples_done(std::int64_t samples) override {
     if (bar_) bar_->add(samples);
   }

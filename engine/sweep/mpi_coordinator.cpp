@@ -178,7 +178,9 @@ class Coordinator {
   void dispatch() {
     if (!finished_ && !error_ && work_.in_flight() == 0 && work_.queued().tasks == 0) {
       try {
-        finished_ = work_.plan_round() == 0;
+        const std::size_t tasks = work_.plan_round();
+        finished_ = tasks == 0;
+        if (tasks > 0 && options_.progress) options_.progress->more(tasks, work_.queued().samples);
       } catch (...) {
         fail(std::current_exception());
       }

@@ -14,6 +14,8 @@ struct SweepProgress {
   virtual ~SweepProgress() = default;
   //! Once the cache has been looked up: the blocks and samples left to compute (reused excluded).
   virtual void begin(std::size_t /*blocks_to_compute*/, std::int64_t /*samples_to_compute*/) {}
+  //! A later round of a precision target: that many more blocks and samples to compute.
+  virtual void more(std::size_t /*blocks_to_compute*/, std::int64_t /*samples_to_compute*/) {}
   //! `samples` more computed (a block, or the end of one).
   virtual void samples_done(std::int64_t /*samples*/) {}
   //! Every block a job needs is in: the k-th job so finished of `jobs_to_compute`, `wall_s` from

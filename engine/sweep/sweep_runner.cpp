@@ -128,6 +128,8 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
                                           "more follow until each is precise enough"
                                         : "");
       if (options.progress) options.progress->begin(tasks, work.queued().samples);
+    } else if (tasks > 0 && options.progress) {
+      options.progress->more(tasks, work.queued().samples);
     }
     if (tasks == 0) break;
     compute_round(plan, work, options, tasks);

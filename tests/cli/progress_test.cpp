@@ -21,7 +21,12 @@ TEST_CASE("progress: short counts and durations", "[progress]") {
 TEST_CASE("progress: the line shows label, percent, counts, rate and time left", "[progress]") {
   Progress p("sweep", 200, "jobs", false);
   const std::string line = p.render(50, 10.0, true);
-  CHECK_THAT(line, Catch::StartsWith("sweep: ["));
+  CHECK_THAT(line, Catch::StartsWith("sweep: [#######.....................] "));  // 7 of 28
+  // Work found on the way (a precision target's later rounds) raises the total.
+  Progress more("sweep", 100, "samples", false);
+  more.add_total(100);
+  CHECK_THAT(more.render(50, 10.0, false), Catch::Contains("25.0%") && Catch::Contains("50/200"));
+  more.finish();
   CHECK_THAT(line, Catch::Contains("25.0%") && Catch::Contains("50/200 jobs") &&
                        Catch::Contains("5/s") && Catch::Contains("30s left"));
   CHECK_THAT(p.render(200, 10.0, false), Catch::Contains("100.0%") && Catch::Contains("0s left"));

@@ -184,3 +184,35 @@ TEST_CASE("precision targets that cannot be met are refused when the sweep is re
   j["precision"].erase("halfwidth");
   refused(j, "precision.halfwidth");
 }
+
+TEST_CASE("a precision sweep's progress is told of every later round, so it ends at its total",
+          "[sweep][precision]") {
+  struct Counting : SweepProgress {
+    std::int64_t planned = 0, done = 0;
+    int rounds = 0;
+    void begin(std::size_t, std::int64_t samples) override {
+      planned += samples;
+      ++rounds;
+    }
+    void more(std::size_t blocks, std::int64_t samples) override {
+      CHECK(blocks > 0);
+      planned += samples;
+      ++rounds;
+    }
+    void samples_done(std::int64_t samples) override { done += samples; }
+  };
+  sweep_test::TempDir dir("precision-progress");
+  const SweepPlan plan = plan_sweep(sweep_from_json(precision_sweep(0.03), "precise.json"));
+  Counting progress;
+  SweepRunOptions o;
+  o.results_dir = dir.path();
+  o.threads = 2;
+  o.progress = &progress;
+  const SweepRunSummary s = run_sweep(plan, o);
+  std::int64_t used = 0;
+  for (const JobRecord& rec : s.records)
+    for (const Tally& t : rec.tallies) used += t.samples;
+  CHECK(progress.rounds > 1);  // some point needed more than its first block
+  CHECK(progress.done == used);
+  CHECK(progress.planned == progress.done);
+}
