@@ -35,6 +35,7 @@
 #include "model/validate.h"
 #include "stability/string_stability_region.h"
 #include "stats/metrics.h"
+#include "sweep/aggregator.h"
 #include "sweep/cache_layout.h"
 #include "sweep/precision_target.h"
 
@@ -523,9 +524,7 @@ int run(const RunFlags& f) {
     precision = precision_to_json(*target);
     precision["points"] = nlohmann::json::array();
     std::vector<std::string> columns = csv.columns();
-    for (const char* c : {"precision_metric", "precision_halfwidth", "n_used", "cs_lo", "cs_hi",
-                          "cs_halfwidth", "fixed_lo", "fixed_hi", "stopped_by"})
-      columns.push_back(c);
+    for (std::string& c : precision_table_columns()) columns.push_back(std::move(c));
     CsvTable with(columns);
     std::int64_t used = 0;
     for (std::size_t p = 0; p < points.size(); ++p) {
@@ -543,12 +542,7 @@ int run(const RunFlags& f) {
                                      {"fixed", {pp.fixed.lo, pp.fixed.hi}},
                                      {"stopped_by", pp.stopped_by()}});
       std::vector<std::string> row = csv.rows().at(p);
-      for (const std::string& cell :
-           {precision_metric_name(target->metric), CsvTable::number(target->halfwidth),
-            std::to_string(pp.samples), CsvTable::number(pp.cs.lo), CsvTable::number(pp.cs.hi),
-            CsvTable::number(pp.cs.halfwidth()), CsvTable::number(pp.fixed.lo),
-            CsvTable::number(pp.fixed.hi), pp.stopped_by()})
-        row.push_back(cell);
+      for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
       with.add_row(std::move(row));
     }
     precision["samples_used"] = used;

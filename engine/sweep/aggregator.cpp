@@ -72,6 +72,15 @@ ColumnDoc sweep_column_doc(const std::string& column) {
   return experiment_column_doc(column);
 }
 
+std::vector<std::string> precision_table_cells(const PrecisionSpec& target,
+                                               const PrecisionPoint& pp) {
+  return {precision_metric_name(target.metric), CsvTable::number(target.halfwidth),
+          std::to_string(pp.samples),           CsvTable::number(pp.cs.lo),
+          CsvTable::number(pp.cs.hi),           CsvTable::number(pp.cs.halfwidth()),
+          CsvTable::number(pp.fixed.lo),        CsvTable::number(pp.fixed.hi),
+          pp.stopped_by()};
+}
+
 std::vector<std::string> precision_table_columns() {
   return {"precision_metric",
           "precision_halfwidth",
@@ -106,12 +115,7 @@ CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& record
         const std::size_t p = row_of_job++;
         const PrecisionPoint pp = precision_point(
             *target, job.experiment, job.experiment.D0_mps2.at(p), rec.block_sums.at(p));
-        for (const std::string& cell :
-             {precision_metric_name(target->metric), CsvTable::number(target->halfwidth),
-              std::to_string(pp.samples), CsvTable::number(pp.cs.lo), CsvTable::number(pp.cs.hi),
-              CsvTable::number(pp.cs.halfwidth()), CsvTable::number(pp.fixed.lo),
-              CsvTable::number(pp.fixed.hi), pp.stopped_by()})
-          row.push_back(cell);
+        for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
       }
       table.add_row(std::move(row));
     }

@@ -18,6 +18,7 @@
 #include "io/csv_table.h"
 #include "io/provenance.h"
 #include "sweep/job_assembly.h"
+#include "sweep/precision_target.h"
 #include "sweep/result_layout.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/table1_comparison.h"
@@ -35,6 +36,9 @@ int sweep_link_columns(const SweepPlan& plan);
 //! used, the confidence sequence at it, the fixed-n interval (Wilson, normal) at it and what
 //! stopped the point ("halfwidth" or "max_samples").
 std::vector<std::string> precision_table_columns();
+//! A row's cells for precision_table_columns(): `point` under `target`.
+std::vector<std::string> precision_table_cells(const PrecisionSpec& target,
+                                               const PrecisionPoint& point);
 
 //! summary.json's "precision": the target, per (job, D0) the n used and the intervals, the
 //! samples used in all and (for P) the fixed n that would guarantee the target everywhere; logs
