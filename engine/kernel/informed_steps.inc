@@ -471,10 +471,11 @@ void informed_loop(const KernelConfig& k, BatchState& s) {
       }
     }
     // Back to front, as the fast path: follower i reads its predecessors' step-k state in place.
+    // A stale delayed message (degrade) leaves every row one term, the same for the whole step.
+    const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
     double hits = 0;
     for (int i = N; i >= 1; --i) {
-      const bool stale = F == Feed::delayed && !view.fresh;
-      switch (stale ? 1 : k.r < i ? k.r : i) {
+      switch (max_terms < i ? max_terms : i) {
         case 1:
           hits += informed_row<F, Noise, Mixed, I, 1>(k, s, view, i);
           break;
