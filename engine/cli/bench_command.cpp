@@ -2,7 +2,7 @@
 //! reference and of the kernel on one thread and on all threads, for r = 0 (no coordination) and
 //! r = 1, 2, 3 at the paper's scenario (d = 6 m, D0 = 7.25 m/s^2); the median of --repeats runs.
 //! `--informed`: the informed path's modes (loss, latency, noise, lags, connectivity) against the
-//! ideal channel instead (bench_informed).
+//! ideal channel instead, and the floor of the noisy modes: their draws alone (bench_informed).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -12,6 +12,7 @@
 #include <chrono>
 #include <functional>
 #include <iostream>
+#include <utility>
 
 #include "cli/command_registry.h"
 #include "cli/flag_parse.h"
@@ -265,7 +266,38 @@ int bench_informed(const BenchFlags& f) {
                                m.name, ref, k1, k1 / ideal, k1 / ref)
                 << std::flush;
     }
+    // The floor under every mode with noise: the kernel's radar-noise draws alone (one Philox
+    // draw per follower and step, as MODEL.md asks), without the dynamics. No informed run with
+    // noise on can be faster than the second row.
+    const std::pair<const char*, DrawFloor> floors[] = {
+        {"floor: philox draws only", DrawFloor::philox},
+        {"floor: noise draws only", DrawFloor::radar_noise}};
+    for (const auto& [name, which] : floors) {
+      Scenario s;
+      s.d_m = 6.0;
+      s.r = r;
+      s.sensors.gap_noise_m = 0.2;
+      s.sensors.rel_speed_noise_mps = 0.1;
+      const int lanes = RunControl{}.lanes;
+      BatchKernel kernel(s, D0, f.seed, lanes);
+      volatile double sink = 0;
+      const double k1 = rate(s, f.samples, f.repeats, [&] {
+        double acc = 0;
+        for (std::int64_t first = 0; first < f.samples; first += lanes) {
+          if (interrupt_flag().load()) throw Cancelled();
+          const auto count = static_cast<int>(std::min<std::int64_t>(lanes, f.samples - first));
+          acc += kernel.draw_floor(static_cast<std::uint64_t>(first), count, which);
+        }
+        sink = sink + acc;
+      });
+      std::cout << fmt::format("{:>2}  {:<24}  {:>12}  {:>12.3e}  {:>8.2f}x  {:>10}\n", r, name,
+                               "-", k1, k1 / ideal, "-")
+                << std::flush;
+    }
   }
+  std::cout << "# floor rows: the radar-noise draws of the noisy modes alone (Philox4x32-10 per "
+               "follower and step; then Box-Muller), no dynamics: an upper bound on any rate with "
+               "noise on\n";
   return 0;
 }
 
@@ -287,8 +319,8 @@ RegisterCommand reg{
       auto* informed = cmd->add_flag("--informed")
                            ->description(
                                "the informed path instead: loss, latency, noise, lags, "
-                               "connectivity against the ideal "
-                               "channel");
+                               "connectivity against the ideal channel, and the noise draws "
+                               "alone (the floor under any run with noise)");
       return [=] {
         constexpr std::int64_t kMaxSamples = std::int64_t{1} << 30;
         if (const std::string* v = single_flag_value(samples, "samples"))

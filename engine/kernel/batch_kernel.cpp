@@ -21,6 +21,9 @@ void step_loop_single_avx512(const KernelConfig&, BatchState&);
 void informed_loop_sse2(const KernelConfig&, BatchState&);
 void informed_loop_avx2(const KernelConfig&, BatchState&);
 void informed_loop_avx512(const KernelConfig&, BatchState&);
+double informed_draws_sse2(const KernelConfig&, const BatchState&, DrawFloor);
+double informed_draws_avx2(const KernelConfig&, const BatchState&, DrawFloor);
+double informed_draws_avx512(const KernelConfig&, const BatchState&, DrawFloor);
 
 namespace {
 
@@ -30,6 +33,7 @@ struct IsaEntry {
   StepLoop single_loop;
   bool (*supported)();
   StepLoop informed;  //!< the informed path (kernel/informed_config.h)
+  DrawLoop draws;     //!< its draws alone (BatchKernel::draw_floor)
 };
 
 const IsaEntry kIsas[] = {
@@ -38,11 +42,12 @@ const IsaEntry kIsas[] = {
        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
      },
-     informed_loop_avx512},
+     informed_loop_avx512, informed_draws_avx512},
     {"avx2", step_loop_avx2, step_loop_single_avx2,
      [] { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); },
-     informed_loop_avx2},
-    {"sse2", step_loop_sse2, step_loop_single_sse2, [] { return true; }, informed_loop_sse2},
+     informed_loop_avx2, informed_draws_avx2},
+    {"sse2", step_loop_sse2, step_loop_single_sse2, [] { return true; }, informed_loop_sse2,
+     informed_draws_sse2},
 };
 
 const IsaEntry* g_forced = nullptr;
@@ -206,6 +211,14 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   // No early exit in single precision or on the informed path: every sample runs every step.
   if (single_ || info.on) st.sample_steps = cfg_.steps * count;
   return !st.cancelled;
+}
+
+double BatchKernel::draw_floor(std::uint64_t first, int count, DrawFloor which) {
+  if (count < 1 || count > state_.lanes)
+    throw std::invalid_argument("BatchKernel::draw_floor: bad count");
+  if (!cfg_.info.on) throw std::logic_error("BatchKernel::draw_floor: not the informed path");
+  init_informed(first, count);  // the lanes' sample words
+  return best_isa().draws(cfg_, state_, which);
 }
 
 void BatchKernel::init_informed(std::uint64_t first, int count) {

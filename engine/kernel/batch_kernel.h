@@ -104,6 +104,12 @@ struct BatchState {
 //! One instruction set's step loop: runs cfg.steps steps on the state.
 using StepLoop = void (*)(const KernelConfig& cfg, BatchState& state);
 
+//! What BatchKernel::draw_floor draws: the radar noise's Philox words only (as two uniforms), or
+//! the whole radar noise (Philox and Box-Muller).
+enum class DrawFloor { philox, radar_noise };
+//! One instruction set's draw_floor (kernel/informed_steps.inc).
+using DrawLoop = double (*)(const KernelConfig& cfg, const BatchState& state, DrawFloor which);
+
 //! The instruction sets this build has a step loop for, best first, filtered by what the CPU runs.
 std::vector<const char*> available_kernel_isas();
 //! Makes every later batch use the given ISA ("avx512", "avx2", "sse2"); for tests and benchmarks.
@@ -134,6 +140,10 @@ class BatchKernel {
   std::int64_t sample_steps() const { return state_.sample_steps; }
   //! Whether this kernel runs the informed path (kernel/informed_config.h) or the fast path.
   bool informed() const { return cfg_.info.on; }
+  //! For `platoon bench --informed` only: the informed step loop's radar-noise draws for samples
+  //! first .. first + count - 1, every follower and step, with nothing else (no state moves, no
+  //! outcome): the floor under any informed run with noise. Returns the draws' sum.
+  double draw_floor(std::uint64_t first, int count, DrawFloor which);
 
  private:
   void init_informed(std::uint64_t first, int count);

@@ -1,4 +1,5 @@
 // The batch kernel's informed step loop for avx512 (compile flags in kernel/CMakeLists.txt).
 #define PLATOON_KERNEL_NS isa_avx512_informed
 #define PLATOON_INFORMED_ENTRY informed_loop_avx512
+#define PLATOON_INFORMED_DRAWS_ENTRY informed_draws_avx512
 #include "kernel/informed_steps.inc"

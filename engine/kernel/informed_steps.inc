@@ -1,6 +1,7 @@
 // The informed step loop of the batch kernel (kernel/informed_config.h), included by
 // informed_kernel_<isa>.cpp once per instruction set. The includer defines PLATOON_KERNEL_NS (a
-// namespace private to that ISA) and PLATOON_INFORMED_ENTRY.
+// namespace private to that ISA), PLATOON_INFORMED_ENTRY and PLATOON_INFORMED_DRAWS_ENTRY (the
+// draws alone, for the benchmark's floor: draw_floor at the end).
 //
 // Each step, in the order of model/information_channel.h (the reference's channel):
 //   1. broadcasts: at beacon steps every sender's step-k state goes into its ring slot;
@@ -522,8 +523,48 @@ void pick_noise(const KernelConfig& k, BatchState& s) {
     pick_mixed<F, false>(k, s);
 }
 
+//! The draws of informed_loop alone, for `platoon bench --informed`'s floor rows: for every step
+//! and follower, the radar-noise Philox draw of every lane (the counter words of informed_loop and
+//! radar_term), with the Box-Muller transform or only two uniforms from its words; no state moves.
+//! Returns their sum, so that nothing is optimised away.
+template <DrawFloor W>
+double draw_floor(const KernelConfig& k, const BatchState& s) {
+  const InformedConfig& c = k.info;
+  const int L = s.stride, N = k.followers;
+  const std::uint32_t* __restrict lo = s.info.sample_lo.data();
+  const std::uint32_t* __restrict hi = s.info.sample_hi.data();
+  double sum = 0;
+  for (std::int64_t step = 0; step < k.steps; ++step) {
+    const auto index = static_cast<std::uint64_t>(step);
+    const std::uint32_t w1 = rng_counter_word1(0, index);
+    const std::uint32_t w3 = rng_counter_word3(Stream::radar_noise, index);
+    for (int i = N; i >= 1; --i) {
+      const auto vehicle = static_cast<std::uint32_t>(i);
+#pragma omp simd reduction(+ : sum)
+      for (int j = 0; j < L; ++j) {
+        const PhiloxWords w = philox4x32_10({lo[j], hi[j] | w1, vehicle, w3}, c.key0, c.key1);
+        double z_gap, z_rel;
+        if constexpr (W == DrawFloor::radar_noise) {
+          box_muller(w.w0, w.w1, w.w2, w.w3, z_gap, z_rel);
+        } else {
+          z_gap = uniform01_of_words(w.w0, w.w1);
+          z_rel = uniform01_of_words(w.w2, w.w3);
+        }
+        sum += c.gap_noise_m * z_gap + c.rel_speed_noise_mps * z_rel;
+      }
+    }
+  }
+  return sum;
+}
+
 }  // namespace
 }  // namespace PLATOON_KERNEL_NS
+
+double PLATOON_INFORMED_DRAWS_ENTRY(const KernelConfig& k, const BatchState& s, DrawFloor which) {
+  return which == DrawFloor::radar_noise
+             ? PLATOON_KERNEL_NS::draw_floor<DrawFloor::radar_noise>(k, s)
+             : PLATOON_KERNEL_NS::draw_floor<DrawFloor::philox>(k, s);
+}
 
 void PLATOON_INFORMED_ENTRY(const KernelConfig& k, BatchState& s) {
   switch (k.info.feed) {

@@ -220,3 +220,17 @@ TEST_CASE("platoon bench runs and prints the ratios", "[cli]") {
   CHECK(run_platoon(dir.path, "bench --repeats 0", out, err) == 2);
   CHECK_THAT(err, Catch::Contains("repeats"));
 }
+
+TEST_CASE("platoon bench --informed prints every mode and the noise floor for r = 1..3", "[cli]") {
+  TempDir dir;
+  std::string out, err;
+  REQUIRE(run_platoon(dir.path, "bench --informed --samples 16 --reference-samples 1 --repeats 1",
+                      out, err) == 0);
+  for (const char* r : {" 1  ", " 2  ", " 3  "})
+    for (const char* mode : {"ideal (fast path)", "loss+latency+noise", "floor: philox draws only",
+                             "floor: noise draws only"}) {
+      INFO("r row '" << r << "' mode " << mode);
+      CHECK_THAT(out, Catch::Contains(std::string("\n") + r + mode));
+    }
+  CHECK_THAT(out, Catch::Contains("of ideal"));
+}

@@ -3,11 +3,13 @@
 // fast path and, through the informed path, the same outcomes.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
+#include "model/radar_noise.h"
 
 using namespace platoon;
 
@@ -293,4 +295,48 @@ TEST_CASE("an informed partial batch leaves the lanes it uses unchanged", "[kern
     CHECK(partial.outcome(j).collided == full.outcome(j).collided);
     CHECK(partial.outcome(j).rv_mps == full.outcome(j).rv_mps);
   }
+}
+
+TEST_CASE("the bench's draw floor draws the step loop's radar noise", "[kernel][informed][bench]") {
+  // BatchKernel::draw_floor is what `platoon bench --informed` times as the floor under every
+  // noisy run: it must be the draws the reference adds (model/radar_noise.h), for the same
+  // (sample, follower, step), not some other work. Summed in another order: equal to 1e-12
+  // relative (the sum has about 2e4 terms of order 0.1).
+  Scenario s = base(2);
+  s.followers = 4;
+  s.T_s = 0.5;  // 50 steps
+  s.sensors.gap_noise_m = 0.3;
+  s.sensors.rel_speed_noise_mps = 0.2;
+  const std::uint64_t seed = 11, first = 1000;
+  const int lanes = 16, count = 13;  // lanes 13..15 repeat sample first + 12
+  double expected = 0;
+  double expected_uniform_words = 0;
+  for (int j = 0; j < lanes; ++j) {
+    const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
+    for (std::int64_t k = 0; k < s.steps(); ++k)
+      for (int i = 1; i <= s.followers; ++i) {
+        const RadarNoise n = radar_noise(s.sensors, seed, sample, i, k);
+        expected += n.gap_m + n.rel_speed_mps;
+        const auto w = random_words(seed, sample, static_cast<std::uint32_t>(i),
+                                    Stream::radar_noise, static_cast<std::uint64_t>(k));
+        expected_uniform_words += s.sensors.gap_noise_m * uniform01_of_words(w[0], w[1]) +
+                                  s.sensors.rel_speed_noise_mps * uniform01_of_words(w[2], w[3]);
+      }
+  }
+  for (const char* isa : available_kernel_isas()) {
+    INFO("ISA " << isa);
+    force_kernel_isa(isa);
+    BatchKernel k(s, 8.25, seed, lanes);
+    CHECK(k.draw_floor(first, count, DrawFloor::radar_noise) ==
+          Approx(expected).epsilon(1e-12));
+    CHECK(k.draw_floor(first, count, DrawFloor::philox) ==
+          Approx(expected_uniform_words).epsilon(1e-12));
+    // A different batch of samples draws different noise.
+    CHECK(k.draw_floor(first + 16, count, DrawFloor::radar_noise) !=
+          Approx(expected).epsilon(1e-6));
+  }
+  force_kernel_isa("");
+  Scenario ideal = base(2);
+  BatchKernel fast(ideal, 8.25, seed, lanes);
+  CHECK_THROWS_AS(fast.draw_floor(0, 4, DrawFloor::philox), std::logic_error);
 }
