@@ -21,9 +21,9 @@ void step_loop_single_avx512(const KernelConfig&, BatchState&);
 void informed_loop_sse2(const KernelConfig&, BatchState&);
 void informed_loop_avx2(const KernelConfig&, BatchState&);
 void informed_loop_avx512(const KernelConfig&, BatchState&);
-double informed_draws_sse2(const KernelConfig&, const BatchState&, DrawFloor);
-double informed_draws_avx2(const KernelConfig&, const BatchState&, DrawFloor);
-double informed_draws_avx512(const KernelConfig&, const BatchState&, DrawFloor);
+double informed_draws_sse2(const KernelConfig&, BatchState&, DrawFloor);
+double informed_draws_avx2(const KernelConfig&, BatchState&, DrawFloor);
+double informed_draws_avx512(const KernelConfig&, BatchState&, DrawFloor);
 
 namespace {
 

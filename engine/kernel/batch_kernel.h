@@ -108,7 +108,7 @@ using StepLoop = void (*)(const KernelConfig& cfg, BatchState& state);
 //! the whole radar noise (Philox and Box-Muller).
 enum class DrawFloor { philox, radar_noise };
 //! One instruction set's draw_floor (kernel/informed_steps.inc).
-using DrawLoop = double (*)(const KernelConfig& cfg, const BatchState& state, DrawFloor which);
+using DrawLoop = double (*)(const KernelConfig& cfg, BatchState& state, DrawFloor which);
 
 //! The instruction sets this build has a step loop for, best first, filtered by what the CPU runs.
 std::vector<const char*> available_kernel_isas();

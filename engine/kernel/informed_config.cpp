@@ -54,6 +54,7 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   zeros.assign(L, 0.0);
   sample_lo.assign(L, 0u);
   sample_hi.assign(L, 0u);
+  for (AlignedWords* m : {&words0, &words1, &words2, &words3}) m->assign(L, 0u);
   const std::size_t ring =
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
   for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);

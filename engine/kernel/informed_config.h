@@ -53,6 +53,9 @@ struct InformedRows {
       held_sent;             //!< [link]: the newest message received (lossy)
   AlignedDoubles chain_bad;  //!< [link]: the Gilbert-Elliott chain is in Bad (1) or Good (0)
   AlignedDoubles zeros;      //!< one row of 0: the acceleration of a stale message (delayed)
+  //! [lane]: the words of one Philox draw per lane, the scratch of a row's per-step draws (radar
+  //! noise, message loss: kernel/philox_rows.inc)
+  AlignedWords words0, words1, words2, words3;
 
   void resize(const InformedConfig& c, int followers, int r, int lanes);
 };

@@ -1,7 +1,8 @@
 // The informed step loop of the batch kernel (kernel/informed_config.h), included by
 // informed_kernel_<isa>.cpp once per instruction set. The includer defines PLATOON_KERNEL_NS (a
-// namespace private to that ISA), PLATOON_INFORMED_ENTRY and PLATOON_INFORMED_DRAWS_ENTRY (the
-// draws alone, for the benchmark's floor: draw_floor at the end).
+// namespace private to that ISA), PLATOON_KERNEL_VECTOR_BYTES (kernel/philox_rows.inc),
+// PLATOON_INFORMED_ENTRY and PLATOON_INFORMED_DRAWS_ENTRY (the draws alone, for the benchmark's
+// floor: draw_floor at the end).
 //
 // Each step, in the order of model/information_channel.h (the reference's channel):
 //   1. broadcasts: at beacon steps every sender's step-k state goes into its ring slot;
@@ -11,6 +12,8 @@
 //      order, saturation, the follower's own lag, stopping, freezing, the collision check;
 //   4. the leader;
 //   5. on the rare steps where some pair hit, CS, RV and CT of the hit pairs (record_hits).
+// The per-step Philox draws of a row (noise, loss) are made first, for the whole row, by
+// philox_rows (kernel/philox_rows.inc); the lane loops read their words.
 // Lane loops have no lane-dependent branches; what is on (feed, noise, mixed platoon, integrator,
 // number of terms) is a template parameter, the rest (degrade, kinematic, followers_stop_at_rest,
 // leader_lag) is the same for every lane and step and costs a select.
@@ -18,6 +21,7 @@
 
 #include "core/philox.h"
 #include "kernel/batch_kernel.h"
+#include "kernel/philox_rows.inc"
 #include "model/control_law.h"
 #include "model/measured_state.h"
 #include "model/radar_noise.h"
@@ -33,6 +37,11 @@ inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 }
 inline std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
   return a - floor_div(a, b) * b;
+}
+
+//! The batch's scratch rows for one Philox draw per lane.
+inline WordRows word_rows(BatchState& s) {
+  return {s.info.words0.data(), s.info.words1.data(), s.info.words2.data(), s.info.words3.data()};
 }
 
 //! The pair (i + 1, i) after vehicle i moved: counts the lanes where it hit. Hits are rare, so
@@ -104,12 +113,13 @@ struct LaneConstants {
   double age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
   bool degrade;
   double gap_noise_m, rel_speed_noise_mps;
-  std::uint32_t key0, key1, noise_w1, noise_w3, vehicle;
-  const std::uint32_t* sample_lo;
-  const std::uint32_t* sample_hi;
+  //! the row's radar-noise draw per lane (noise only: filled by informed_row)
+  const std::uint32_t* noise_w0;
+  const std::uint32_t* noise_w1;
+  const std::uint32_t* noise_w2;
+  const std::uint32_t* noise_w3;
 
-  static LaneConstants make(const KernelConfig& k, const BatchState& s, const StepView& view,
-                            int i) {
+  static LaneConstants make(const KernelConfig& k, const BatchState& s, const StepView& view) {
     const InformedConfig& c = k.info;
     LaneConstants l;
     l.ka = k.ka;
@@ -123,13 +133,10 @@ struct LaneConstants {
     l.degrade = c.degrade;
     l.gap_noise_m = c.gap_noise_m;
     l.rel_speed_noise_mps = c.rel_speed_noise_mps;
-    l.key0 = c.key0;
-    l.key1 = c.key1;
-    l.noise_w1 = view.noise_w1;
-    l.noise_w3 = view.noise_w3;
-    l.vehicle = static_cast<std::uint32_t>(i);
-    l.sample_lo = s.info.sample_lo.data();
-    l.sample_hi = s.info.sample_hi.data();
+    l.noise_w0 = s.info.words0.data();
+    l.noise_w1 = s.info.words1.data();
+    l.noise_w2 = s.info.words2.data();
+    l.noise_w3 = s.info.words3.data();
     return l;
   }
 };
@@ -155,10 +162,8 @@ PLATOON_INLINE double radar_term(const LaneConstants& c, const TermSource& t, co
                                  double v) {
   double gap = xr[j] - x, rel = vr[j] - v;
   if constexpr (Noise) {
-    const PhiloxWords w = philox4x32_10(
-        {c.sample_lo[j], c.sample_hi[j] | c.noise_w1, c.vehicle, c.noise_w3}, c.key0, c.key1);
     double z_gap, z_rel;
-    box_muller(w.w0, w.w1, w.w2, w.w3, z_gap, z_rel);
+    box_muller(c.noise_w0[j], c.noise_w1[j], c.noise_w2[j], c.noise_w3[j], z_gap, z_rel);
     gap = gap + c.gap_noise_m * z_gap;
     rel = rel + c.rel_speed_noise_mps * z_rel;
   }
@@ -195,7 +200,13 @@ template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
 double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   const int L = s.stride;
-  const LaneConstants c = LaneConstants::make(k, s, view, i);
+  if constexpr (Noise) {  // this row's radar-noise draws, for every lane
+    const InformedConfig& info = k.info;
+    philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), view.noise_w1,
+                static_cast<std::uint32_t>(i), view.noise_w3, info.key0, info.key1, L,
+                word_rows(s));
+  }
+  const LaneConstants c = LaneConstants::make(k, s, view);
   const double h = k.step.h, half_h2 = k.step.half_h2;
   const bool stop = k.options.followers_stop_at_rest;
   double* __restrict xi = s.row(s.x, i);
@@ -400,12 +411,15 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
       const std::uint64_t index = loss_index(q, m);
       const std::uint32_t w1 = rng_counter_word1(0, index),
                           w3 = rng_counter_word3(Stream::loss, index);
-      const auto receiver = static_cast<std::uint32_t>(i);
+      philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
+                  static_cast<std::uint32_t>(i), w3, c.key0, c.key1, L, word_rows(s));
+      const std::uint32_t* __restrict u0 = s.info.words0.data();
+      const std::uint32_t* __restrict u1 = s.info.words1.data();
+      const std::uint32_t* __restrict u2 = s.info.words2.data();
+      const std::uint32_t* __restrict u3 = s.info.words3.data();
 #pragma omp simd
       for (int j = 0; j < L; ++j) {
-        const PhiloxWords w = philox4x32_10(
-            {s.info.sample_lo[j], s.info.sample_hi[j] | w1, receiver, w3}, c.key0, c.key1);
-        const double u_chain = uniform01_of_words(w.w0, w.w1);
+        const double u_chain = uniform01_of_words(u0[j], u1[j]);
         bool lost;
         if constexpr (LM == LossModel::bernoulli) {
           lost = u_chain < p.p;
@@ -421,7 +435,7 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
             bad = leaves ? 1.0 - was_bad : was_bad;
           }
           bad_row[j] = bad;
-          lost = uniform01_of_words(w.w2, w.w3) < (bad != 0.0 ? p.e_bad : p.e_good);
+          lost = uniform01_of_words(u2[j], u3[j]) < (bad != 0.0 ? p.e_bad : p.e_good);
         }
         hx[j] = lost ? hx[j] : mx[j];
         hv[j] = lost ? hv[j] : mv[j];
@@ -528,27 +542,29 @@ void pick_noise(const KernelConfig& k, BatchState& s) {
 //! radar_term), with the Box-Muller transform or only two uniforms from its words; no state moves.
 //! Returns their sum, so that nothing is optimised away.
 template <DrawFloor W>
-double draw_floor(const KernelConfig& k, const BatchState& s) {
+double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
   const int L = s.stride, N = k.followers;
-  const std::uint32_t* __restrict lo = s.info.sample_lo.data();
-  const std::uint32_t* __restrict hi = s.info.sample_hi.data();
+  const std::uint32_t* __restrict u0 = s.info.words0.data();
+  const std::uint32_t* __restrict u1 = s.info.words1.data();
+  const std::uint32_t* __restrict u2 = s.info.words2.data();
+  const std::uint32_t* __restrict u3 = s.info.words3.data();
   double sum = 0;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     const auto index = static_cast<std::uint64_t>(step);
     const std::uint32_t w1 = rng_counter_word1(0, index);
     const std::uint32_t w3 = rng_counter_word3(Stream::radar_noise, index);
     for (int i = N; i >= 1; --i) {
-      const auto vehicle = static_cast<std::uint32_t>(i);
+      philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
+                  static_cast<std::uint32_t>(i), w3, c.key0, c.key1, L, word_rows(s));
 #pragma omp simd reduction(+ : sum)
       for (int j = 0; j < L; ++j) {
-        const PhiloxWords w = philox4x32_10({lo[j], hi[j] | w1, vehicle, w3}, c.key0, c.key1);
         double z_gap, z_rel;
         if constexpr (W == DrawFloor::radar_noise) {
-          box_muller(w.w0, w.w1, w.w2, w.w3, z_gap, z_rel);
+          box_muller(u0[j], u1[j], u2[j], u3[j], z_gap, z_rel);
         } else {
-          z_gap = uniform01_of_words(w.w0, w.w1);
-          z_rel = uniform01_of_words(w.w2, w.w3);
+          z_gap = uniform01_of_words(u0[j], u1[j]);
+          z_rel = uniform01_of_words(u2[j], u3[j]);
         }
         sum += c.gap_noise_m * z_gap + c.rel_speed_noise_mps * z_rel;
       }
@@ -560,7 +576,7 @@ double draw_floor(const KernelConfig& k, const BatchState& s) {
 }  // namespace
 }  // namespace PLATOON_KERNEL_NS
 
-double PLATOON_INFORMED_DRAWS_ENTRY(const KernelConfig& k, const BatchState& s, DrawFloor which) {
+double PLATOON_INFORMED_DRAWS_ENTRY(const KernelConfig& k, BatchState& s, DrawFloor which) {
   return which == DrawFloor::radar_noise
              ? PLATOON_KERNEL_NS::draw_floor<DrawFloor::radar_noise>(k, s)
              : PLATOON_KERNEL_NS::draw_floor<DrawFloor::philox>(k, s);

@@ -191,6 +191,32 @@ TEST_CASE("informed kernel matches the reference sample by sample in every mode"
   }
 }
 
+TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][informed]") {
+  // The per-step draws put the sample's bits 32..39 in a counter word of their own
+  // (kernel/philox_rows.inc reads them from a row): a batch that straddles 2^32 must still draw
+  // what the reference draws for each sample.
+  const std::uint64_t first = (std::uint64_t{1} << 32) - 20;
+  const int lanes = 48;
+  for (const Mode& m : informed_modes()) {
+    if (m.name.find("noise") == std::string::npos && m.name.find("bernoulli") == std::string::npos &&
+        m.name.find("gilbert") == std::string::npos)
+      continue;  // the modes with per-step draws
+    const Pmf pmf(m.scenario.decel);
+    BatchKernel kernel(m.scenario, 7.25, 5, lanes);
+    REQUIRE(kernel.run(first, lanes));
+    for (int j = 0; j < lanes; ++j) {
+      INFO(m.name << " sample " << first + static_cast<std::uint64_t>(j));
+      const SampleOutcome ref =
+          reference_sample(m.scenario, pmf, 7.25, 5, first + static_cast<std::uint64_t>(j));
+      const SampleOutcome got = kernel.outcome(j);
+      REQUIRE(got.collided == ref.collided);
+      REQUIRE(got.collision_step == ref.collision_step);
+      for (std::size_t l = 0; l < ref.rv_mps.size(); ++l)
+        REQUIRE(std::abs(got.rv_mps[l] - ref.rv_mps[l]) <= 1e-9);
+    }
+  }
+}
+
 TEST_CASE("every ISA's informed kernel gives the same bits", "[kernel][informed][isa]") {
   const auto isas = available_kernel_isas();
   for (const Mode& m : informed_modes()) {
@@ -307,35 +333,38 @@ TEST_CASE("the bench's draw floor draws the step loop's radar noise", "[kernel][
   s.T_s = 0.5;  // 50 steps
   s.sensors.gap_noise_m = 0.3;
   s.sensors.rel_speed_noise_mps = 0.2;
-  const std::uint64_t seed = 11, first = 1000;
+  const std::uint64_t seed = 11;
   const int lanes = 16, count = 13;  // lanes 13..15 repeat sample first + 12
-  double expected = 0;
-  double expected_uniform_words = 0;
-  for (int j = 0; j < lanes; ++j) {
-    const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
-    for (std::int64_t k = 0; k < s.steps(); ++k)
-      for (int i = 1; i <= s.followers; ++i) {
-        const RadarNoise n = radar_noise(s.sensors, seed, sample, i, k);
-        expected += n.gap_m + n.rel_speed_mps;
-        const auto w = random_words(seed, sample, static_cast<std::uint32_t>(i),
-                                    Stream::radar_noise, static_cast<std::uint64_t>(k));
-        expected_uniform_words += s.sensors.gap_noise_m * uniform01_of_words(w[0], w[1]) +
-                                  s.sensors.rel_speed_noise_mps * uniform01_of_words(w[2], w[3]);
-      }
+  // The second batch's samples are past 2^32: the counter's high sample bits are drawn too.
+  for (const std::uint64_t first : {std::uint64_t{1000}, (std::uint64_t{1} << 33) + 7}) {
+    double expected = 0;
+    double expected_uniform_words = 0;
+    for (int j = 0; j < lanes; ++j) {
+      const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
+      for (std::int64_t k = 0; k < s.steps(); ++k)
+        for (int i = 1; i <= s.followers; ++i) {
+          const RadarNoise n = radar_noise(s.sensors, seed, sample, i, k);
+          expected += n.gap_m + n.rel_speed_mps;
+          const auto w = random_words(seed, sample, static_cast<std::uint32_t>(i),
+                                      Stream::radar_noise, static_cast<std::uint64_t>(k));
+          expected_uniform_words += s.sensors.gap_noise_m * uniform01_of_words(w[0], w[1]) +
+                                    s.sensors.rel_speed_noise_mps * uniform01_of_words(w[2], w[3]);
+        }
+    }
+    for (const char* isa : available_kernel_isas()) {
+      INFO("ISA " << isa << ", first sample " << first);
+      force_kernel_isa(isa);
+      BatchKernel k(s, 8.25, seed, lanes);
+      CHECK(k.draw_floor(first, count, DrawFloor::radar_noise) ==
+            Approx(expected).epsilon(1e-12));
+      CHECK(k.draw_floor(first, count, DrawFloor::philox) ==
+            Approx(expected_uniform_words).epsilon(1e-12));
+      // A different batch of samples draws different noise.
+      CHECK(k.draw_floor(first + 16, count, DrawFloor::radar_noise) !=
+            Approx(expected).epsilon(1e-6));
+    }
+    force_kernel_isa("");
   }
-  for (const char* isa : available_kernel_isas()) {
-    INFO("ISA " << isa);
-    force_kernel_isa(isa);
-    BatchKernel k(s, 8.25, seed, lanes);
-    CHECK(k.draw_floor(first, count, DrawFloor::radar_noise) ==
-          Approx(expected).epsilon(1e-12));
-    CHECK(k.draw_floor(first, count, DrawFloor::philox) ==
-          Approx(expected_uniform_words).epsilon(1e-12));
-    // A different batch of samples draws different noise.
-    CHECK(k.draw_floor(first + 16, count, DrawFloor::radar_noise) !=
-          Approx(expected).epsilon(1e-6));
-  }
-  force_kernel_isa("");
   Scenario ideal = base(2);
   BatchKernel fast(ideal, 8.25, seed, lanes);
   CHECK_THROWS_AS(fast.draw_floor(0, 4, DrawFloor::philox), std::logic_error);
