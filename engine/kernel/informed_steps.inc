@@ -19,7 +19,6 @@
 // leader_lag) is the same for every lane and step and costs a select.
 #include <cstdint>
 
-#include "core/philox.h"
 #include "kernel/batch_kernel.h"
 #include "kernel/philox_rows.inc"
 #include "model/control_law.h"
@@ -39,9 +38,16 @@ inline std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
   return a - floor_div(a, b) * b;
 }
 
-//! The batch's scratch rows for one Philox draw per lane.
-inline WordRows word_rows(BatchState& s) {
-  return {s.info.words0.data(), s.info.words1.data(), s.info.words2.data(), s.info.words3.data()};
+//! One Philox draw per lane of the batch, counter (the lane's sample, counter word 1 w1, vehicle,
+//! word 3 w3) under the seed's key, made a row at a time (kernel/philox_rows.inc) into the batch's
+//! scratch rows, which it returns.
+inline WordRows draw_row(const KernelConfig& k, BatchState& s, std::uint32_t w1, int vehicle,
+                         std::uint32_t w3) {
+  const WordRows out{s.info.words0.data(), s.info.words1.data(), s.info.words2.data(),
+                     s.info.words3.data()};
+  philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
+              static_cast<std::uint32_t>(vehicle), w3, k.info.key0, k.info.key1, s.stride, out);
+  return out;
 }
 
 //! The pair (i + 1, i) after vehicle i moved: counts the lanes where it hit. Hits are rare, so
@@ -113,13 +119,9 @@ struct LaneConstants {
   double age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
   bool degrade;
   double gap_noise_m, rel_speed_noise_mps;
-  //! the row's radar-noise draw per lane (noise only: filled by informed_row)
-  const std::uint32_t* noise_w0;
-  const std::uint32_t* noise_w1;
-  const std::uint32_t* noise_w2;
-  const std::uint32_t* noise_w3;
+  WordRows noise;  //!< the row's radar-noise draw per lane (noise only)
 
-  static LaneConstants make(const KernelConfig& k, const BatchState& s, const StepView& view) {
+  static LaneConstants make(const KernelConfig& k, const StepView& view, const WordRows& noise) {
     const InformedConfig& c = k.info;
     LaneConstants l;
     l.ka = k.ka;
@@ -133,10 +135,7 @@ struct LaneConstants {
     l.degrade = c.degrade;
     l.gap_noise_m = c.gap_noise_m;
     l.rel_speed_noise_mps = c.rel_speed_noise_mps;
-    l.noise_w0 = s.info.words0.data();
-    l.noise_w1 = s.info.words1.data();
-    l.noise_w2 = s.info.words2.data();
-    l.noise_w3 = s.info.words3.data();
+    l.noise = noise;
     return l;
   }
 };
@@ -163,7 +162,7 @@ PLATOON_INLINE double radar_term(const LaneConstants& c, const TermSource& t, co
   double gap = xr[j] - x, rel = vr[j] - v;
   if constexpr (Noise) {
     double z_gap, z_rel;
-    box_muller(c.noise_w0[j], c.noise_w1[j], c.noise_w2[j], c.noise_w3[j], z_gap, z_rel);
+    box_muller(c.noise.w0[j], c.noise.w1[j], c.noise.w2[j], c.noise.w3[j], z_gap, z_rel);
     gap = gap + c.gap_noise_m * z_gap;
     rel = rel + c.rel_speed_noise_mps * z_rel;
   }
@@ -200,13 +199,9 @@ template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
 double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   const int L = s.stride;
-  if constexpr (Noise) {  // this row's radar-noise draws, for every lane
-    const InformedConfig& info = k.info;
-    philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), view.noise_w1,
-                static_cast<std::uint32_t>(i), view.noise_w3, info.key0, info.key1, L,
-                word_rows(s));
-  }
-  const LaneConstants c = LaneConstants::make(k, s, view);
+  // This row's radar-noise draws, for every lane, before its lane loops.
+  const WordRows noise = Noise ? draw_row(k, s, view.noise_w1, i, view.noise_w3) : WordRows{};
+  const LaneConstants c = LaneConstants::make(k, view, noise);
   const double h = k.step.h, half_h2 = k.step.half_h2;
   const bool stop = k.options.followers_stop_at_rest;
   double* __restrict xi = s.row(s.x, i);
@@ -411,15 +406,10 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
       const std::uint64_t index = loss_index(q, m);
       const std::uint32_t w1 = rng_counter_word1(0, index),
                           w3 = rng_counter_word3(Stream::loss, index);
-      philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
-                  static_cast<std::uint32_t>(i), w3, c.key0, c.key1, L, word_rows(s));
-      const std::uint32_t* __restrict u0 = s.info.words0.data();
-      const std::uint32_t* __restrict u1 = s.info.words1.data();
-      const std::uint32_t* __restrict u2 = s.info.words2.data();
-      const std::uint32_t* __restrict u3 = s.info.words3.data();
+      const WordRows u = draw_row(k, s, w1, i, w3);
 #pragma omp simd
       for (int j = 0; j < L; ++j) {
-        const double u_chain = uniform01_of_words(u0[j], u1[j]);
+        const double u_chain = uniform01_of_words(u.w0[j], u.w1[j]);
         bool lost;
         if constexpr (LM == LossModel::bernoulli) {
           lost = u_chain < p.p;
@@ -435,7 +425,7 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
             bad = leaves ? 1.0 - was_bad : was_bad;
           }
           bad_row[j] = bad;
-          lost = uniform01_of_words(u2[j], u3[j]) < (bad != 0.0 ? p.e_bad : p.e_good);
+          lost = uniform01_of_words(u.w2[j], u.w3[j]) < (bad != 0.0 ? p.e_bad : p.e_good);
         }
         hx[j] = lost ? hx[j] : mx[j];
         hv[j] = lost ? hv[j] : mv[j];
@@ -545,26 +535,21 @@ template <DrawFloor W>
 double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
   const int L = s.stride, N = k.followers;
-  const std::uint32_t* __restrict u0 = s.info.words0.data();
-  const std::uint32_t* __restrict u1 = s.info.words1.data();
-  const std::uint32_t* __restrict u2 = s.info.words2.data();
-  const std::uint32_t* __restrict u3 = s.info.words3.data();
   double sum = 0;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     const auto index = static_cast<std::uint64_t>(step);
     const std::uint32_t w1 = rng_counter_word1(0, index);
     const std::uint32_t w3 = rng_counter_word3(Stream::radar_noise, index);
     for (int i = N; i >= 1; --i) {
-      philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
-                  static_cast<std::uint32_t>(i), w3, c.key0, c.key1, L, word_rows(s));
+      const WordRows u = draw_row(k, s, w1, i, w3);
 #pragma omp simd reduction(+ : sum)
       for (int j = 0; j < L; ++j) {
         double z_gap, z_rel;
         if constexpr (W == DrawFloor::radar_noise) {
-          box_muller(u0[j], u1[j], u2[j], u3[j], z_gap, z_rel);
+          box_muller(u.w0[j], u.w1[j], u.w2[j], u.w3[j], z_gap, z_rel);
         } else {
-          z_gap = uniform01_of_words(u0[j], u1[j]);
-          z_rel = uniform01_of_words(u2[j], u3[j]);
+          z_gap = uniform01_of_words(u.w0[j], u.w1[j]);
+          z_rel = uniform01_of_words(u.w2[j], u.w3[j]);
         }
         sum += c.gap_noise_m * z_gap + c.rel_speed_noise_mps * z_rel;
       }
