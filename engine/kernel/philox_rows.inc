@@ -1,11 +1,12 @@
 // Philox4x32-10 for a row of lanes on explicit vectors, for the informed step loop's per-step
-// draws (informed_steps.inc: radar noise and message loss). Included inside informed_kernel_<isa>.cpp,
-// which defines PLATOON_KERNEL_NS and PLATOON_KERNEL_VECTOR_BYTES (16, 32 or 64).
+// draws (informed_steps.inc: radar noise and message loss). Included inside
+// informed_kernel_<isa>.cpp, which defines PLATOON_KERNEL_NS and PLATOON_KERNEL_VECTOR_BYTES
+// (16, 32 or 64).
 //
 // Why not core/philox.h inside the `omp simd` lane loops, as before: its 32 x 32 -> 64-bit
-// products travel in 64-bit lanes, and without AVX-512DQ's vpmullq GCC turns a 64-bit product by a
-// constant into shifts and adds (about 14 instructions where one vpmuludq does), so AVX2 drew at
-// a fifth of AVX-512's rate per lane. Here the product is one _mm*_mul_epu32 per vector (vpmullq
+// products travel in 64-bit lanes, and without AVX-512DQ's vpmullq GCC turns a 64-bit product by
+// a constant into shifts and adds (about 14 instructions where one vpmuludq does), so AVX2 drew
+// at a fifth of AVX-512's rate per lane. Here the product is one _mm*_mul_epu32 per vector (vpmullq
 // on AVX-512, as GCC chose there), and 32 lanes go through the rounds together, so that the
 // rounds of independent vectors overlap. Same words as core/philox.h bit for bit (integer
 // arithmetic; tests/kernel/informed_kernel_test.cpp compares every ISA's draws with the
@@ -47,12 +48,14 @@ PLATOON_INLINE PhiloxLanes mul_low32(PhiloxLanes a, PhiloxLanes b) {
 #endif
 }
 
+//! kPhiloxLanes 32-bit words from p, each in the low half of a 64-bit lane.
 PLATOON_INLINE PhiloxLanes load_words(const std::uint32_t* p) {
   PhiloxHalf h;
   std::memcpy(&h, p, sizeof h);
   return __builtin_convertvector(h, PhiloxLanes);
 }
 
+//! The low halves of v's lanes to kPhiloxLanes 32-bit words at p.
 PLATOON_INLINE void store_words(std::uint32_t* p, PhiloxLanes v) {
   const PhiloxHalf h = __builtin_convertvector(v, PhiloxHalf);
   std::memcpy(p, &h, sizeof h);

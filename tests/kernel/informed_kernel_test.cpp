@@ -198,9 +198,9 @@ TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][
   const std::uint64_t first = (std::uint64_t{1} << 32) - 20;
   const int lanes = 48;
   for (const Mode& m : informed_modes()) {
-    if (m.name.find("noise") == std::string::npos && m.name.find("bernoulli") == std::string::npos &&
-        m.name.find("gilbert") == std::string::npos)
-      continue;  // the modes with per-step draws
+    const auto has = [&](const char* word) { return m.name.find(word) != std::string::npos; };
+    if (!has("noise") && !has("bernoulli") && !has("gilbert"))
+      continue;  // only the modes with per-step draws
     const Pmf pmf(m.scenario.decel);
     BatchKernel kernel(m.scenario, 7.25, 5, lanes);
     REQUIRE(kernel.run(first, lanes));
