@@ -12,6 +12,9 @@
 #include <chrono>
 #include <functional>
 #include <iostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 
 #include "cli/command_registry.h"
@@ -222,6 +225,13 @@ const InformedMode kInformedModes[] = {
      }},
 };
 
+//! The mode of kInformedModes with this name.
+const InformedMode& informed_mode(std::string_view name) {
+  for (const InformedMode& m : kInformedModes)
+    if (name == m.name) return m;
+  throw std::logic_error("bench: no informed mode '" + std::string(name) + "'");
+}
+
 //! `platoon bench --informed`: for r = 1..3, vehicle-steps per second of the reference and of the
 //! kernel on one thread in each informed mode, and the kernel's rate as a fraction of the ideal
 //! channel's (the fast path), all measured in this run.
@@ -276,8 +286,7 @@ int bench_informed(const BenchFlags& f) {
       Scenario s;
       s.d_m = 6.0;
       s.r = r;
-      s.sensors.gap_noise_m = 0.2;
-      s.sensors.rel_speed_noise_mps = 0.1;
+      informed_mode("noise 0.2 m, 0.1 m/s").set(s);  // the draws of that mode, alone
       const int lanes = RunControl{}.lanes;
       BatchKernel kernel(s, D0, f.seed, lanes);
       volatile double sink = 0;
