@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "cli/command_registry.h"
 #include "cli/interrupt.h"
@@ -15,6 +16,7 @@
 #include "io/json_fields.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
+#include "sweep/mpi_launch.h"
 
 namespace platoon::cli {
 
@@ -24,6 +26,16 @@ std::vector<CommandEntry>& command_registry() {
 }
 
 }  // namespace platoon::cli
+
+namespace {
+
+//! The subcommand given, for messages.
+std::string subcommand_name(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) return sub->get_name();
+  return "?";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace platoon;
@@ -60,7 +72,7 @@ int main(int argc, char** argv) {
     std::cerr << fmt::format(
         "platoon: unknown subcommand \"{}\" (did you mean \"{}\"?); the "
         "subcommands are {}; see platoon --help\n",
-        a, nearest_key(a, names), list);
+        text_excerpt(a), nearest_key(a, names), list);
     return 2;
   }
   try {
@@ -76,11 +88,21 @@ int main(int argc, char** argv) {
   try {
     return action();
   } catch (const ValidationError& e) {
-    spdlog::get(cli::kLoggerName)->error("{}", e.what());
+    // Under mpirun every rank reads the same input and finds the same error: rank 0 says it.
+    if (!is_secondary_mpi_rank()) spdlog::get(cli::kLoggerName)->error("{}", e.what());
     return 2;
   } catch (const Cancelled&) {
     spdlog::get(cli::kLoggerName)->warn("interrupted: stopped cleanly");
     return cli::interrupted_exit_status();
+  } catch (const std::bad_alloc&) {
+    // A bare "std::bad_alloc" says nothing (issue 21): say what ran out, and what to lower.
+    spdlog::get(cli::kLoggerName)
+        ->error(
+            "out of memory: `platoon {}` needed more memory than this process may use (the "
+            "machine's RAM, or a limit such as ulimit -v); lower followers, threads, or the "
+            "number of jobs, D0 values or samples",
+            subcommand_name(app));
+    return 1;
   } catch (const std::exception& e) {
     spdlog::get(cli::kLoggerName)->error("{}", e.what());
     return 1;

@@ -71,32 +71,36 @@ HorizonBound HorizonBound::compute(const Scenario& s) {
   const auto col = [&](int t, int c) { return kComponents * (t - 1) + c; };
   const StepConstants k = StepConstants::make(s.h_s, s.tau_s);
 
+  // A is block lower bidiagonal: follower t's rows read follower t's and follower t-1's columns
+  // only. It is built a block row at a time (3 rows x 6 columns), never as the dense 3N x 3N
+  // matrix (2.6 GB at N = 6000; issue 21), with the same operations in the same order as a dense
+  // build, so that every coefficient has the same bits.
   // u_t = ka a_{t-1} - kv (v_t - v_{t-1}) - kp (e_t - e_{t-1} + hw v_t), the vehicle ahead of
-  // follower 1 being at rest (its terms vanish).
-  std::vector<double> A(static_cast<std::size_t>(n) * n, 0.0);
-  const auto at = [&](int row, int column) -> double& {
-    return A[static_cast<std::size_t>(row) * n + column];
-  };
+  // follower 1 being at rest (its terms vanish). Block columns: [0, 3) follower t - 1, [3, 6) t.
+  constexpr int kBlock = 2 * kComponents;
+  std::vector<double> rows(static_cast<std::size_t>(N) * kComponents * kBlock, 0.0);
   for (int t = 1; t <= N; ++t) {
-    std::vector<double> u(n, 0.0);
-    u[col(t, kV)] = -s.kv - s.kp * s.hw_s;
-    u[col(t, kE)] = -s.kp;
+    double* blk = &rows[static_cast<std::size_t>(t - 1) * kComponents * kBlock];
+    const auto at = [&](int row, int column) -> double& { return blk[row * kBlock + column]; };
+    double u[kBlock] = {};
+    u[kComponents + kV] = -s.kv - s.kp * s.hw_s;
+    u[kComponents + kE] = -s.kp;
     if (t > 1) {
-      u[col(t - 1, kA)] = s.ka;
-      u[col(t - 1, kV)] = s.kv;
-      u[col(t - 1, kE)] = s.kp;
+      u[kA] = s.ka;
+      u[kV] = s.kv;
+      u[kE] = s.kp;
     }
-    const int e = col(t, kE), v = col(t, kV), a = col(t, kA);
+    const int e = kE, v = kV, a = kA, self = kComponents;
     if (s.options.integrator == Integrator::paper) {  // x += v h; v += a h; a += (u - a) g
-      at(e, e) += 1, at(e, v) += k.h;
-      at(v, v) += 1, at(v, a) += k.h;
-      at(a, a) += 1 - k.rk4_gain;
-      for (int j = 0; j < n; ++j) at(a, j) += k.rk4_gain * u[j];
+      at(e, self + e) += 1, at(e, self + v) += k.h;
+      at(v, self + v) += 1, at(v, self + a) += k.h;
+      at(a, self + a) += 1 - k.rk4_gain;
+      for (int j = 0; j < kBlock; ++j) at(a, j) += k.rk4_gain * u[j];
     } else {  // lag_step_exact with ub = u
-      at(e, e) += 1, at(e, v) += k.h, at(e, a) += k.x_gain;
-      at(v, v) += 1, at(v, a) += k.v_gain;
-      at(a, a) += k.decay;
-      for (int j = 0; j < n; ++j) {
+      at(e, self + e) += 1, at(e, self + v) += k.h, at(e, self + a) += k.x_gain;
+      at(v, self + v) += 1, at(v, self + a) += k.v_gain;
+      at(a, self + a) += k.decay;
+      for (int j = 0; j < kBlock; ++j) {
         at(e, j) += (k.half_h2 - k.x_gain) * u[j];
         at(v, j) += (k.h - k.v_gain) * u[j];
         at(a, j) += (1 - k.decay) * u[j];
@@ -109,7 +113,6 @@ HorizonBound HorizonBound::compute(const Scenario& s) {
   gap[col(N, kE)] = -1;
   if (N > 1) gap[col(N - 1, kE)] = 1;
   pos[col(N, kE)] = 1;
-  for (int j = 0; j < n; ++j) cmd[j] = 0;
   cmd[col(N, kV)] = -s.kv - s.kp * s.hw_s;
   cmd[col(N, kE)] = -s.kp;
   if (N > 1) {
@@ -123,30 +126,47 @@ HorizonBound HorizonBound::compute(const Scenario& s) {
   };
   b.gap_lo_.assign(n, 0.0), b.gap_hi_.assign(n, 0.0), b.pos_lo_.assign(n, 0.0),
       b.pos_hi_.assign(n, 0.0), b.cmd_abs_.assign(n, 0.0);
-  // w <- w A over A's nonzeros (each column has a few: a follower and the one behind it).
+  // w <- w A over A's nonzeros: column j of follower c has rows of follower c (its own block's
+  // columns [3, 6)) and of follower c + 1 (that block's columns [0, 3)), in row order.
   std::vector<int> nz_begin(n + 1, 0), nz_row;
   std::vector<double> nz_value;
+  nz_row.reserve(static_cast<std::size_t>(n) * 2 * kComponents);
+  nz_value.reserve(static_cast<std::size_t>(n) * 2 * kComponents);
   for (int j = 0; j < n; ++j) {
-    for (int l = 0; l < n; ++l)
-      if (A[static_cast<std::size_t>(l) * n + j] != 0.0) {
-        nz_row.push_back(l);
-        nz_value.push_back(A[static_cast<std::size_t>(l) * n + j]);
+    const int c = j / kComponents + 1, comp = j % kComponents;
+    for (int t = c; t <= std::min(c + 1, N); ++t)
+      for (int r = 0; r < kComponents; ++r) {
+        const double x = rows[(static_cast<std::size_t>(t - 1) * kComponents + r) * kBlock +
+                              (t == c ? kComponents : 0) + comp];
+        if (x != 0.0) {
+          nz_row.push_back(col(t, r));
+          nz_value.push_back(x);
+        }
       }
     nz_begin[j + 1] = static_cast<int>(nz_row.size());
   }
-  std::vector<double> next(n);
-  const auto step = [&](std::vector<double>& w) {
-    for (int j = 0; j < n; ++j) {
+  // The rows are zero before follower `low`'s columns; each power reaches one follower further
+  // (A is lower bidiagonal), so each step costs the support, not n.
+  int low = std::max(1, N - 1);
+  std::vector<double> next(n, 0.0);
+  const auto step = [&](std::vector<double>& w, int from) {
+    for (int j = from; j < n; ++j) {
       double acc = 0;
       for (int p = nz_begin[j]; p < nz_begin[j + 1]; ++p) acc += w[nz_row[p]] * nz_value[p];
       next[j] = acc;
     }
     w.swap(next);
   };
+  // Work beyond this many coefficient updates gets no bound (a huge platoon over a long
+  // horizon): the bound only saves steps, it never changes a metric, and it must not stall the
+  // batch before its first step.
+  constexpr double kMaxBoundWork = 4e8;
+  double work = 0;
   const std::int64_t K = s.steps();
   for (std::int64_t m = 0; m <= K; ++m) {
     double gap_norm = 0, pos_norm = 0, cmd_norm = 0;
-    for (int j = 0; j < n; ++j) {
+    const int from = col(low, kE);
+    for (int j = from; j < n; ++j) {
       const int i = by_lag(j);
       b.gap_lo_[i] = std::min(b.gap_lo_[i], gap[j]);
       b.gap_hi_[i] = std::max(b.gap_hi_[i], gap[j]);
@@ -162,7 +182,10 @@ HorizonBound HorizonBound::compute(const Scenario& s) {
     // it saves, and a very long horizon (T/h = 2e8) must not stall the batch before its first step.
     if (gap_norm == 0 && pos_norm == 0 && cmd_norm == 0) break;
     if (!std::isfinite(gap_norm + pos_norm + cmd_norm) || m >= kMaxBoundSteps) return HorizonBound{};
-    step(gap), step(pos), step(cmd);
+    low = std::max(1, low - 1);
+    work += 3.0 * (n - col(low, kE));
+    if (work > kMaxBoundWork) return HorizonBound{};
+    step(gap, col(low, kE)), step(pos, col(low, kE)), step(cmd, col(low, kE));
   }
   const bool finite = std::isfinite(b.gap_sensitivity_) && std::isfinite(b.pos_sensitivity_) &&
                       std::isfinite(b.cmd_sensitivity_);

@@ -1,5 +1,7 @@
 #include "sweep/block_task.h"
 
+#include <new>
+
 #include "io/provenance.h"
 
 namespace platoon {
@@ -9,6 +11,13 @@ double sample_cost(const Experiment& e) {
   double terms = 0;
   for (int i = 1; i <= s.followers; ++i) terms += s.terms_for(i) + 1;
   return terms * static_cast<double>(s.steps());
+}
+
+std::string task_failure_text(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e))
+    return "out of memory (std::bad_alloc) while computing the block: the job needs more memory "
+           "than this process may use";
+  return e.what();
 }
 
 ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,

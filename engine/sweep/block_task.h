@@ -5,7 +5,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "kernel/simulate.h"
 #include "sweep/cache_layout.h"
@@ -35,6 +37,10 @@ struct ComputedBlock {
 
 //! Relative cost of one sample of a job at one D0: followers x steps x (terms per follower + 1).
 double sample_cost(const Experiment& e);
+
+//! What a task's exception says in its job's failure: e.what(), except that std::bad_alloc (whose
+//! what() is a bare "std::bad_alloc") says that memory ran out while computing the block.
+std::string task_failure_text(const std::exception& e);
 
 //! Computes a task's samples on the calling thread (simulate_block with records), timing it for
 //! the block's provenance; control.cancel is watched inside the step loop.

@@ -72,7 +72,7 @@ void compute_round(const SweepPlan& plan, WorkList& work, const SweepRunOptions&
           } catch (const Cancelled&) {
             return;
           } catch (const std::exception& e) {
-            work.fail(*task, e.what());  // this job only: the others go on
+            work.fail(*task, task_failure_text(e));  // this job only: the others go on
             continue;
           }
           try {
@@ -120,6 +120,7 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
   const SamplePolicy& policy = options.policy ? *options.policy : *own;
   RunInfo info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), options.threads);
   WorkList work(plan, selected, store, policy, options.force, options.progress);
+  work.set_cancel(options.cancel);
   for (bool first = true;; first = false) {
     const std::size_t tasks = work.plan_round();
     if (first) {

@@ -60,7 +60,7 @@ void TaskPool::loop() {
     } catch (const Cancelled&) {
       r.cancelled = true;
     } catch (const std::exception& e) {
-      r.error = e.what();
+      r.error = task_failure_text(e);
     } catch (...) {
       r.error = "an unknown exception";
     }

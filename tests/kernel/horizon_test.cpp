@@ -117,3 +117,48 @@ TEST_CASE("the early exit applies only where its proof does", "[kernel][horizon]
   stop.options.followers_stop_at_rest = true;
   CHECK_FALSE(HorizonBound::make(stop).applies());
 }
+
+TEST_CASE("the bound of a huge platoon is built without its dense matrix",
+          "[kernel][horizon][robust]") {
+  // Issue 21: the 3N x 3N map took 2.6 GB at N = 6000 and bad_alloc at N = 100000. Built a block
+  // row at a time it needs O(N) memory; this is N = 20000 (28 GB dense) over T = 1 s.
+  Scenario s;
+  s.followers = 20000;
+  s.T_s = 1;
+  const HorizonBound b = HorizonBound::make(s);
+  REQUIRE(b.applies());
+  // A platoon at rest at its standstill places is certified; one follower rolling back towards
+  // the next, into a gap of 1 mm, is not.
+  const int n = s.followers + 1;
+  std::vector<double> x(n), v(n, 0.0), a(n, 0.0), D(n, 9.0), cs(n, 0.0), z;
+  for (int i = 0; i < n; ++i) x[i] = -i * s.d_m;
+  CHECK(b.certifies(x.data(), v.data(), a.data(), D.data(), cs.data(), 1, z));
+  x[n - 2] = x[n - 1] + 0.001;
+  v[n - 2] = -1;
+  CHECK_FALSE(b.certifies(x.data(), v.data(), a.data(), D.data(), cs.data(), 1, z));
+}
+
+TEST_CASE("the early exit changes no outcome of a long platoon", "[kernel][horizon][robust]") {
+  // The sparse build against the full horizon, at a size where the support tracking matters
+  // (the rows reach every follower) and beyond the paper's N = 10.
+  for (const Integrator integrator : {Integrator::paper, Integrator::exact}) {
+    Case c{"N=60", {}, 8.75, 64};
+    c.scenario.followers = 60;
+    c.scenario.d_m = 3;
+    c.scenario.options.integrator = integrator;
+    REQUIRE(HorizonBound::make(c.scenario).applies());
+    force_full_horizon(true);
+    const Run full = run(c, 64);
+    force_full_horizon(false);
+    const Run early = run(c, 64);
+    REQUIRE(full.outcomes.size() == early.outcomes.size());
+    for (std::size_t j = 0; j < full.outcomes.size(); ++j) {
+      const SampleOutcome &f = full.outcomes[j], &e = early.outcomes[j];
+      REQUIRE(e.collided == f.collided);
+      REQUIRE(e.collision_step == f.collision_step);
+      for (std::size_t l = 0; l < f.rv_mps.size(); ++l)
+        REQUIRE(same_bits(e.rv_mps[l], f.rv_mps[l]));
+    }
+    CHECK(early.sample_steps < full.sample_steps);  // it did stop samples early
+  }
+}
