@@ -36,10 +36,19 @@ void parallel_for(std::int64_t n, int threads, const std::function<void(std::int
   std::exception_ptr first_error;
   std::mutex error_mutex;
   std::atomic<bool> failed{false};
-  auto stop = [&] { return failed.load(std::memory_order_relaxed) || (cancel && cancel->load(std::memory_order_relaxed)); };
-#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (stop()) continue;
+  auto stop = [&] {
+    return failed.load(std::memory_order_relaxed) ||
+           (cancel && cancel->load(std::memory_order_relaxed));
+  };
+  // Each thread claims the next index itself and leaves as soon as the loop is stopped: with an
+  // OpenMP `for` the team had to walk past every index left (issue 21: 10^8 chunks of a
+  // 2^40-sample run took 12-17 s to skip after Ctrl-C).
+  std::atomic<std::int64_t> next{0};
+#pragma omp parallel num_threads(t)
+  for (;;) {
+    if (stop()) break;
+    const std::int64_t i = next.fetch_add(1, std::memory_order_relaxed);
+    if (i >= n) break;
     try {
       body(i);
     } catch (...) {

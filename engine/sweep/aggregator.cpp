@@ -278,7 +278,7 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
     info = start_run(plan.spec.base.value("seed", std::uint64_t{0}), 0);
     finish_run(info);
   }
-  write_job_files(plan, records, layout, info);
+  write_job_files(plan, records, layout, info, options.cancel);
   std::vector<std::string> dropped;
   const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
   out.table_csv = dir / "table.csv";

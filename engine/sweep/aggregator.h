@@ -9,6 +9,7 @@
 //! the sweep asks for "table1_comparison", comparison.md / comparison.csv beside them. All written
 //! atomically; jobs/ holds exactly the jobs done.
 
+#include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -70,6 +71,7 @@ struct AggregateOptions {
   std::optional<Table1Reference> reference;             //!< read already (load_table1_reference)
   std::vector<JobFailure> failures;  //!< jobs that failed, recorded in summary.json
   std::optional<RunInfo> run;        //!< the run's facts; stamped now when absent
+  const std::atomic<bool>* cancel = nullptr;  //!< set: stop between job files (Cancelled)
 };
 
 //! Finds and reads the reference the sweep's table1_comparison needs (none when it asks for no

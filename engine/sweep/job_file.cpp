@@ -7,6 +7,7 @@
 
 #include "io/atomic_file.h"
 #include "io/result_json.h"
+#include "kernel/simulate.h"
 #include "sweep/cache_layout.h"
 #include "sweep/sweep_log.h"
 
@@ -43,9 +44,11 @@ nlohmann::json job_document(const SweepJob& job, const JobRecord& record, const 
 }
 
 void write_job_files(const SweepPlan& plan, const std::vector<JobRecord>& records,
-                     const ResultLayout& layout, const RunInfo& info) {
+                     const ResultLayout& layout, const RunInfo& info,
+                     const std::atomic<bool>* cancel) {
   std::set<std::string> keep;
   for (const JobRecord& rec : records) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
     const SweepJob& job = plan.jobs.at(rec.index);
     // Not flushed: job files are rebuilt from the cache by every run.
     write_file_atomically(layout.job_file(job.id).string(),

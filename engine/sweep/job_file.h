@@ -6,6 +6,7 @@
 //! reused, computed and extended, and where they are). They are written from the blocks at the end
 //! of every run; the cache, not these files, is what later runs trust, so they are never read back.
 
+#include <atomic>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -21,8 +22,10 @@ nlohmann::json job_document(const SweepJob& job, const JobRecord& record, const 
 
 //! Writes jobs/<id>.json for every record (atomically) and removes every other job file from
 //! jobs/ (jobs of an earlier version of the sweep, of failed jobs) and the temporaries of writers
-//! that are gone, so the folder holds exactly the plan's jobs that are done.
+//! that are gone, so the folder holds exactly the plan's jobs that are done. When `cancel` is set
+//! it stops between files with Cancelled (the next run writes them all again).
 void write_job_files(const SweepPlan& plan, const std::vector<JobRecord>& records,
-                     const ResultLayout& layout, const RunInfo& info);
+                     const ResultLayout& layout, const RunInfo& info,
+                     const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace platoon

@@ -40,7 +40,9 @@ class Coordinator {
         own_policy_(sample_policy_for(plan.spec)),
         policy_(options.policy ? *options.policy : *own_policy_),
         work_(plan, selected_, store_, policy_, options.force, options.progress),
-        ranks_(static_cast<std::size_t>(ranks)) {}
+        ranks_(static_cast<std::size_t>(ranks)) {
+    work_.set_cancel(options.cancel);
+  }
 
   SweepRunSummary run() {
     const auto t0 = std::chrono::steady_clock::now();

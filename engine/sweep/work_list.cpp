@@ -72,11 +72,28 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
       out.push_back({job.index, p, b, b + 1, want, have, store, cost});
       queued = true;
     };
-    for (std::int64_t b = first_block; b < blocks_for(want); ++b) {
+    // Only the blocks the cache holds (and the first, when part of it is merged) are looked at
+    // one by one; each run of absent blocks between them is one task range, so a round costs
+    // O(blocks present), not O(blocks asked for) (issue 21: 2^40 samples are 2.2e9 blocks).
+    const std::int64_t end = blocks_for(want);
+    for (std::int64_t b = first_block; b < end;) {
       const std::int64_t need = block_count_within(b, want);
       const std::int64_t h = b == first_block ? merged_in_first : 0;
+      const auto it = std::lower_bound(present.begin(), present.end(), b);
+      const bool is_present = it != present.end() && *it == b;
+      if (!is_present && h == 0) {
+        const std::int64_t until = it == present.end() ? end : std::min(end, *it);
+        const bool extends_fresh = queued && out.back().job == job.index && out.back().point == p &&
+                                   out.back().end == b && out.back().have == 0 && out.back().store;
+        if (extends_fresh)
+          out.back().end = until;  // more fresh blocks right after fresh ones
+        else
+          out.push_back({job.index, p, b, until, want, 0, true, cost}), queued = true;
+        b = until;
+        continue;
+      }
       std::optional<Block> found;
-      if (std::binary_search(present.begin(), present.end(), b)) {
+      if (is_present) {
         std::string why;
         found = store_.find(sj.id, sj.unit, D0, b, &why);
         if (!found && why != "missing")
@@ -104,6 +121,7 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
       } else {
         queue_one(b, 0, true);
       }
+      ++b;
     }
     if (queued) return;
   }
@@ -114,6 +132,7 @@ std::size_t WorkList::plan_round() {
   std::vector<Pending> round;
   std::size_t jobs_with_work = 0;
   for (Job& job : jobs_) {
+    if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw Cancelled();
     if (job.failed) continue;
     const std::size_t before = round.size();
     for (std::size_t p = 0; p < job.points.size(); ++p)
@@ -257,6 +276,15 @@ WorkList::Queued WorkList::queued() const {
     q.samples += std::min(block_first(r.end), r.target) - block_first(r.next) - r.have;
   }
   return q;
+}
+
+std::vector<WorkList::QueuedPoint> WorkList::queued_points() const {
+  std::lock_guard lk(m_);
+  std::map<std::pair<std::size_t, std::size_t>, std::int64_t> per;
+  for (const Pending& r : queue_) per[{r.job, r.point}] += r.end - r.next;
+  std::vector<QueuedPoint> out;
+  for (const auto& [key, tasks] : per) out.push_back({key.first, key.second, tasks});
+  return out;
 }
 
 std::size_t WorkList::in_flight() const {

@@ -17,6 +17,7 @@
 //! and the failure is reported at the end. An error while storing (disk full, folder gone) stops
 //! everything (abort()).
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -61,6 +62,9 @@ class WorkList {
   //! the cache (reusing what is there, logging what cannot be trusted) and queues the rest; returns
   //! the tasks queued (0: the work is done). Call it when no task is queued or in flight.
   std::size_t plan_round();
+  //! A flag plan_round() watches between jobs: once set it throws Cancelled (a sweep of 100000
+  //! jobs lists 100000 cache folders before its first task).
+  void set_cancel(const std::atomic<bool>* cancel) { cancel_ = cancel; }
 
   //! The next task (costliest job first), or nullopt when none is queued or after abort().
   std::optional<BlockTask> take();
@@ -78,6 +82,12 @@ class WorkList {
     std::int64_t samples = 0;
   };
   Queued queued() const;
+  //! Tasks queued per (job, D0), in plan order: what is still to compute, without taking it.
+  struct QueuedPoint {
+    std::size_t job = 0, point = 0;  //!< plan index, index into its D0 list
+    std::int64_t tasks = 0;
+  };
+  std::vector<QueuedPoint> queued_points() const;
   //! Taken and neither completed nor failed.
   std::size_t in_flight() const;
   //! The counts so far.
@@ -126,6 +136,7 @@ class WorkList {
   std::map<std::tuple<std::size_t, std::size_t, std::int64_t>, Block> kept_;
   std::size_t next_id_ = 0, in_flight_ = 0, jobs_to_compute_ = 0, jobs_ended_ = 0;
   bool aborted_ = false;
+  const std::atomic<bool>* cancel_ = nullptr;
 };
 
 }  // namespace platoon

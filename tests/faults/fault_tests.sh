@@ -4,7 +4,8 @@
 # Cases: kill9_resume sigint sigterm sigint_in_job sigint_long_samples damaged_blocks
 #        odd_cache_entries tmp_leftovers stale_job_files failing_job sweep_stdin same_name
 #        readonly_cache sigterm_figures deep_json unwritable_output full_disk readonly_mid_sweep
-#        many_jobs_flat_memory
+#        many_jobs_flat_memory signals_every_phase sigint_figures huge_platoon out_of_memory
+#        mpi_signals_and_errors
 # Exit 0 = pass, 77 = skipped (ctest SKIP_RETURN_CODE), anything else = fail.
 # Environment: FAULT_STOP_LIMIT_S (default 2): how soon a signalled run must exit;
 #              FAULT_MANY_JOBS (default 2000): jobs of the flat-memory sweep (10000 for the full check).
@@ -119,6 +120,44 @@ signal_mid_sweep() {  # sweep_file results signal expected_rc
 expect_plan() {  # log reused to_compute
   grep -q ": $2 reused, 0 to extend, $3 to compute" "$1" ||
     fail "$1 does not say $2 blocks reused and $3 to compute: $(grep -m1 'blocks of' "$1")"
+}
+
+# Sends a signal to a background process and waits for it: its status in SIG_RC, the
+# milliseconds from the signal to its end in SIG_MS.
+signal_and_wait() {  # pid signal
+  local t0
+  t0=$(now_ns)
+  kill -s "$2" "$1"
+  wait "$1"
+  SIG_RC=$?
+  SIG_MS=$(( ($(now_ns) - t0) / 1000000 ))
+}
+
+# A signal while the figures are drawn stops the plot script at once: a fake repository whose
+# scripts/plot_figures.py sleeps, so the figure phase is long.
+signal_during_figures() {  # signal expected_rc
+  [ -x /usr/bin/python3 ] || skip "no /usr/bin/python3 to draw figures with"
+  mkdir -p repo/scripts repo/sweeps
+  cat >repo/scripts/plot_figures.py <<'PYEOF'
+import os, sys, time
+open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").write(str(os.getpid()))
+time.sleep(60)
+PYEOF
+  write_sweep repo/sweeps/faults.json faults 16
+  "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 3000); do [ -s repo/scripts/plot.pid ] && break; sleep 0.02; done
+  [ -s repo/scripts/plot.pid ] || { kill -KILL $pid; fail "the plot script never started"; }
+  local plot
+  plot=$(cat repo/scripts/plot.pid)
+  signal_and_wait "$pid" "$1"
+  local rc=$SIG_RC ms=$SIG_MS
+  note "SIG$1 during the figures -> exit status $rc after ${ms} ms"
+  [ "$rc" -eq "$2" ] || fail "exit status $rc, expected $2"
+  [ "$ms" -le 2000 ] || fail "took ${ms} ms: the plot script was waited for"
+  sleep 0.2
+  ! kill -0 "$plot" 2>/dev/null || { kill -KILL "$plot"; fail "the plot script (pid $plot) still runs"; }
+  [ -f res/faults/table.csv ] || fail "the table, written before the figures, is missing"
 }
 
 case "$CASE" in
@@ -424,32 +463,7 @@ readonly_cache)
   ;;
 
 sigterm_figures)
-  # SIGTERM while the figures are drawn stops the plot script at once: a fake repository whose
-  # scripts/plot_figures.py sleeps, so the figure phase is long.
-  [ -x /usr/bin/python3 ] || skip "no /usr/bin/python3 to draw figures with"
-  mkdir -p repo/scripts repo/sweeps
-  cat >repo/scripts/plot_figures.py <<'PYEOF'
-import os, sys, time
-open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").write(str(os.getpid()))
-time.sleep(60)
-PYEOF
-  write_sweep repo/sweeps/faults.json faults 16
-  "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
-  pid=$!
-  for _ in $(seq 1 3000); do [ -s repo/scripts/plot.pid ] && break; sleep 0.02; done
-  [ -s repo/scripts/plot.pid ] || { kill -KILL $pid; fail "the plot script never started"; }
-  plot=$(cat repo/scripts/plot.pid)
-  t0=$(now_ns)
-  kill -TERM "$pid"
-  wait "$pid"
-  rc=$?
-  ms=$(( ($(now_ns) - t0) / 1000000 ))
-  note "SIGTERM during the figures -> exit status $rc after ${ms} ms"
-  [ "$rc" -eq 143 ] || fail "exit status $rc, expected 143"
-  [ "$ms" -le 2000 ] || fail "took ${ms} ms: the plot script was waited for"
-  sleep 0.2
-  ! kill -0 "$plot" 2>/dev/null || { kill -KILL "$plot"; fail "the plot script (pid $plot) still runs"; }
-  [ -f res/faults/table.csv ] || fail "the table, written before the figures, is missing"
+  signal_during_figures TERM 143
   ;;
 
 deep_json)
@@ -576,10 +590,120 @@ EOF
   [ "$(tail -1 rss_again.txt)" -le $(( r_big * 2 )) ] || fail "the rerun needs twice the memory"
   ;;
 
+signals_every_phase)
+  # Issue 21: SIGINT and SIGTERM stop within the bound in every phase: planning a sweep of
+  # 100000 jobs, sampling `run` and `sweep` with n = 2^40 (2.2e9 blocks per D0, which took 150 s
+  # to plan and 12-17 s to stop), and merging. The bound asserted is PHASE_STOP_LIMIT_S (default
+  # 5 s: generous for this loaded 2-core machine; the goal, and what a quiet machine shows, is
+  # under 1 s).
+  limit_ms=$(( ${PHASE_STOP_LIMIT_S:-5} * 1000 ))
+  "$PY" - >many.json <<'EOF'
+import json
+print(json.dumps({"name": "many", "base": {"coordination": "cacc", "followers": 2, "T": 0.5, "h": 0.01,
+                  "D0": [6.25]}, "axes": [{"field": "seed", "values": list(range(1, 100001))}],
+                  "samples": 1}))
+EOF
+  cat >huge.json <<'EOF'
+{"name": "huge", "base": {"coordination": "cacc", "followers": 10, "D0": [6.25, 8.25]},
+ "samples": 1099511627776, "seed": 1}
+EOF
+  mkdir -p empty_shard
+  stop_within() {  # label signal expected_rc wait_s command...
+    local label=$1 sig=$2 want=$3 wait_s=$4
+    shift 4
+    "$@" >phase.log 2>&1 &
+    local pid=$!
+    sleep "$wait_s"
+    kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "$label ended (status $?) before the signal"; }
+    signal_and_wait "$pid" "$sig"
+    local rc=$SIG_RC ms=$SIG_MS
+    note "$label: SIG$sig -> exit status $rc after ${ms} ms"
+    [ "$rc" -eq "$want" ] || fail "$label: exit status $rc after SIG$sig, expected $want"
+    [ "$ms" -le "$limit_ms" ] || fail "$label took ${ms} ms to stop (limit $limit_ms ms)"
+    grep -q "interrupted" phase.log || fail "$label: no 'interrupted' in the log"
+  }
+  for sig in INT TERM; do
+    if [ $sig = INT ]; then want=130; else want=143; fi
+    stop_within "planning 100000 jobs" $sig $want 0.5 "$BIN" sweep many.json --results res --dry-run
+    stop_within "run --samples 2^40" $sig $want 1.5 "$BIN" run --samples 1099511627776 --D0 6.25
+    stop_within "sweep of 2^40 samples" $sig $want 1.5 "$BIN" sweep huge.json --results res --no-figures
+    stop_within "merge of 100000 jobs" $sig $want 0.5 "$BIN" merge empty_shard --into res/many \
+      --sweep many.json --no-figures
+  done
+  ;;
+
+sigint_figures)
+  signal_during_figures INT 130
+  ;;
+
+huge_platoon)
+  # Issue 21: N = 100000 died with a bare std::bad_alloc (the early-exit bound's dense 3N x 3N
+  # matrix: 2.6 GB at N = 6000). Now it runs in memory linear in N, with the numbers it has
+  # without the bound (tests/kernel/horizon_test.cpp proves that sample by sample).
+  [ -x /usr/bin/time ] || skip "/usr/bin/time is missing"
+  for n in 6000 100000; do
+    /usr/bin/time -f '%M' -o rss_$n.txt "$BIN" run --followers $n --T 1 --samples 1 --D0 6.25 \
+      --threads 1 >huge_$n.log 2>&1 || fail "run --followers $n failed: $(tail -3 huge_$n.log)"
+    rss=$(tail -1 rss_$n.txt)
+    note "followers $n: peak RSS $rss KiB"
+    # Dense it was 9 N^2 doubles (2.6 GB at 6000, 720 GB at 100000).
+    [ "$rss" -le $(( 200000 + n * 20 )) ] || fail "followers $n: peak RSS $rss KiB (limit $(( 200000 + n * 20 )))"
+  done
+  ;;
+
+out_of_memory)
+  # Memory that runs out is named, not a bare std::bad_alloc: an address-space limit far below
+  # what a platoon of 100000 followers needs.
+  ( ulimit -v 150000; "$BIN" run --followers 100000 --T 5 --samples 100000 --D0 6.25 --threads 1 \
+      >oom.log 2>&1 )
+  rc=$?
+  note "under ulimit -v 150000: exit status $rc: $(tail -1 oom.log)"
+  [ "$rc" -eq 1 ] || fail "exit status $rc, expected 1"
+  grep -q "out of memory" oom.log || fail "the message does not say that memory ran out"
+  ! grep -q "\] std::bad_alloc" oom.log || fail "a bare std::bad_alloc"
+  ;;
+
+mpi_signals_and_errors)
+  # Under mpirun every rank reads the same input and finds the same error: printed once. A signal
+  # to mpirun stops every rank cleanly within the bound; mpirun's own status is 1 whatever the
+  # ranks return (Open MPI), which docs/CLUSTER.md explains: the log says "interrupted".
+  MPIRUN=${MPIRUN:-$(command -v mpirun)}
+  [ -n "$MPIRUN" ] || skip "no mpirun"
+  mpi_flags=(--allow-run-as-root --oversubscribe --bind-to none)
+  cat >bad.json <<'EOF'
+{"name": "bad", "base": {"d": -1}, "samples": 1}
+EOF
+  "$MPIRUN" "${mpi_flags[@]}" -np 3 "$BIN" sweep bad.json --results res --no-figures >bad.log 2>&1
+  rc=$?
+  n=$(grep -c "d = -1 is not allowed" bad.log)
+  note "validation error under mpirun -np 3: printed $n time(s), mpirun status $rc"
+  [ "$rc" -eq 2 ] || fail "mpirun status $rc for a bad sweep, expected 2 (the ranks' status)"
+  [ "$n" -eq 1 ] || fail "the validation error was printed $n times: $(cat bad.log)"
+  cat >huge.json <<'EOF'
+{"name": "huge", "base": {"coordination": "cacc", "followers": 10, "D0": [6.25, 8.25]},
+ "samples": 1099511627776, "seed": 1}
+EOF
+  for sig in INT TERM; do
+    # mpirun itself in the background (not a function: $! would be a subshell's).
+    "$MPIRUN" "${mpi_flags[@]}" -np 2 "$BIN" sweep huge.json --results res --no-figures \
+      >mpi_$sig.log 2>&1 &
+    pid=$!
+    sleep 4
+    kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "mpirun ended (status $?) before the signal"; }
+    signal_and_wait "$pid" "$sig"
+    rc=$SIG_RC ms=$SIG_MS
+    stopped=$(grep -c "interrupted: stopped cleanly" mpi_$sig.log)
+    note "mpirun -np 2, SIG$sig: status $rc after ${ms} ms, $stopped rank(s) stopped cleanly"
+    [ "$rc" -ne 0 ] || fail "mpirun exit status 0 after SIG$sig"
+    [ "$stopped" -ge 1 ] || fail "no rank said it was interrupted"
+    [ "$ms" -le 5000 ] || fail "mpirun took ${ms} ms to stop (limit 5000 ms)"
+  done
+  ;;
 *)
   echo "fault_tests.sh: unknown case '$CASE'" >&2
   exit 2
   ;;
+
 esac
 note "ok"
 exit 0

@@ -192,3 +192,42 @@ TEST_CASE("a set cancel flag stops the runner with the blocks done kept", "[swee
   CHECK(resumed.blocks.reused == 2);
   CHECK(tallies(resumed) == from_scratch(sweep(1200)));
 }
+
+TEST_CASE("planning 2^40 samples costs O(jobs): blocks stay implicit", "[sweep][work][robust]") {
+  // Issue 21: 2^40 samples are 2.2e9 blocks per (job, D0); the planner walked every one of them
+  // (150 s) before anything ran. Now a run of absent blocks is one queued range.
+  const json s = sweep(std::int64_t{1} << 40);
+  const SweepPlan plan = plan_sweep(sweep_from_json(s, "blocks.json"));
+  sweep_test::TempDir tmp("robust-plan");
+  const BlockStore store(tmp.path());
+  const FixedSamples policy;
+  WorkList work(plan, selected_jobs(plan, {}), store, policy, false, nullptr);
+  const std::int64_t blocks = blocks_for(std::int64_t{1} << 40);
+  CHECK(work.plan_round() == static_cast<std::size_t>(4 * blocks));  // 2 jobs x 2 D0
+  const WorkList::Queued q = work.queued();
+  CHECK(q.samples == 4 * (std::int64_t{1} << 40));
+  const std::vector<WorkList::QueuedPoint> points = work.queued_points();
+  REQUIRE(points.size() == 4);
+  for (const auto& p : points) CHECK(p.tasks == blocks);
+  const std::optional<BlockTask> t = work.take();
+  REQUIRE(t.has_value());
+  CHECK(t->block == 0);
+  CHECK(t->count == kBlockSamples);
+}
+
+TEST_CASE("blocks stored between absent ones are reused, the gaps computed",
+          "[sweep][work][robust]") {
+  // The ranges around stored blocks: a cache holding blocks 1 and 3 of 5 (n = 2300).
+  sweep_test::TempDir tmp("robust-gaps");
+  const json small = sweep(2300, {6.25});
+  const SweepRunSummary whole = run(small, tmp.path() / "whole");
+  const auto blocks_dir = tmp.path() / "whole" / ".cache" / "blocks";
+  for (const auto& e : fs::recursive_directory_iterator(blocks_dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name != "1.json" && name != "3.json") fs::remove(e.path());
+  }
+  const SweepRunSummary again = run(small, tmp.path() / "whole");
+  CHECK(again.blocks.reused == 2 * 2);    // 2 jobs x blocks 1 and 3
+  CHECK(again.blocks.computed == 2 * 3);  // blocks 0, 2 and 4
+  CHECK(tallies(again) == tallies(whole));
+}
