@@ -17,7 +17,10 @@ namespace {
 __extension__ typedef unsigned __int128 U128;
 __extension__ typedef __int128 I128;
 
-std::string shown(const std::string& v) {
+//! A flag's value as a message shows it: cut to an excerpt (text_excerpt), quoted when it is
+//! empty or holds spaces or control characters.
+std::string shown(const std::string& value) {
+  const std::string v = text_excerpt(value);
   bool plain = !v.empty();
   for (const char c : v)
     if (c == ' ' || c == '\t' || c == '\n' || c == '"' || static_cast<unsigned char>(c) < 0x20)

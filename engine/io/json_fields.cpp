@@ -50,8 +50,15 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
 
 std::string json_excerpt(const nlohmann::json& v) {
   std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  if (s.size() > kExcerptChars) s = s.substr(0, kExcerptChars - 3) + "...";
   return s;
+}
+
+std::string text_excerpt(const std::string& s) {
+  if (s.size() <= kExcerptChars) return s;
+  std::size_t cut = kExcerptChars - 3;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // mid-character
+  return fmt::format("{}... ({} characters)", s.substr(0, cut), s.size());
 }
 
 std::string json_type_phrase(const nlohmann::json& v) {
@@ -183,8 +190,8 @@ int json_choice(const nlohmann::json& v, const std::string& where, const std::st
     if (s == allowed[i]) return static_cast<int>(i);
   throw FieldError(
       field, where,
-      fmt::format("{} = \"{}\" is not allowed: expected one of {} (did you mean \"{}\"?)", field, s,
-                  quoted, nearest_key(s, allowed)));
+      fmt::format("{} = {} is not allowed: expected one of {} (did you mean \"{}\"?)",
+                  text_excerpt(field), json_excerpt(v), quoted, nearest_key(s, allowed)));
 }
 
 JsonObjectReader::JsonObjectReader(const nlohmann::json& j, std::string where, std::string path)
@@ -201,10 +208,10 @@ void JsonObjectReader::reject_unknown(const std::vector<std::string>& known) con
   for (const auto& [key, value] : j_.items()) {
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     const std::string near = nearest_key(key, known);
-    throw FieldError(
-        field(key), where_,
-        fmt::format("unknown key \"{}\" (did you mean \"{}\"?); allowed keys{}: {}", field(key),
-                    field(near), path_.empty() ? "" : " in " + path_, join(known)));
+    throw FieldError(field(key), where_,
+                     fmt::format("unknown key \"{}\" (did you mean \"{}\"?); allowed keys{}: {}",
+                                 text_excerpt(field(key)), field(near),
+                                 path_.empty() ? "" : " in " + path_, join(known)));
   }
 }
 

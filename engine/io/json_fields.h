@@ -20,6 +20,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
 //! A JSON value as it would appear in a message: short, one line.
 std::string json_excerpt(const nlohmann::json& v);
+//! Any text a user gave (a flag's value, a key, a name), as it may appear in a message: at most
+//! kExcerptChars characters, longer text cut (at a UTF-8 boundary) with "..." and its length.
+std::string text_excerpt(const std::string& s);
+//! Most characters of a value echoed in a message.
+inline constexpr std::size_t kExcerptChars = 60;
 //! The JSON type's name in messages: "a number", "a string", "an object", ...
 std::string json_type_phrase(const nlohmann::json& v);
 

@@ -200,6 +200,102 @@ int line_of_field(const std::string& text, const std::string& field) {
   return 0;
 }
 
+namespace {
+
+//! Walks a JSON text that parsed, without building it, to find where a path's value starts.
+class PathLocator {
+ public:
+  PathLocator(const std::string& t, const std::vector<JsonPathStep>& path) : t_(t), path_(path) {}
+
+  //! The offset of the value at the path, or npos.
+  std::size_t find() { return value_at(0); }
+
+ private:
+  void skip_space() {
+    while (i_ < t_.size() && std::isspace(static_cast<unsigned char>(t_[i_]))) ++i_;
+  }
+  std::string read_string() {  // at '"'; the raw text between the quotes
+    std::string out;
+    for (++i_; i_ < t_.size() && t_[i_] != '"'; ++i_) {
+      if (t_[i_] == '\\' && i_ + 1 < t_.size()) out += t_[i_++];
+      out += t_[i_];
+    }
+    ++i_;
+    return out;
+  }
+  void skip_value() {
+    skip_space();
+    if (i_ >= t_.size()) return;
+    if (t_[i_] == '"') {
+      read_string();
+      return;
+    }
+    if (t_[i_] != '{' && t_[i_] != '[') {
+      while (i_ < t_.size() && t_[i_] != ',' && t_[i_] != '}' && t_[i_] != ']' &&
+             !std::isspace(static_cast<unsigned char>(t_[i_])))
+        ++i_;
+      return;
+    }
+    int depth = 0;
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '"') {
+        read_string();
+        continue;
+      }
+      if (c == '{' || c == '[') ++depth;
+      if (c == '}' || c == ']') --depth;
+      ++i_;
+      if (depth == 0) return;
+    }
+  }
+  std::size_t value_at(std::size_t depth) {
+    skip_space();
+    if (depth == path_.size()) return i_;
+    if (i_ >= t_.size()) return std::string::npos;
+    const JsonPathStep& step = path_[depth];
+    if (t_[i_] == '{' && !step.is_index) {
+      ++i_;
+      for (;;) {
+        skip_space();
+        if (i_ >= t_.size() || t_[i_] == '}') return std::string::npos;
+        if (t_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        const std::string key = read_string();
+        skip_space();
+        ++i_;  // ':'
+        if (key == step.key) return value_at(depth + 1);
+        skip_value();
+      }
+    }
+    if (t_[i_] == '[' && step.is_index) {
+      ++i_;
+      for (std::size_t k = 0;; ++k) {
+        skip_space();
+        if (i_ >= t_.size() || t_[i_] == ']') return std::string::npos;
+        if (k == step.index) return value_at(depth + 1);
+        skip_value();
+        skip_space();
+        if (i_ < t_.size() && t_[i_] == ',') ++i_;
+      }
+    }
+    return std::string::npos;
+  }
+
+  const std::string& t_;
+  const std::vector<JsonPathStep>& path_;
+  std::size_t i_ = 0;
+};
+
+}  // namespace
+
+int line_of_json_path(const std::string& text, const std::vector<JsonPathStep>& path) {
+  const std::size_t at = PathLocator(text, path).find();
+  return at == std::string::npos || at >= text.size() ? 0 : line_and_column(text, at).first;
+}
+
 FieldError with_line(const FieldError& e, const std::string& text) {
   const int line = line_of_field(text, e.field());
   if (line == 0) return e;

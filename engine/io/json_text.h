@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "model/validate.h"
 
@@ -46,6 +47,17 @@ std::pair<int, int> line_and_column(const std::string& text, std::size_t offset)
 //! The line (from 1) where the last component of a dotted field path ("pmf.sigma" -> "sigma",
 //! "D0[2]" -> "D0") appears as a key in the text, or 0 when it does not (a default, a flag).
 int line_of_field(const std::string& text, const std::string& field);
+
+//! One step of a path into a JSON document: a key of an object, or an index into an array.
+struct JsonPathStep {
+  std::string key;        //!< when !is_index
+  std::size_t index = 0;  //!< when is_index
+  bool is_index = false;
+};
+
+//! The line (from 1) where the value at `path` starts in `text` (a document parse_json_text
+//! accepted), or 0 when there is none. One pass, stopping at the value.
+int line_of_json_path(const std::string& text, const std::vector<JsonPathStep>& path);
 
 //! A FieldError re-pointed at the line of `text` that sets its field, when there is one:
 //! "<where>:<line>: <detail>". Other errors come back unchanged.

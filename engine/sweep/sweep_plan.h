@@ -3,6 +3,7 @@
 //! stable id (job_id.h: the id of the job's cache unit, the same whatever n and the D0 list). The
 //! job list is what a runner, a shard or an MPI rank divides.
 
+#include <atomic>
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -40,13 +41,17 @@ inline constexpr std::size_t kMaxSweepJobs = 100000;
 
 //! Expands the sweep; every job's experiment is read and validated (errors name the axis or group
 //! that set the bad value and the file); two jobs that are the same experiment (the same id: the
-//! sweep's jobs share n and the D0 list) are a ValidationError naming both.
-SweepPlan plan_sweep(const SweepSpec& spec);
+//! sweep's jobs share n and the D0 list) are a ValidationError naming both. When `cancel` is set
+//! it stops between jobs with Cancelled (kernel/simulate.h).
+SweepPlan plan_sweep(const SweepSpec& spec, const std::atomic<bool>* cancel = nullptr);
 
 //! The jobs of shard i of K (0 <= i < K): those with index % K == i.
 std::vector<std::size_t> shard_jobs(const SweepPlan& plan, int shard_index, int shard_count);
 
 //! One line per job for --dry-run: index, id, the varying fields and D0 count.
 std::string describe_plan(const SweepPlan& plan);
+//! The same for the jobs `only` (plan indices) of a part of the sweep named `part` ("shard 0/3").
+std::string describe_plan(const SweepPlan& plan, const std::vector<std::size_t>& only,
+                          const std::string& part);
 
 }  // namespace platoon

@@ -53,7 +53,7 @@ void check_field(const std::string& path, const std::vector<std::string>& known,
       origin, where,
       fmt::format("{} = \"{}\" is not a field of the experiment (did you mean \"{}\"?); fields "
                   "are dotted paths such as d, r, kv, pmf.sigma, options.integrator",
-                  origin, path, nearest_key(path, known)));
+                  origin, text_excerpt(path), nearest_key(path, known)));
 }
 
 const nlohmann::json& require_array(const JsonObjectReader& in, const std::string& key,
@@ -151,8 +151,9 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
   spec.source = j;
   spec.kind = sweep_kind(j, where);
   if (spec.kind != "monte_carlo")
-    throw FieldError("kind", where,
-                     fmt::format("kind = \"{}\": not a Monte Carlo sweep", spec.kind));
+    throw FieldError(
+        "kind", where,
+        fmt::format("kind = \"{}\": not a Monte Carlo sweep", text_excerpt(spec.kind)));
 
   if (!in.has("name"))
     throw FieldError("name", where, "name is missing: expected the sweep's name (a string)");
@@ -162,7 +163,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
         "name", where,
         fmt::format("name = \"{}\" is not allowed: expected letters, digits, '_', '-' and '.' "
                     "(it names the results folder)",
-                    spec.name));
+                    text_excerpt(spec.name)));
   in.read("description", spec.description);
 
   if (!in.has("base"))
@@ -179,6 +180,12 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
       throw FieldError("samples", where,
                        "samples and precision are both given: with a precision target n is chosen "
                        "per (job, D0); cap it with precision.max_samples");
+    // One rule for n beside a precision target, wherever it is written (issue 21): the base's
+    // samples was silently replaced by max_samples while the sweep's was refused.
+    if (in.at("base").is_object() && in.at("base").contains("samples"))
+      throw FieldError("base.samples", where,
+                       "base.samples and precision are both given: with a precision target n is "
+                       "chosen per (job, D0); cap it with precision.max_samples");
     base.samples = spec.precision->max_samples;
   }
   if (in.has("samples")) base.samples = read_samples(in);
@@ -194,7 +201,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
             origin, where,
             fmt::format("{} varies \"{}\", which {} already varies (\"{}\"): a field may be set by "
                         "one axis or group only",
-                        origin, field, o, f));
+                        origin, text_excerpt(field), o, text_excerpt(f)));
     used.emplace_back(field, origin);
   };
 
@@ -289,9 +296,10 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
             fo, where,
             fmt::format(
                 "{} = \"{}\" is not a known output (did you mean \"{}\"?): expected one of {}", fo,
-                o, nearest_key(o, names), fmt::join(names, ", ")));
+                text_excerpt(o), nearest_key(o, names), fmt::join(names, ", ")));
       if (spec.wants(o))
-        throw FieldError(fo, where, fmt::format("{} = \"{}\" is listed twice", fo, o));
+        throw FieldError(fo, where,
+                         fmt::format("{} = \"{}\" is listed twice", fo, text_excerpt(o)));
       spec.outputs.push_back(o);
     }
   }
@@ -313,6 +321,7 @@ SweepSpec sweep_from_text(const std::string& text, const std::string& where) {
   } catch (const FieldError& e) {
     throw with_line(e, text);
   }
+  spec.text = std::make_shared<const std::string>(text);
   const std::filesystem::path file(where);
   if (where != "-" && where != kStandardInputName && file.stem().string() != spec.name)
     sweep_log().warn("{}: name = \"{}\" differs from the file's name: results go to <results>/{}/",

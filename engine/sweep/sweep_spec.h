@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -55,6 +56,8 @@ struct SweepSpec {
   std::vector<std::string> outputs;
   std::vector<FigureSpec> figures;  //!< the "figures" list (sweep/figure_spec.h)
   nlohmann::json source;            //!< the file's JSON as written, echoed in summary.json
+  //! The file's text (sweep_from_text), to point errors found later at their line; may be null.
+  std::shared_ptr<const std::string> text;
   //! "contrasts": paired comparisons of two jobs each (contrast_spec.h), resolved against the
   //! plan by resolve_contrasts (contrast.h).
   std::vector<ContrastSpec> contrasts;

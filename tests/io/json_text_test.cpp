@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/json_fields.h"
 #include "support/hostile_json.h"
 #include "support/temp_dir.h"
 
@@ -95,4 +96,43 @@ TEST_CASE("read_text_file: only regular files (or - for stdin), within the size 
   std::ofstream(big).close();
   fs::resize_file(big, kMaxInputBytes + 1);
   CHECK_THAT(read_error(big.string()), Catch::Contains("at most 64 MiB"));
+}
+
+TEST_CASE("line_of_json_path finds the line where a value starts", "[io][json][robust]") {
+  const std::string text = R"({"name": "s",
+  "base": {"d": 2,
+    "comms": {"loss": "x"}},
+  "axes": [{"field": "r", "values": [1, 2]},
+           {"field": "comms.loss",
+            "values": [
+              "none",
+              {"a": [1]},
+              "bernoulli"]}]})";
+  using S = platoon::JsonPathStep;
+  const auto line = [&](std::vector<S> p) { return platoon::line_of_json_path(text, p); };
+  CHECK(line({{"base"}, {"comms"}, {"loss"}}) == 3);
+  CHECK(line({{"axes"}, {"", 1, true}, {"values"}, {"", 0, true}}) == 7);
+  CHECK(line({{"axes"}, {"", 1, true}, {"values"}, {"", 2, true}}) == 9);
+  CHECK(line({{"axes"}, {"", 0, true}, {"values"}, {"", 1, true}}) == 4);
+  CHECK(line({{"axes"}, {"", 2, true}}) == 0);  // no third axis
+  CHECK(line({{"base"}, {"tau"}}) == 0);        // not in the file
+  CHECK(line({{"base"}, {"", 0, true}}) == 0);  // an object is not indexed
+}
+
+TEST_CASE("text_excerpt cuts long text at a character boundary and says how long it was",
+          "[io][json][robust]") {
+  CHECK(platoon::text_excerpt("bernoulli") == "bernoulli");
+  const std::string exact(platoon::kExcerptChars, 'a');
+  CHECK(platoon::text_excerpt(exact) == exact);
+  const std::string cut = platoon::text_excerpt(std::string(100000, 'x'));
+  CHECK(cut.size() < 100);
+  CHECK_THAT(cut, Catch::Contains("... (100000 characters)"));
+  std::string utf8;
+  for (int i = 0; i < 40; ++i) utf8 += "\xc3\xa9";  // e-acute, 2 bytes each
+  const std::string u = platoon::text_excerpt(utf8);
+  const std::size_t dots = u.find("...");
+  REQUIRE(dots != std::string::npos);
+  CHECK(dots % 2 == 0);  // whole characters only
+  CHECK(platoon::json_excerpt(nlohmann::json(std::string(500, 'y'))).size() <=
+        platoon::kExcerptChars);
 }
