@@ -52,7 +52,7 @@ int run(const MergeFlags& f) {
   if (sweep_kind(j, f.sweep_file) == "stability")
     throw FieldError("sweep", f.sweep_file,
                      fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
-  const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file));
+  const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file), &interrupt_flag());
   resolve_contrasts(plan);  // checked before anything is merged
   for (const auto& d : f.dirs)
     if (!fs::is_directory(d))
@@ -65,11 +65,12 @@ int run(const MergeFlags& f) {
   }
   AggregateOptions agg;
   agg.sweep_file = f.sweep_file;
+  agg.cancel = &interrupt_flag();
   agg.reference = load_table1_reference(plan, agg);
   layout.prepare(true, sweep_owner_name(f.sweep_file), f.force);
 
   std::vector<fs::path> dirs(f.dirs.begin(), f.dirs.end());
-  const ShardMergeResult m = merge_shard_outputs(plan, dirs, layout);
+  const ShardMergeResult m = merge_shard_outputs(plan, dirs, layout, &interrupt_flag());
   if (!m.missing.empty()) {
     std::vector<MissingBlocks> missing = m.missing;
     std::stable_sort(missing.begin(), missing.end(),

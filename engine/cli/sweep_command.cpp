@@ -44,13 +44,14 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kMaxThreads = 4096;
+constexpr std::int64_t kMaxShards = 1'000'000;
 
 struct SweepFlags {
   std::string file;
   std::string results = "results";
-  std::string shard;
   bool dry_run = false, force = false, no_figures = false;
   CLI::Option* threads_opt = nullptr;  //!< --threads, read by the one flag rule (0: all cores)
+  CLI::Option* shard_opt = nullptr;    //!< --shard i/K, read by the one flag rule
 };
 
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
@@ -78,24 +79,27 @@ class CommandProgress : public SweepProgress {
   std::unique_ptr<Progress> bar_;
 };
 
+//! --shard i/K by the one flag rule (flag_parse.h): two integers in decimal digits around one '/',
+//! nothing else ("+0/3", " 0/3", "0/3 " and "0x1/3" are refused), 0 <= i < K.
 std::pair<int, int> parse_shard(const std::string& text) {
+  const std::string allowed = "expected i/K with 0 <= i < K (e.g. 0/4), each a whole number";
   const auto slash = text.find('/');
-  int i = -1, k = -1;
+  if (slash == std::string::npos || text.find('/', slash + 1) != std::string::npos)
+    flag_error("shard", text, allowed);
+  const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(a) || !digits(b)) flag_error("shard", text, allowed);
+  std::int64_t i = 0, k = 0;
   try {
-    if (slash != std::string::npos) {
-      std::size_t a = 0, b = 0;
-      i = std::stoi(text.substr(0, slash), &a);
-      k = std::stoi(text.substr(slash + 1), &b);
-      if (a != slash || b != text.size() - slash - 1) i = -1;
-    }
-  } catch (...) {
-    i = -1;
+    i = parse_integer_flag("shard", a, 0, kMaxShards - 1);
+    k = parse_integer_flag("shard", b, 1, kMaxShards);
+  } catch (const FieldError&) {
+    flag_error("shard", text, fmt::format("{} and K <= {}", allowed, kMaxShards));
   }
-  if (i < 0 || k < 1 || i >= k)
-    throw FieldError(
-        "shard", "command line",
-        fmt::format("--shard = {} is not allowed: expected i/K with 0 <= i < K (e.g. 0/4)", text));
-  return {i, k};
+  if (i >= k) flag_error("shard", text, allowed);
+  return {static_cast<int>(i), static_cast<int>(k)};
 }
 
 int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::string& where) {
@@ -139,7 +143,7 @@ int run(const SweepFlags& f) {
   if (const std::string* t = single_flag_value(f.threads_opt, "threads"))
     threads = static_cast<int>(parse_integer_flag("threads", *t, 0, kMaxThreads));
   std::optional<std::pair<int, int>> shard;
-  if (!f.shard.empty()) shard = parse_shard(f.shard);
+  if (const std::string* v = single_flag_value(f.shard_opt, "shard")) shard = parse_shard(*v);
   if (f.file == "-" && detect_mpi_launch().distributed())
     throw FieldError("file", "command line",
                      "sweep -: under MPI only rank 0 could read standard input; pass a sweep file");
@@ -152,11 +156,15 @@ int run(const SweepFlags& f) {
     return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j, where);
 
   const SweepSpec spec = sweep_from_text(text, where);
-  const SweepPlan plan = plan_sweep(spec);
+  const SweepPlan plan = plan_sweep(spec, &interrupt_flag());
   resolve_contrasts(plan);  // a contrast that selects no job, or two, fails before any work
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
-    std::cout << describe_plan(plan) << std::flush;
+    // A shard's dry run lists that shard's jobs (the ones it would compute), not the sweep's.
+    std::cout << (shard ? describe_plan(plan, shard_jobs(plan, shard->first, shard->second),
+                                        fmt::format("shard {}/{}", shard->first, shard->second))
+                        : describe_plan(plan))
+              << std::flush;
     return 0;
   }
 
@@ -190,6 +198,7 @@ int run(const SweepFlags& f) {
   const ResultLayout layout{f.results, spec.name};
   AggregateOptions agg;
   agg.sweep_file = f.file == "-" ? fs::path("sweep.json") : fs::path(f.file);
+  agg.cancel = &interrupt_flag();
   if (!is_secondary_mpi_rank()) {
     if (sweep_outputs) agg.reference = load_table1_reference(plan, agg);
     layout.prepare(sweep_outputs, sweep_owner_name(f.file), f.force);
@@ -238,8 +247,8 @@ RegisterCommand reg{
                     "file with the same name");
       f->threads_opt = cmd->add_option("--threads", "threads, 0 = all cores (0)");
       cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
-      cmd->add_option("--shard", f->shard,
-                      "run only shard i of K (jobs with index % K == i), e.g. 0/4; no table");
+      f->shard_opt = cmd->add_option(
+          "--shard", "run only shard i of K (jobs with index % K == i), e.g. 0/4; no table");
       return [f] { return run(*f); };
     }};
 

@@ -110,16 +110,14 @@ void publish_file_atomically(const fs::path& source, const fs::path& target) {
   static std::atomic<unsigned> counter{0};
   const fs::path tmp = temporary_prefix(target.string()) + fmt::format("L{}", counter++);
   fs::remove(tmp, ec);
-  fs::create_hard_link(source, tmp, ec);
+  // A copy, never a hard link (issue 21): a link shares the bytes, so damage to one file (a shard
+  // folder rewritten, a stray editor) would damage the published one too.
+  fs::copy_file(source, tmp, fs::copy_options::overwrite_existing, ec);
   if (ec) {
-    ec.clear();
-    fs::copy_file(source, tmp, fs::copy_options::overwrite_existing, ec);
-    if (ec) {
-      std::error_code ignore;
-      fs::remove(tmp, ignore);
-      throw std::runtime_error(
-          fmt::format("cannot copy {} to {}: {}", source.string(), tmp.string(), ec.message()));
-    }
+    std::error_code ignore;
+    fs::remove(tmp, ignore);
+    throw std::runtime_error(
+        fmt::format("cannot copy {} to {}: {}", source.string(), tmp.string(), ec.message()));
   }
   fs::rename(tmp, target, ec);
   if (ec) {

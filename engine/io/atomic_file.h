@@ -25,8 +25,8 @@ enum class Durability { flushed, unflushed };
 void write_file_atomically(const std::string& path, const std::string& content,
                            Durability durability = Durability::flushed);
 
-//! Makes `target` the same file as `source` (a hard link, else a copy), replacing it atomically;
-//! throws std::runtime_error naming both on failure.
+//! Makes `target` a copy of `source` (never a hard link: the two stay independent), replacing it
+//! atomically; throws std::runtime_error naming both on failure.
 void publish_file_atomically(const std::filesystem::path& source,
                              const std::filesystem::path& target);
 

@@ -363,6 +363,52 @@ std::vector<FieldSpec> build_fields() {
   return v;
 }
 
+//! Gives the fields an experiment may leave unused their canonical value (FieldSpec::unused_as)
+//! and makes `get` write it: the gains and r, the channel, the radar and the vehicles at their
+//! defaults under coordination none; tau as tau0 where no lag reads it (the published lag sweep
+//! writes tau = tau0 beside its uniform lags, so their job ids stay); a beacon of one step as 0;
+//! how a lost or old message is handled, where every message arrives at once.
+void mark_unused_fields(std::vector<FieldSpec>& fields) {
+  using Rule = std::function<bool(const Scenario&)>;  // true: unused
+  const Rule none = [](const Scenario& s) { return !law_is_used(s); };
+  const Rule direct = [](const Scenario& s) { return !law_is_used(s) || channel_is_direct(s); };
+  const auto under = [](const std::string& key, const char* group) {
+    return key.rfind(std::string(group) + ".", 0) == 0;
+  };
+  const Experiment defaults;
+  for (FieldSpec& f : fields) {
+    if (!f.is_input() || !f.get) continue;
+    Rule rule;
+    std::function<json(const Experiment&)> value;
+    if (f.key == "r" || f.key == "ka" || f.key == "kv" || f.key == "kp" ||
+        under(f.key, "sensors") || under(f.key, "vehicles"))
+      rule = none;
+    else if (f.key == "comms.on_loss" || f.key == "comms.max_age" || f.key == "comms.compensation")
+      rule = direct;
+    else if (under(f.key, "comms") && f.key != "comms.beacon")
+      rule = none;
+    if (f.key == "tau") {
+      rule = [](const Scenario& s) { return !tau_is_used(s); };
+      value = [](const Experiment& e) { return json(e.scenario.tau0_s); };
+    } else if (f.key == "comms.beacon") {
+      rule = [](const Scenario& s) { return !law_is_used(s) || s.beacon_steps() == 1; };
+    }
+    if (!rule) continue;
+    if (!value) {
+      const json def = f.get(defaults);
+      value = [def](const Experiment&) { return def; };
+    }
+    f.unused_as = [rule, value](const Experiment& e) -> std::optional<json> {
+      if (rule(e.scenario)) return value(e);
+      return std::nullopt;
+    };
+    f.get = [get = f.get, unused = f.unused_as](const Experiment& e) {
+      if (const std::optional<json> c = unused(e)) return *c;
+      return get(e);
+    };
+  }
+}
+
 std::string join(const std::vector<std::string>& v, const char* sep, const char* quote = "") {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + std::string(quote) + x + quote;
@@ -419,7 +465,11 @@ std::string FieldSpec::allowed_phrase() const {
 }
 
 const std::vector<FieldSpec>& experiment_fields() {
-  static const std::vector<FieldSpec> fields = build_fields();
+  static const std::vector<FieldSpec> fields = [] {
+    std::vector<FieldSpec> v = build_fields();
+    mark_unused_fields(v);
+    return v;
+  }();
   return fields;
 }
 

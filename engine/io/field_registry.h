@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,12 @@ struct FieldSpec {
   //! field that is not is neither written to JSON nor to CSV, and may not be given.
   std::function<bool(const Experiment&)> present;
   std::string present_mode;  //!< the choice field `present` depends on ("pmf.shape")
+  //! Where the experiment does not use the field (coordination none leaves the law's gains, the
+  //! channel, the radar and the vehicles unused; uniform lags leave tau unused; a beacon of one
+  //! step is every step), the one value it is written as, so that every spelling of one
+  //! experiment has one JSON, one CSV row and one job id (issue 21); nullopt where it is used.
+  //! `get` already applies it. Null: always used.
+  std::function<std::optional<nlohmann::json>(const Experiment&)> unused_as;
 
   bool is_input() const { return !key.empty(); }
   bool is_present(const Experiment& e) const { return !present || present(e); }

@@ -169,7 +169,7 @@ void validate_vehicles(const Scenario& s, const std::string& where) {
     if (v.tau_min_s > v.tau_max_s)
       fail(where, "vehicles.tau_min", num(v.tau_min_s),
            fmt::format("vehicles.tau_min must be <= vehicles.tau_max = {} s", v.tau_max_s));
-    if (s.h_s > v.tau_min_s / 5)
+    if (law_is_used(s) && s.h_s > v.tau_min_s / 5)  // no lag is stepped under coordination none
       fail(where, "h", num(s.h_s),
            fmt::format("h must be small against the smallest lag: h <= vehicles.tau_min/5 = {} s",
                        v.tau_min_s / 5));
@@ -261,6 +261,21 @@ void validate_derived(const Experiment& e, const std::string& where) {
 
 }  // namespace
 
+bool tau_is_used(const Scenario& s) {
+  return s.options.leader_lag ||
+         (s.coordination == Coordination::cacc && s.vehicles.lag == LagModel::fixed);
+}
+
+bool law_is_used(const Scenario& s) {
+  return s.coordination == Coordination::cacc;
+}
+
+bool channel_is_direct(const Scenario& s) {
+  const CommsSpec& c = s.comms;
+  return s.beacon_steps() == 1 && s.latency_steps() == 0 &&
+         (c.loss == LossModel::none || (c.loss == LossModel::bernoulli && c.loss_p == 0));
+}
+
 void validate(const Experiment& e, const std::string& where) {
   const Scenario& s = e.scenario;
   if (s.followers < 1 || s.followers > kMaxFollowers)
@@ -275,7 +290,10 @@ void validate(const Experiment& e, const std::string& where) {
          fmt::format("r must be in 0..followers (0..{}); it is unused when coordination is none",
                      s.followers));
   }
-  positive(where, "tau", s.tau_s, "s");
+  // An unused tau is accepted whatever it is and no rule reads it (issue 21: with uniform lags
+  // --tau 0.3 was ignored while --tau 0.04 was refused by the h <= tau/5 rule).
+  const bool tau_used = tau_is_used(s);
+  if (tau_used) positive(where, "tau", s.tau_s, "s");
   positive(where, "tau0", s.tau0_s, "s");
   finite(where, "ka", s.ka);
   finite(where, "kv", s.kv);
@@ -285,7 +303,7 @@ void validate(const Experiment& e, const std::string& where) {
   non_negative(where, "v0", s.v0_mps, "m/s");
   positive(where, "T", s.T_s, "s");
   positive(where, "h", s.h_s, "s");
-  if (s.h_s > s.tau_s / 5)
+  if (tau_used && s.h_s > s.tau_s / 5)
     fail(where, "h", fmt::format("{}", s.h_s),
          fmt::format(
              "h must be small against tau: h <= tau/5 = {} s (tau/20 = {} s or less is advised)",
@@ -334,7 +352,7 @@ void validate(const Experiment& e, const std::string& where) {
 std::vector<std::string> warnings(const Experiment& e) {
   std::vector<std::string> w;
   const Scenario& s = e.scenario;
-  if (s.h_s > s.tau_s / 20)
+  if (tau_is_used(s) && s.h_s > s.tau_s / 20)
     w.push_back(fmt::format(
         "h = {} s is close to tau = {} s (more than tau/20 = {} s): the lag dynamics are "
         "stepped coarsely",
@@ -350,7 +368,7 @@ std::vector<std::string> warnings(const Experiment& e) {
     w.push_back(
         "coordination = none: followers brake on their own, so comms, sensors and connectivity "
         "have no effect");
-  if (s.tau_s > s.tau0_s)
+  if (tau_is_used(s) && s.tau_s > s.tau0_s)
     w.push_back(fmt::format(
         "tau = {} s exceeds tau0 = {} s: the string-stability region, computed for lags up "
         "to tau0, does not cover this lag",

@@ -49,6 +49,17 @@ inline constexpr double kMaxNoiseSigma = 1e6;
 //! Largest bound on a follower's command before saturation, so that it stays finite.
 inline constexpr double kMaxCommandBound_mps2 = 1e300;
 
+//! Whether the common lag `tau` enters the simulation: as the leader's lag (options.leader_lag) or
+//! as every follower's (coordination cacc with vehicles.tau fixed). Otherwise tau is unused: any
+//! value is accepted, no rule reads it, and it is written as tau0 (io/field_registry.h).
+bool tau_is_used(const Scenario& s);
+//! Whether the followers' control law (r, ka, kv, kp) and what feeds it (comms, sensors,
+//! vehicles) enter the simulation: coordination cacc. With coordination none they are unused.
+bool law_is_used(const Scenario& s);
+//! Whether every message arrives at once and whole (a beacon every step, no latency, no loss):
+//! then comms.on_loss, comms.max_age and comms.compensation change nothing.
+bool channel_is_direct(const Scenario& s);
+
 //! Throws FieldError for the first rule the experiment breaks; `where` names its origin. Besides
 //! each field's range it bounds what the kernel derives from them (speeds, positions, commands:
 //! see the constants above), so no NaN or infinity can reach a result.

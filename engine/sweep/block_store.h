@@ -50,7 +50,8 @@ class BlockStore {
   void store(const Block& b) const;
 
   //! Puts the checked block file `source` (of another store: a shard's) in place of this store's
-  //! copy, unchanged (hard link, else copy), atomically.
+  //! copy, unchanged, atomically: a copy, never a hard link, so that damage to one file cannot
+  //! reach the other.
   void import_file(const std::filesystem::path& source, const Block& b) const;
 
  private:

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <optional>
 #include <system_error>
 
+#include "kernel/simulate.h"
 #include "sweep/cache_layout.h"
 #include "sweep/precision_target.h"
 #include "sweep/sweep_log.h"
@@ -32,7 +34,7 @@ ResultLayout layout_for_sweep_dir(const fs::path& into) {
 }
 
 ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs::path>& dirs,
-                                     const ResultLayout& target) {
+                                     const ResultLayout& target, const std::atomic<bool>* cancel) {
   const BlockStore into = BlockStore::of_results(target.results_dir);
   std::vector<BlockStore> shards;
   for (const fs::path& d : dirs) shards.push_back(shard_block_store(d));
@@ -40,7 +42,17 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
   for (const SweepJob& job : plan.jobs) {
     const std::int64_t n = job.experiment.samples;
     for (const double D0 : job.experiment.D0_mps2) {
-      for (std::int64_t b = 0; b < blocks_for(n); ++b) {
+      // Only the blocks some folder lists are looked at (O(files), not O(blocks of n)).
+      std::vector<std::int64_t> listed = into.present(job.id, D0);
+      for (const BlockStore& s : shards) {
+        const std::vector<std::int64_t> more = s.present(job.id, D0);
+        listed.insert(listed.end(), more.begin(), more.end());
+      }
+      std::sort(listed.begin(), listed.end());
+      listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+      for (const std::int64_t b : listed) {
+        if (b >= blocks_for(n)) break;
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         const std::int64_t need = block_count_within(b, n);
         std::string why;
         std::optional<Block> kept = into.find(job.id, job.unit, D0, b, &why);
@@ -81,13 +93,8 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
   const std::unique_ptr<SamplePolicy> policy = sample_policy_for(plan.spec);
   WorkList work(plan, selected_jobs(plan, {}), into, *policy, false, nullptr);
   if (work.plan_round() > 0) {
-    while (const std::optional<BlockTask> t = work.take()) {
-      const double D0 = plan.jobs[t->job].experiment.D0_mps2[t->point];
-      if (out.missing.empty() || out.missing.back().job != t->job ||
-          out.missing.back().D0_mps2 != D0)
-        out.missing.push_back({t->job, D0, 0});
-      ++out.missing.back().blocks;
-    }
+    for (const WorkList::QueuedPoint& q : work.queued_points())
+      out.missing.push_back({q.job, plan.jobs[q.job].experiment.D0_mps2[q.point], q.tasks});
     return out;
   }
   out.summary = work.summary();

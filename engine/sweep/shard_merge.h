@@ -3,8 +3,10 @@
 //! task, each perhaps with its own --results folder) into one results folder's cache, so the job
 //! life cycle (work_list.h) finds every block there and the aggregator writes the same table.csv
 //! and summary.json as a single run. Block files are checked as the cache checks them
-//! (block_store.h) and copied (hard link, else copy) unchanged, never rewritten.
+//! (block_store.h) and copied unchanged (never hard-linked: damage to one copy must not reach the
+//! other), never rewritten.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -39,10 +41,12 @@ BlockStore shard_block_store(const std::filesystem::path& dir);
 //! Finds every block of the plan in `target`'s cache, else in the shard folders (in the order
 //! given), and imports it. Two trustworthy copies of one block with the same samples but different
 //! tallies are an error (std::runtime_error naming both files): they cannot both be right. Missing
-//! blocks are listed, not an error: the caller decides.
+//! blocks are listed, not an error: the caller decides. Costs O(block files), whatever n is; when
+//! `cancel` is set it stops between blocks with Cancelled.
 ShardMergeResult merge_shard_outputs(const SweepPlan& plan,
                                      const std::vector<std::filesystem::path>& dirs,
-                                     const ResultLayout& target);
+                                     const ResultLayout& target,
+                                     const std::atomic<bool>* cancel = nullptr);
 
 //! The layout whose sweep_dir() is `into` (e.g. "results/smoke" -> {"results", "smoke"}).
 ResultLayout layout_for_sweep_dir(const std::filesystem::path& into);

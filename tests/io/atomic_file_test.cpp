@@ -130,13 +130,19 @@ TEST_CASE("atomic file: temporaries name their writer, and only a gone writer's 
   fs::remove_all(dir);
 }
 
-TEST_CASE("atomic file: publishing links or copies a file into place", "[io]") {
+TEST_CASE("atomic file: publishing copies a file into place, never a hard link", "[io]") {
   const fs::path dir = temp_dir();
   write_file_atomically((dir / "a").string(), "content");
   publish_file_atomically(dir / "a", dir / "b");
   CHECK(slurp(dir / "b") == "content");
-  CHECK(fs::equivalent(dir / "a", dir / "b"));
-  publish_file_atomically(dir / "a", dir / "b");  // already the same file: nothing to do
+  // Issue 21: a hard link shared the bytes, so damage to one file damaged both.
+  CHECK_FALSE(fs::equivalent(dir / "a", dir / "b"));
+  CHECK(fs::hard_link_count(dir / "b") == 1);
+  write_file_atomically((dir / "a").string(), "changed");
+  CHECK(slurp(dir / "b") == "content");
+  publish_file_atomically(dir / "a", dir / "b");  // replaced by the new bytes
+  CHECK(slurp(dir / "b") == "changed");
+  publish_file_atomically(dir / "b", dir / "b");  // the same file: nothing to do
   CHECK_THROWS_WITH(publish_file_atomically(dir / "missing", dir / "c"),
                     Catch::Contains("missing"));
   int entries = 0;

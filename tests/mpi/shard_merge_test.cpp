@@ -106,3 +106,39 @@ TEST_CASE("merge_shard_outputs gathers shards written in different folders") {
                       Catch::Contains("different tallies"));
   }
 }
+
+TEST_CASE("merge copies block files: damage to a shard's copy cannot reach the merged one",
+          "[merge][robust]") {
+  TempDir tmp;
+  const SweepPlan plan = plan_of_three();
+  const fs::path a = tmp.path / "a";
+  run_jobs(plan, a, {});
+  const ResultLayout into = layout_for_sweep_dir(tmp.path / "merged" / plan.spec.name);
+  const ShardMergeResult m = merge_shard_outputs(plan, {a}, into);
+  REQUIRE(m.missing.empty());
+  REQUIRE(m.imported == 3 * 2);
+  const fs::path theirs = BlockStore::of_results(a).file(plan.jobs[1].id, 7.25, 0);
+  const fs::path mine = BlockStore::of_results(into.results_dir).file(plan.jobs[1].id, 7.25, 0);
+  CHECK(fs::hard_link_count(mine) == 1);
+  CHECK_FALSE(fs::equivalent(mine, theirs));
+  const std::string before = slurp(mine);
+  {
+    std::fstream f(theirs, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(10);
+    f.put('#');  // the shard's copy damaged in place
+  }
+  CHECK(slurp(mine) == before);
+  std::string why;
+  CHECK(BlockStore::of_results(into.results_dir)
+            .find(plan.jobs[1].id, plan.jobs[1].unit, 7.25, 0, &why)
+            .has_value());
+}
+
+TEST_CASE("merge stops between blocks when the cancel flag is set", "[merge][robust]") {
+  TempDir tmp;
+  const SweepPlan plan = plan_of_three();
+  run_jobs(plan, tmp.path / "a", {});
+  const ResultLayout into = layout_for_sweep_dir(tmp.path / "merged" / plan.spec.name);
+  std::atomic<bool> cancel{true};
+  CHECK_THROWS_AS(merge_shard_outputs(plan, {tmp.path / "a"}, into, &cancel), Cancelled);
+}
