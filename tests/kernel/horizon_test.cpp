@@ -139,26 +139,29 @@ TEST_CASE("the bound of a huge platoon is built without its dense matrix",
 }
 
 TEST_CASE("the early exit changes no outcome of a long platoon", "[kernel][horizon][robust]") {
-  // The sparse build against the full horizon, at a size where the support tracking matters
-  // (the rows reach every follower) and beyond the paper's N = 10.
-  for (const Integrator integrator : {Integrator::paper, Integrator::exact}) {
-    Case c{"N=60", {}, 8.75, 64};
-    c.scenario.followers = 60;
-    c.scenario.d_m = 3;
-    c.scenario.options.integrator = integrator;
-    REQUIRE(HorizonBound::make(c.scenario).applies());
-    force_full_horizon(true);
-    const Run full = run(c, 64);
-    force_full_horizon(false);
-    const Run early = run(c, 64);
-    REQUIRE(full.outcomes.size() == early.outcomes.size());
-    for (std::size_t j = 0; j < full.outcomes.size(); ++j) {
-      const SampleOutcome &f = full.outcomes[j], &e = early.outcomes[j];
-      REQUIRE(e.collided == f.collided);
-      REQUIRE(e.collision_step == f.collision_step);
-      for (std::size_t l = 0; l < f.rv_mps.size(); ++l)
-        REQUIRE(same_bits(e.rv_mps[l], f.rv_mps[l]));
+  // The sparse build against the full horizon beyond the paper's N = 10, where the rows reach
+  // every follower within the horizon (the support tracking). N = 20 is still certified early;
+  // at N = 60 the termwise bound is too loose to certify anything by 50 s, and must not either.
+  for (const int N : {20, 60})
+    for (const Integrator integrator : {Integrator::paper, Integrator::exact}) {
+      Case c{"N", {}, 8.75, 64};
+      c.scenario.followers = N;
+      c.scenario.d_m = 3;
+      c.scenario.options.integrator = integrator;
+      REQUIRE(HorizonBound::make(c.scenario).applies());
+      force_full_horizon(true);
+      const Run full = run(c, 64);
+      force_full_horizon(false);
+      const Run early = run(c, 64);
+      INFO("N = " << N << ": " << early.sample_steps << " of " << full.sample_steps << " steps");
+      REQUIRE(full.outcomes.size() == early.outcomes.size());
+      for (std::size_t j = 0; j < full.outcomes.size(); ++j) {
+        const SampleOutcome &f = full.outcomes[j], &e = early.outcomes[j];
+        REQUIRE(e.collided == f.collided);
+        REQUIRE(e.collision_step == f.collision_step);
+        for (std::size_t l = 0; l < f.rv_mps.size(); ++l)
+          REQUIRE(same_bits(e.rv_mps[l], f.rv_mps[l]));
+      }
+      if (N == 20) CHECK(early.sample_steps < full.sample_steps);  // it did stop samples early
     }
-    CHECK(early.sample_steps < full.sample_steps);  // it did stop samples early
-  }
 }
