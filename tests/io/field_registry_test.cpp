@@ -329,3 +329,90 @@ TEST_CASE("registry: docs/INPUTS.md lists every field's key and flag", "[io][doc
                  Catch::Contains("`--" + f.flag + "`") || Catch::Contains("`--" + f.flag + " "));
   }
 }
+
+namespace {
+
+//! Experiments that leave fields unused, each with junk (valid, non-default values) in them.
+std::vector<std::pair<std::string, Experiment>> experiments_with_unused_fields() {
+  std::vector<std::pair<std::string, Experiment>> out;
+  Experiment none;
+  none.scenario.coordination = Coordination::none;
+  none.scenario.r = 3, none.scenario.ka = 0.5, none.scenario.kv = 2, none.scenario.kp = 0.2;
+  none.scenario.tau_s = 0.04;
+  none.scenario.comms.loss = LossModel::bernoulli, none.scenario.comms.loss_p = 0.3;
+  none.scenario.comms.beacon_s = 0.1, none.scenario.comms.latency_s = 0.2;
+  none.scenario.sensors.gap_noise_m = 0.5;
+  none.scenario.vehicles.lag = LagModel::uniform;
+  none.scenario.vehicles.tau_min_s = 0.1, none.scenario.vehicles.tau_max_s = 0.4;
+  out.emplace_back("coordination none", none);
+  Experiment uniform;
+  uniform.scenario.vehicles.lag = LagModel::uniform;
+  uniform.scenario.vehicles.tau_min_s = 0.05, uniform.scenario.vehicles.tau_max_s = 0.5;
+  uniform.scenario.tau_s = 0.04;
+  uniform.scenario.tau0_s = 0.3;
+  out.emplace_back("uniform lags", uniform);
+  Experiment direct;
+  direct.scenario.comms.on_loss = OnLoss::degrade, direct.scenario.comms.max_age_s = 0.1;
+  direct.scenario.comms.compensation = Compensation::kinematic;
+  direct.scenario.comms.beacon_s = direct.scenario.h_s;
+  out.emplace_back("a direct channel", direct);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("unused fields: accepted, written canonically, and the canonical form reads back",
+          "[io][registry][robust]") {
+  const Experiment defaults;
+  for (const auto& [name, e] : experiments_with_unused_fields()) {
+    INFO(name);
+    REQUIRE_NOTHROW(validate(e, "test"));
+    const json j = experiment_to_json(e);
+    const Experiment back = experiment_from_json(j, "test");
+    REQUIRE_NOTHROW(validate(back, "test"));
+    CHECK(experiment_to_json(back) == j);  // one canonical form, a fixed point
+    CHECK(unit_identity_json(back) == unit_identity_json(e));
+    std::size_t unused = 0;
+    for (const FieldSpec& f : experiment_fields()) {
+      if (!f.unused_as) continue;
+      if (const std::optional<json> c = f.unused_as(e)) {
+        ++unused;
+        CHECK(f.get(e) == *c);
+        if (f.key != "tau") CHECK(*c == f.get(defaults));  // the default, tau as tau0
+      }
+    }
+    CHECK(unused > 0);
+  }
+}
+
+TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][robust]") {
+  const auto unused_in = [](const Experiment& e) {
+    std::set<std::string> keys;
+    for (const FieldSpec& f : experiment_fields())
+      if (f.unused_as && f.unused_as(e)) keys.insert(f.key);
+    return keys;
+  };
+  const std::set<std::string> in_defaults = unused_in(Experiment{});
+  // The default experiment: CACC, fixed lag, a direct channel: only the handling of old messages
+  // (and the beacon, at one step) is unused.
+  CHECK(in_defaults == std::set<std::string>{"comms.beacon", "comms.on_loss", "comms.max_age",
+                                             "comms.compensation"});
+  Experiment lagged;
+  lagged.scenario.vehicles.lag = LagModel::uniform;
+  lagged.scenario.vehicles.tau_min_s = 0.05, lagged.scenario.vehicles.tau_max_s = 0.5;
+  CHECK(unused_in(lagged).count("tau") == 1);
+  lagged.scenario.options.leader_lag = true;  // the leader's lag reads tau
+  CHECK(unused_in(lagged).count("tau") == 0);
+  Experiment beacon;
+  beacon.scenario.comms.beacon_s = 2 * beacon.scenario.h_s;
+  CHECK(unused_in(beacon).count("comms.beacon") == 0);
+  CHECK(unused_in(beacon).count("comms.compensation") == 0);
+  Experiment none;
+  none.scenario.coordination = Coordination::none;
+  const std::set<std::string> n = unused_in(none);
+  for (const char* k : {"r", "ka", "kv", "kp", "tau", "comms.loss", "sensors.gap_noise",
+                        "vehicles.tau", "vehicles.connected"})
+    CHECK(n.count(k) == 1);
+  for (const char* k : {"d", "hw", "v0", "T", "h", "followers", "tau0", "seed"})
+    CHECK(n.count(k) == 0);
+}
