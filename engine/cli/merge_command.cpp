@@ -16,6 +16,7 @@
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/sweep_figures.h"
+#include "io/json_fields.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
@@ -54,9 +55,13 @@ int run(const MergeFlags& f) {
                      fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
   const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file), &interrupt_flag());
   resolve_contrasts(plan);  // checked before anything is merged
-  for (const auto& d : f.dirs)
-    if (!fs::is_directory(d))
-      throw FieldError("dirs", "command line", fmt::format("{} is not a folder", d));
+  for (const auto& d : f.dirs) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec))
+      throw FieldError("dirs", "command line",
+                       fmt::format("{} is not a folder{}", text_excerpt(d),
+                                   ec ? " (" + ec.message() + ")" : std::string()));
+  }
   ResultLayout layout;
   try {
     layout = layout_for_sweep_dir(f.into);

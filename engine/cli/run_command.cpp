@@ -317,8 +317,8 @@ OutputFiles check_outputs(const std::string& out) {
     const std::string name = fs::path(file).filename().string();
     if (static_cast<long>(name.size()) > name_max)
       flag_error("out", out,
-                 fmt::format("the file name {} is {} bytes long: this file system allows {}", name,
-                             name.size(), name_max));
+                 fmt::format("the file name {} is {} bytes long: this file system allows {}",
+                             text_excerpt(name), name.size(), name_max));
     if (file.size() >= PATH_MAX)
       flag_error("out", out,
                  fmt::format("the path is {} bytes long: at most {}", file.size(), PATH_MAX - 1));

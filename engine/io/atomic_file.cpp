@@ -15,6 +15,7 @@
 #include <system_error>
 #include <vector>
 
+#include "io/json_fields.h"
 #include "io/provenance.h"
 #include "model/validation_error.h"
 
@@ -129,18 +130,19 @@ void publish_file_atomically(const fs::path& source, const fs::path& target) {
 }
 
 void ensure_writable_directory(const std::string& path) {
+  const std::string shown = text_excerpt(path);
   struct stat st {};
   if (stat(path.c_str(), &st) != 0)
-    throw ValidationError(fmt::format("output folder {} cannot be used: {} (create it first)", path,
-                                      std::strerror(errno)));
+    throw ValidationError(fmt::format("output folder {} cannot be used: {} (create it first)",
+                                      shown, std::strerror(errno)));
   if (!S_ISDIR(st.st_mode))
-    throw ValidationError(fmt::format("output folder {} is not a folder", path));
+    throw ValidationError(fmt::format("output folder {} is not a folder", shown));
   std::string probe_path = (path == "/" ? std::string() : path) + "/.platoon-write-probe";
   std::string tmp;
   const int fd = open_temporary(probe_path, tmp);
   if (fd < 0)
     throw ValidationError(
-        fmt::format("output folder {} is not writable: {}", path, std::strerror(errno)));
+        fmt::format("output folder {} is not writable: {}", shown, std::strerror(errno)));
   close(fd);
   unlink(tmp.c_str());
 }
@@ -152,19 +154,20 @@ void ensure_directory_can_be_made(const fs::path& path) {
     if (::stat(p.c_str(), &st) == 0) {
       if (!S_ISDIR(st.st_mode))
         throw ValidationError(fmt::format("output folder {} cannot be made: {} is not a folder",
-                                          path.string(), p.string()));
+                                          text_excerpt(path.string()), text_excerpt(p.string())));
       try {
         ensure_writable_directory(p.string());
       } catch (const ValidationError& e) {
         if (p == path) throw;
-        throw ValidationError(
-            fmt::format("output folder {} cannot be made: {}", path.string(), e.what()));
+        throw ValidationError(fmt::format("output folder {} cannot be made: {}",
+                                          text_excerpt(path.string()), e.what()));
       }
       return;
     }
     if (errno != ENOENT && errno != ENOTDIR)  // ENOTDIR: a file above it, found further up
-      throw ValidationError(fmt::format("output folder {} cannot be used: {}: {}", path.string(),
-                                        p.string(), std::strerror(errno)));
+      throw ValidationError(fmt::format("output folder {} cannot be used: {}: {}",
+                                        text_excerpt(path.string()), text_excerpt(p.string()),
+                                        std::strerror(errno)));
     const fs::path parent = p.has_relative_path() ? p.parent_path() : p;
     if (parent == p || parent.empty()) {
       p = ".";

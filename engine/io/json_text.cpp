@@ -12,6 +12,7 @@
 #include <map>
 #include <vector>
 
+#include "io/json_fields.h"
 #include "kernel/simulate.h"
 
 namespace platoon {
@@ -55,33 +56,34 @@ std::string read_stdin(std::size_t max_bytes, const std::atomic<bool>* cancel) {
 std::string read_text_file(const std::string& path, std::size_t max_bytes,
                            const std::atomic<bool>* cancel) {
   if (path == "-") return read_stdin(max_bytes, cancel);
+  const std::string shown = text_excerpt(path);  // a path as long as PATH_MAX is echoed cut
   struct stat st {};
   if (path.empty()) throw ValidationError("\"\": cannot open for reading: an empty file name");
   if (stat(path.c_str(), &st) != 0)
     throw ValidationError(
-        fmt::format("{}: cannot open for reading: {}", path, std::strerror(errno)));
+        fmt::format("{}: cannot open for reading: {}", shown, std::strerror(errno)));
   if (S_ISDIR(st.st_mode))
-    throw ValidationError(fmt::format("{}: is a folder, not a file: expected a JSON file", path));
+    throw ValidationError(fmt::format("{}: is a folder, not a file: expected a JSON file", shown));
   if (!S_ISREG(st.st_mode))
     throw ValidationError(fmt::format(
         "{}: is not a regular file (a FIFO, a device or a socket): expected a JSON file, or - "
         "for standard input",
-        path));
+        shown));
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
-    throw ValidationError(fmt::format("{}: is {} bytes: an input may hold at most {}", path,
+    throw ValidationError(fmt::format("{}: is {} bytes: an input may hold at most {}", shown,
                                       st.st_size, size_phrase(max_bytes)));
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ValidationError(
-        fmt::format("{}: cannot open for reading: {}", path, std::strerror(errno)));
+        fmt::format("{}: cannot open for reading: {}", shown, std::strerror(errno)));
   std::string s;
   s.resize(max_bytes + 1);
   in.read(s.data(), static_cast<std::streamsize>(s.size()));
   if (in.bad())
-    throw ValidationError(fmt::format("{}: cannot read: {}", path, std::strerror(errno)));
+    throw ValidationError(fmt::format("{}: cannot read: {}", shown, std::strerror(errno)));
   s.resize(static_cast<std::size_t>(in.gcount()));
   if (s.size() > max_bytes)  // it grew while we read it
-    throw ValidationError(fmt::format("{}: more than {}: an input may hold at most that", path,
+    throw ValidationError(fmt::format("{}: more than {}: an input may hold at most that", shown,
                                       size_phrase(max_bytes)));
   return s;
 }

@@ -45,7 +45,7 @@ nlohmann::json read_selector(const JsonObjectReader& in, const std::string& key,
       throw FieldError(f + "." + it.key(), in.where(),
                        fmt::format("{}: \"{}\" is not a field of the experiment (did you mean "
                                    "\"{}\"?)",
-                                   f, it.key(), nearest_key(it.key(), known)));
+                                   f, text_excerpt(it.key()), nearest_key(it.key(), known)));
   }
   return v;
 }
@@ -84,11 +84,11 @@ std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const 
       throw FieldError(in.field("name"), where,
                        fmt::format("{}.name = \"{}\" is not allowed: expected letters, digits, "
                                    "'_', '-' and '.' (it names figures/contrast_<name>)",
-                                   c.origin, c.name));
+                                   c.origin, text_excerpt(c.name)));
     if (!names.insert(c.name).second)
-      throw FieldError(
-          in.field("name"), where,
-          fmt::format("{}.name = \"{}\" is used by an earlier contrast", c.origin, c.name));
+      throw FieldError(in.field("name"), where,
+                       fmt::format("{}.name = \"{}\" is used by an earlier contrast", c.origin,
+                                   text_excerpt(c.name)));
     c.a = read_selector(in, "a", known_paths);
     c.b = read_selector(in, "b", known_paths);
     if (in.has("margin")) {

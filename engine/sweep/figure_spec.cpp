@@ -88,7 +88,7 @@ class FigureReader {
         throw FieldError(f.origin + ".name", spec_.where,
                          fmt::format("{}.name = \"{}\" is used by an earlier figure: names must "
                                      "differ (they name the files)",
-                                     f.origin, f.name));
+                                     f.origin, text_excerpt(f.name)));
       check_rows(f);
       out.push_back(std::move(f));
     }
@@ -116,7 +116,7 @@ class FigureReader {
       fail(fo, fmt::format("{} = \"{}\" is not a field with a table column (did you mean \"{}\"?): "
                            "expected a field path such as d, r, comms.loss_p, "
                            "vehicles.penetration, D0, or a column such as comms_mean_loss",
-                           fo, name, nearest_key(name, names_)));
+                           fo, text_excerpt(name), nearest_key(name, names_)));
     return {name, column};
   }
 
@@ -128,7 +128,7 @@ class FigureReader {
     const std::string m = v.get<std::string>();
     if (std::find(metrics.begin(), metrics.end(), m) == metrics.end())
       fail(fo, fmt::format("{} = \"{}\" is not a metric (did you mean \"{}\"?): expected one of {}",
-                           fo, m, nearest_key(m, metrics), fmt::join(metrics, ", ")));
+                           fo, text_excerpt(m), nearest_key(m, metrics), fmt::join(metrics, ", ")));
     return m;
   }
 
@@ -155,7 +155,7 @@ class FigureReader {
       fail(in.field("name"),
            fmt::format("{}.name = \"{}\" is not allowed: expected letters, digits, '_', '-' and "
                        "'.' (it names figures/<name>.png)",
-                       origin, f.name));
+                       origin, text_excerpt(f.name)));
     const int kind = in.read_choice("kind", {"line", "map"});
     f.kind = kind == 1 ? "map" : "line";
     if (!in.has("x")) fail(in.field("x"), fmt::format("{}.x is missing: expected a field", origin));
@@ -177,7 +177,7 @@ class FigureReader {
           const std::string m = read_metric(y[i], fmt::format("{}.y[{}]", origin, i));
           if (std::find(f.metrics.begin(), f.metrics.end(), m) != f.metrics.end())
             fail(fmt::format("{}.y[{}]", origin, i),
-                 fmt::format("{}.y[{}] = \"{}\" is listed twice", origin, i, m));
+                 fmt::format("{}.y[{}] = \"{}\" is listed twice", origin, i, text_excerpt(m)));
           f.metrics.push_back(m);
         }
       } else {
@@ -224,16 +224,16 @@ class FigureReader {
         if (column.empty())
           fail(fo, fmt::format("{} names \"{}\", which is not a field with a table column (did you "
                                "mean \"{}\"?)",
-                               fo, it.key(), nearest_key(it.key(), names_)));
+                               fo, text_excerpt(it.key()), nearest_key(it.key(), names_)));
         FigureCondition c{{it.key(), column}, ""};
         for (const auto& [role, field] : roles)
           if (field->column == column)
             fail(fo, fmt::format("{}: \"{}\" is the figure's {}; it cannot be fixed as well", fo,
-                                 it.key(), role));
+                                 text_excerpt(it.key()), role));
         for (const auto& earlier : f.where)
           if (earlier.field.column == column)
-            fail(fo, fmt::format("{}: \"{}\" and \"{}\" are the same column", fo, it.key(),
-                                 earlier.field.field));
+            fail(fo, fmt::format("{}: \"{}\" and \"{}\" are the same column", fo,
+                                 text_excerpt(it.key()), earlier.field.field));
         c.cell = where_cell(c.field, *it, fo);
         f.where.push_back(std::move(c));
       }

@@ -57,6 +57,13 @@ TEST_CASE("every value echoed in an error is cut to an excerpt", "[cli][robust]"
   write(dir.path / "long_name.json", R"({"name": ")" + huge + R"(", "base": {}, "samples": 1})");
   write(dir.path / "long_axis.json", R"({"name": "a", "base": {}, "axes": [{"field": ")" + huge +
                                          R"(", "values": [1]}], "samples": 1})");
+  write(dir.path / "long_figure.json",
+        R"({"name": "f", "base": {}, "samples": 1, "figures": [{"name": ")" + huge +
+            R"(", "x": "D0", "y": "p_collision"}]})");
+  write(dir.path / "long_contrast.json",
+        R"({"name": "c", "base": {}, "samples": 1, "contrasts": [{"name": ")" + huge +
+            R"(", "a": {}, "b": {}}]})");
+  write(dir.path / "ok.json", R"({"name": "ok", "base": {"followers": 2, "T": 1}, "samples": 1})");
   const std::vector<Case> cases = {
       {"a long number flag", "run --d " + digits},
       {"a long text in a number flag", "run --d " + huge},
@@ -70,6 +77,13 @@ TEST_CASE("every value echoed in an error is cut to an excerpt", "[cli][robust]"
       {"a long sweep name", "sweep long_name.json --dry-run"},
       {"a long axis field", "sweep long_axis.json --dry-run"},
       {"a long --shard", "sweep long_axis.json --dry-run --shard " + huge},
+      {"a long figure name", "sweep long_figure.json --dry-run"},
+      {"a long contrast name", "sweep long_contrast.json --dry-run"},
+      {"a long --out", "run --out " + huge + "/x"},
+      {"a long --config path", "run --config " + huge + ".json"},
+      {"a long sweep path", "sweep " + huge + ".json"},
+      {"a long --results", "sweep ok.json --no-figures --results " + huge + "/r"},
+      {"a long merge folder", "merge " + huge + " --into r/ok --sweep ok.json"},
   };
   for (const Case& c : cases) {
     SECTION(c.name) {
