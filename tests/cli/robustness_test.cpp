@@ -209,7 +209,7 @@ TEST_CASE("samples beside a precision target: one rule, base or top level", "[cl
   }
 }
 
-TEST_CASE("--shard is read strictly, and its dry run lists its own jobs", "[cli][robust]") {
+TEST_CASE("shards: --shard is read strictly, and its dry run lists its own jobs", "[cli][robust]") {
   TempDir dir("robust-shard");
   write(dir.path / "s.json", axis_sweep("", "d", "[2, 3, 4, 5, 6, 7]"));
   for (const std::string& bad :
