@@ -6,6 +6,7 @@
 #include <optional>
 #include <system_error>
 
+#include "io/json_fields.h"
 #include "kernel/simulate.h"
 #include "sweep/cache_layout.h"
 #include "sweep/precision_target.h"
@@ -26,8 +27,8 @@ ResultLayout layout_for_sweep_dir(const fs::path& into) {
   fs::path p = into.lexically_normal();
   if (!p.empty() && p.filename().empty()) p = p.parent_path();  // "results/smoke/"
   if (p.empty() || p.filename() == "." || p.filename() == "..")
-    throw std::invalid_argument(
-        fmt::format("--into {}: expected a sweep folder such as results/<sweep>", into.string()));
+    throw std::invalid_argument(fmt::format(
+        "--into {}: expected a sweep folder such as results/<sweep>", text_excerpt(into.string())));
   fs::path parent = p.parent_path();
   if (parent.empty()) parent = ".";
   return ResultLayout{parent, p.filename().string()};
