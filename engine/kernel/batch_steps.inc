@@ -23,8 +23,9 @@
 #include <vector>
 
 #include "kernel/batch_kernel.h"
+#include "kernel/lane_physics.h"
 #include "kernel/lane_vector.inc"
-#include "model/control_law.h"
+#include "kernel/static_dispatch.h"
 #include "model/vehicle_dynamics.h"
 
 namespace platoon {
@@ -69,29 +70,12 @@ struct Law {
   }
 };
 
+//! The lag step of the batch's tau (lane::lag_step with the batch's constants).
 template <Integrator I>
 PLATOON_INLINE void lagged(const StepConstants& c, VD x, VD v, VD a, VD ub, VD& xn, VD& vn,
                            VD& an) {
-  if constexpr (I == Integrator::paper) {  // lag_step_paper_closed_form
-    xn = x + v * c.h;
-    vn = v + a * c.h;
-    an = a + (ub - a) * c.rk4_gain;
-  } else {  // lag_step_exact
-    const VD da = a - ub;
-    xn = x + v * c.h + ub * c.half_h2 + da * c.x_gain;
-    vn = v + ub * c.h + da * c.v_gain;
-    an = ub + da * c.decay;
-  }
-}
-
-//! direct_step: a vehicle without lag under acceleration ub.
-template <Integrator I>
-PLATOON_INLINE void direct(const StepConstants& c, VD x, VD v, VD ub, VD& xn, VD& vn) {
-  if constexpr (I == Integrator::paper)
-    xn = x + v * c.h;
-  else
-    xn = x + v * c.h + ub * c.half_h2;
-  vn = v + ub * c.h;
+  lane::lag_step<I, true>(c.h, c.half_h2, I == Integrator::paper ? c.rk4_gain : c.decay, c.v_gain,
+                          c.x_gain, x, v, a, ub, xn, vn, an);
 }
 
 //! Moves follower i of a block one step and checks the pair (i + 1, i) behind it. M > 0: the law
@@ -101,14 +85,13 @@ PLATOON_INLINE void direct(const StepConstants& c, VD x, VD v, VD ub, VD& xn, VD
 template <Coordination C, Integrator I, bool Stop, int M>
 PLATOON_INLINE void move_follower(const KernelConfig& k, const StepConstants& c, const Law& law,
                                   const BlockRows& r, int i, int m, VD& xb, VD& csb, MD& any) {
-  const VD zero{};
   const std::ptrdiff_t o = i * r.stride;
   const VD x = load(r.x + o), v = load(r.v + o), cs = load(r.cs + o);
   const MD frozen = (cs != 0.0) | (csb != 0.0);
   VD ub, xn, vn, an;
   if constexpr (C == Coordination::none) {
     ub = -load(r.D + o);  // full braking, no lag
-    direct<I>(c, x, v, ub, xn, vn);
+    lane::direct_step<I, true>(c.h, c.half_h2, x, v, ub, xn, vn);
     an = ub;
   } else {
     VD command;
@@ -120,36 +103,29 @@ PLATOON_INLINE void move_follower(const KernelConfig& k, const StepConstants& c,
         sum_v += load(r.v + o - q * r.stride);
         sum_x += load(r.x + o - q * r.stride);
       }
-      command = law.ka * sum_a + law.kv * sum_v + law.kp * (sum_x - static_cast<double>(M) * x) -
-                law.v_gain[M] * v - law.offset[M];
-    } else {
       command =
-          0.0 + (law.ka * load(r.a + o - r.stride) - law.kv * (v - load(r.v + o - r.stride)) -
-                 law.kp * (x - load(r.x + o - r.stride) + k.spacing_m[1] + k.headway_s[1] * v));
+          lane::regrouped_law(law.ka, law.kv, law.kp, sum_a, sum_v,
+                              sum_x - static_cast<double>(M) * x, law.v_gain[M], v, law.offset[M]);
+    } else {
+      command = 0.0 + lane::law_term(law.ka, law.kv, law.kp, k.spacing_m[1], k.headway_s[1], x, v,
+                                     load(r.x + o - r.stride), load(r.v + o - r.stride),
+                                     load(r.a + o - r.stride));
       for (int q = 2; q <= m; ++q)
-        command +=
-            law.ka * load(r.a + o - q * r.stride) - law.kv * (v - load(r.v + o - q * r.stride)) -
-            law.kp * (x - load(r.x + o - q * r.stride) + k.spacing_m[q] + k.headway_s[q] * v);
+        command += lane::law_term(law.ka, law.kv, law.kp, k.spacing_m[q], k.headway_s[q], x, v,
+                                  load(r.x + o - q * r.stride), load(r.v + o - q * r.stride),
+                                  load(r.a + o - q * r.stride));
     }
-    const VD D = load(r.D + o), floor = -D;
-    const VD above_floor = command > floor ? command : floor;  // saturate()
-    ub = above_floor < D ? above_floor : D;
+    ub = lane::saturate(command, load(r.D + o));
     lagged<I>(c, x, v, load(r.a + o), ub, xn, vn, an);
   }
-  if constexpr (Stop) {  // followers_stop_at_rest
-    const MD at_rest = (v <= 0.0) & (ub <= 0.0);
-    const MD stops = at_rest | (vn < 0.0);
-    xn = at_rest ? x : xn;
-    vn = stops ? zero : vn;
-    an = stops ? zero : an;
-  }
-  const VD x_new = frozen ? x : xn;
-  store(r.x + o, x_new);
-  store(r.v + o, frozen ? zero : vn);
+  if constexpr (Stop) lane::stop_follower(lane::Open{}, x, v, ub, xn, vn, an);
+  lane::freeze(frozen, x, xn, vn, an);
+  store(r.x + o, xn);
+  store(r.v + o, vn);
   // Without coordination nobody reads a follower's acceleration (a = -D_i, no lag): not stored.
-  if constexpr (C != Coordination::none) store(r.a + o, frozen ? zero : an);
-  any |= (csb == 0.0) & (xb >= x_new);
-  xb = x_new;
+  if constexpr (C != Coordination::none) store(r.a + o, an);
+  any |= lane::hits(csb, xb, xn);
+  xb = xn;
   csb = cs;
 }
 
@@ -158,27 +134,16 @@ PLATOON_INLINE void move_follower(const KernelConfig& k, const StepConstants& c,
 template <Integrator I, bool LeaderLag>
 PLATOON_INLINE void move_leader(const StepConstants& c, double D0, const BlockRows& r, VD xb,
                                 VD csb, MD& any) {
-  const VD zero{};
   const VD x = load(r.x), v = load(r.v), a = load(r.a);
-  const MD frozen = csb != 0.0;
   VD xn, vn, an;
-  if constexpr (!LeaderLag) {
-    direct<I>(c, x, v, a, xn, vn);
-    vn = zero < vn ? vn : zero;  // max(0, v + a h)
-    an = vn > 0.0 ? splat(-D0) : zero;
-  } else {
-    lagged<I>(c, x, v, a, splat(-D0), xn, vn, an);
-    const MD at_rest = v <= 0.0;
-    const MD stops = at_rest | (vn <= 0.0);
-    xn = at_rest ? x : xn;
-    vn = stops ? zero : vn;
-    an = stops ? zero : an;
-  }
-  const VD x_new = frozen ? x : xn;
-  store(r.x, x_new);
-  store(r.v, frozen ? zero : vn);
-  store(r.a, frozen ? zero : an);
-  any |= (csb == 0.0) & (xb >= x_new);
+  lane::leader_step<I, LeaderLag, true>(c.h, c.half_h2,
+                                        I == Integrator::paper ? c.rk4_gain : c.decay, c.v_gain,
+                                        c.x_gain, D0, x, v, a, xn, vn, an);
+  lane::freeze(csb != 0.0, x, xn, vn, an);
+  store(r.x, xn);
+  store(r.v, vn);
+  store(r.a, an);
+  any |= lane::hits(csb, xb, xn);
 }
 
 //! A first hit of pair l (follower l reaches vehicle l - 1) after the step that ends at step count
@@ -186,12 +151,12 @@ PLATOON_INLINE void move_leader(const StepConstants& c, double D0, const BlockRo
 __attribute__((noinline)) void record_hits(const BlockRows& r, int followers, VD step1) {
   for (int l = 1; l <= followers; ++l) {
     const std::ptrdiff_t o = l * r.stride;
-    const VD cs = load(r.cs + o);
-    const MD hit = (cs == 0.0) & (load(r.x + o) >= load(r.x + o - r.stride));
-    const VD zero{};
-    store(r.cs + o, cs + (hit ? splat(1.0) : zero));
-    store(r.rv + o, load(r.rv + o) + (hit ? load(r.v + o) - load(r.v + o - r.stride) : zero));
-    store(r.ct + o, load(r.ct + o) + (hit ? step1 : zero));
+    VD cs = load(r.cs + o), rv = load(r.rv + o), ct = load(r.ct + o);
+    lane::record_hit(load(r.x + o), load(r.x + o - r.stride), load(r.v + o),
+                     load(r.v + o - r.stride), step1, cs, rv, ct);
+    store(r.cs + o, cs);
+    store(r.rv + o, rv);
+    store(r.ct + o, ct);
   }
 }
 
@@ -335,65 +300,17 @@ bool run_queue(const KernelConfig& k, BatchState& s) {
   return true;
 }
 
-template <Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>
-void run_batch(const KernelConfig& k, BatchState& s) {
-  if (!run_queue<C, I, Stop, LeaderLag, R>(k, s)) s.cancelled = true;
-}
-
-template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
-void pick_terms(const KernelConfig& k, BatchState& s) {
-  if constexpr (C == Coordination::none) {
-    run_batch<C, I, Stop, LeaderLag, 0>(k, s);
-  } else {
-    switch (k.r) {
-      case 1:
-        run_batch<C, I, Stop, LeaderLag, 1>(k, s);
-        break;
-      case 2:
-        run_batch<C, I, Stop, LeaderLag, 2>(k, s);
-        break;
-      case 3:
-        run_batch<C, I, Stop, LeaderLag, 3>(k, s);
-        break;
-      default:
-        run_batch<C, I, Stop, LeaderLag, -1>(k, s);
-        break;
-    }
-  }
-}
-
-template <Coordination C, Integrator I, bool Stop>
-void pick_leader(const KernelConfig& k, BatchState& s) {
-  if (k.options.leader_lag)
-    pick_terms<C, I, Stop, true>(k, s);
-  else
-    pick_terms<C, I, Stop, false>(k, s);
-}
-
-template <Coordination C, Integrator I>
-void pick_stop(const KernelConfig& k, BatchState& s) {
-  if (k.options.followers_stop_at_rest)
-    pick_leader<C, I, true>(k, s);
-  else
-    pick_leader<C, I, false>(k, s);
-}
-
-template <Coordination C>
-void pick_integrator(const KernelConfig& k, BatchState& s) {
-  if (k.options.integrator == Integrator::paper)
-    pick_stop<C, Integrator::paper>(k, s);
-  else
-    pick_stop<C, Integrator::exact>(k, s);
-}
-
 }  // namespace
 }  // namespace PLATOON_KERNEL_NS
 
 void PLATOON_KERNEL_ENTRY(const KernelConfig& k, BatchState& s) {
-  if (k.coordination == Coordination::none)
-    PLATOON_KERNEL_NS::pick_integrator<Coordination::none>(k, s);
-  else
-    PLATOON_KERNEL_NS::pick_integrator<Coordination::cacc>(k, s);
+  auto run = [&]<Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>() {
+    // Without coordination there are no terms (R = 0); with it, R = 1..3, or -1 for r > 3.
+    if constexpr ((C == Coordination::none) == (R == 0))
+      if (!PLATOON_KERNEL_NS::run_queue<C, I, Stop, LeaderLag, R>(k, s)) s.cancelled = true;
+  };
+  dispatch(run, coordination_choice(k.coordination), integrator_choice(k.options.integrator),
+           flag(k.options.followers_stop_at_rest), flag(k.options.leader_lag), terms_choice(k));
 }
 
 }  // namespace platoon

@@ -35,7 +35,9 @@
 #include <vector>
 
 #include "kernel/batch_kernel.h"
+#include "kernel/lane_physics.h"
 #include "kernel/lane_vector.inc"
+#include "kernel/static_dispatch.h"
 #include "model/vehicle_dynamics.h"
 
 namespace platoon {
@@ -109,28 +111,12 @@ struct SingleConstants {
   }
 };
 
+//! The lag step of the batch's tau, in float, as a displacement (lane::lag_step).
 template <Integrator I>
 PLATOON_INLINE void lagged_single(const SingleConstants& c, VF v, VF a, VF ub, VF& dx, VF& vn,
                                   VF& an) {
-  if constexpr (I == Integrator::paper) {
-    dx = v * c.h;
-    vn = v + a * c.h;
-    an = a + (ub - a) * c.rk4_gain;
-  } else {
-    const VF da = a - ub;
-    dx = v * c.h + ub * c.half_h2 + da * c.x_gain;
-    vn = v + ub * c.h + da * c.v_gain;
-    an = ub + da * c.decay;
-  }
-}
-
-template <Integrator I>
-PLATOON_INLINE void direct_single(const SingleConstants& c, VF v, VF ub, VF& dx, VF& vn) {
-  if constexpr (I == Integrator::paper)
-    dx = v * c.h;
-  else
-    dx = v * c.h + ub * c.half_h2;
-  vn = v + ub * c.h;
+  lane::lag_step<I, false>(c.h, c.half_h2, I == Integrator::paper ? c.rk4_gain : c.decay, c.v_gain,
+                           c.x_gain, VF{}, v, a, ub, dx, vn, an);
 }
 
 //! The gap behind vehicle p after the step, from p's displacement dx and the one behind's (dxb);
@@ -156,7 +142,7 @@ PLATOON_INLINE void move_follower_single(const SingleConstants& c, float* p, int
   VF ub, dx, vn, an;
   if constexpr (C == Coordination::none) {
     ub = -field(p, kDecel);
-    direct_single<I>(c, v, ub, dx, vn);
+    lane::direct_step<I, false>(c.h, c.half_h2, zero, v, ub, dx, vn);
     an = ub;
   } else {
     const int terms = M > 0 ? M : m;
@@ -174,47 +160,31 @@ PLATOON_INLINE void move_follower_single(const SingleConstants& c, float* p, int
     }
     const float v_gain = M > 0 ? c.v_gain_of[M > 0 ? M : 0] : c.v_gains[terms];
     const float offset = M > 0 ? c.offset_of[M > 0 ? M : 0] : c.offsets[terms];
-    const VF command = c.ka * sum_a + c.kv * sum_v + c.kp * sum_gap - v_gain * v - offset;
-    const VF D = field(p, kDecel), floor = -D;
-    const VF above_floor = command > floor ? command : floor;
-    ub = above_floor < D ? above_floor : D;
+    const VF command =
+        lane::regrouped_law(c.ka, c.kv, c.kp, sum_a, sum_v, sum_gap, v_gain, v, offset);
+    ub = lane::saturate(command, field(p, kDecel));
     lagged_single<I>(c, v, field(p, kAccel), ub, dx, vn, an);
   }
-  if constexpr (Stop) {
-    const MF at_rest = (v <= 0.0f) & (ub <= 0.0f);
-    const MF stops = at_rest | (vn < 0.0f);
-    dx = at_rest ? zero : dx;
-    vn = stops ? zero : vn;
-    an = stops ? zero : an;
-  }
-  set_field(p, kSpeed, frozen ? zero : vn);
+  if constexpr (Stop) lane::stop_follower(lane::Open{}, zero, v, ub, dx, vn, an);
+  lane::freeze(frozen, zero, dx, vn, an);
+  set_field(p, kSpeed, vn);
   // Without coordination nobody reads a follower's acceleration (a = -D_i, no lag): not stored.
-  if constexpr (C != Coordination::none) set_field(p, kAccel, frozen ? zero : an);
-  close_gap_behind(p, gap, frozen ? zero : dx, cs, gb, dxb, csb, any);
+  if constexpr (C != Coordination::none) set_field(p, kAccel, an);
+  close_gap_behind(p, gap, dx, cs, gb, dxb, csb, any);
 }
 
 template <Integrator I, bool LeaderLag>
 PLATOON_INLINE void move_leader_single(const SingleConstants& c, float* p, VF gb, VF dxb, VF csb,
                                        MF& any) {
   const VF zero{};
-  const VF v = field(p, kSpeed), a = field(p, kAccel);
-  const MF frozen = csb != 0.0f;
   VF dx, vn, an;
-  if constexpr (!LeaderLag) {
-    direct_single<I>(c, v, a, dx, vn);
-    vn = zero < vn ? vn : zero;
-    an = vn > 0.0f ? splat(-c.D0) : zero;
-  } else {
-    lagged_single<I>(c, v, a, splat(-c.D0), dx, vn, an);
-    const MF at_rest = v <= 0.0f;
-    const MF stops = at_rest | (vn <= 0.0f);
-    dx = at_rest ? zero : dx;
-    vn = stops ? zero : vn;
-    an = stops ? zero : an;
-  }
-  set_field(p, kSpeed, frozen ? zero : vn);
-  set_field(p, kAccel, frozen ? zero : an);
-  close_gap_behind(p, zero, frozen ? zero : dx, zero, gb, dxb, csb, any);  // the pair (1, 0)
+  lane::leader_step<I, LeaderLag, false>(
+      c.h, c.half_h2, I == Integrator::paper ? c.rk4_gain : c.decay, c.v_gain, c.x_gain, c.D0, zero,
+      field(p, kSpeed), field(p, kAccel), dx, vn, an);
+  lane::freeze(csb != 0.0f, zero, dx, vn, an);
+  set_field(p, kSpeed, vn);
+  set_field(p, kAccel, an);
+  close_gap_behind(p, zero, dx, zero, gb, dxb, csb, any);  // the pair (1, 0)
 }
 
 //! The block's float state at the start, from the batch's double rows: g_i = x_{i-1} - x_i (for
@@ -308,60 +278,16 @@ void run_blocks_single(const KernelConfig& k, BatchState& s) {
   }
 }
 
-template <Coordination C, Integrator I, bool Stop, bool LeaderLag>
-void pick_terms_single(const KernelConfig& k, BatchState& s) {
-  if constexpr (C == Coordination::none) {
-    run_blocks_single<C, I, Stop, LeaderLag, 0>(k, s);
-  } else {
-    switch (k.r) {
-      case 1:
-        run_blocks_single<C, I, Stop, LeaderLag, 1>(k, s);
-        break;
-      case 2:
-        run_blocks_single<C, I, Stop, LeaderLag, 2>(k, s);
-        break;
-      case 3:
-        run_blocks_single<C, I, Stop, LeaderLag, 3>(k, s);
-        break;
-      default:
-        run_blocks_single<C, I, Stop, LeaderLag, -1>(k, s);
-        break;
-    }
-  }
-}
-
-template <Coordination C, Integrator I, bool Stop>
-void pick_leader_single(const KernelConfig& k, BatchState& s) {
-  if (k.options.leader_lag)
-    pick_terms_single<C, I, Stop, true>(k, s);
-  else
-    pick_terms_single<C, I, Stop, false>(k, s);
-}
-
-template <Coordination C, Integrator I>
-void pick_stop_single(const KernelConfig& k, BatchState& s) {
-  if (k.options.followers_stop_at_rest)
-    pick_leader_single<C, I, true>(k, s);
-  else
-    pick_leader_single<C, I, false>(k, s);
-}
-
-template <Coordination C>
-void pick_integrator_single(const KernelConfig& k, BatchState& s) {
-  if (k.options.integrator == Integrator::paper)
-    pick_stop_single<C, Integrator::paper>(k, s);
-  else
-    pick_stop_single<C, Integrator::exact>(k, s);
-}
-
 }  // namespace
 }  // namespace PLATOON_KERNEL_NS
 
 void PLATOON_KERNEL_SINGLE_ENTRY(const KernelConfig& k, BatchState& s) {
-  if (k.coordination == Coordination::none)
-    PLATOON_KERNEL_NS::pick_integrator_single<Coordination::none>(k, s);
-  else
-    PLATOON_KERNEL_NS::pick_integrator_single<Coordination::cacc>(k, s);
+  auto run = [&]<Coordination C, Integrator I, bool Stop, bool LeaderLag, int R>() {
+    if constexpr ((C == Coordination::none) == (R == 0))
+      PLATOON_KERNEL_NS::run_blocks_single<C, I, Stop, LeaderLag, R>(k, s);
+  };
+  dispatch(run, coordination_choice(k.coordination), integrator_choice(k.options.integrator),
+           flag(k.options.followers_stop_at_rest), flag(k.options.leader_lag), terms_choice(k));
 }
 
 }  // namespace platoon
