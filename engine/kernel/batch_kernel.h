@@ -62,8 +62,6 @@ struct KernelConfig {
 //! How often (in steps) the step loop looks at the cancel flag: ~0.1 ms of work for a 10-car row.
 inline constexpr std::int64_t kCancelCheckSteps = 1024;
 
-using AlignedFloats = std::vector<float, CacheAligned<float>>;
-
 //! Rows are padded to a multiple of this many lanes (a 64-byte vector of floats), so that a step
 //! loop may run whole vectors; the padding lanes repeat the last sample.
 inline constexpr int kLanePadding = 16;

@@ -55,6 +55,7 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   sample_lo.assign(L, 0u);
   sample_hi.assign(L, 0u);
   for (AlignedWords* m : {&words0, &words1, &words2, &words3}) m->assign(L, 0u);
+  for (AlignedFloats* m : {&noise_gap, &noise_rel}) m->assign(c.noise ? L : 0, 0.0f);
   const std::size_t ring =
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
   for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);

@@ -56,6 +56,8 @@ struct InformedRows {
   //! [lane]: the words of one Philox draw per lane, the scratch of a row's per-step draws (radar
   //! noise, message loss: kernel/philox_rows.inc)
   AlignedWords words0, words1, words2, words3;
+  //! [lane] (noise only): one follower's radar-noise normals at a step, gap and relative speed
+  AlignedFloats noise_gap, noise_rel;
 
   void resize(const InformedConfig& c, int followers, int r, int lanes);
 };

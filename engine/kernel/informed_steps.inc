@@ -13,14 +13,17 @@
 //   4. the leader;
 //   5. on the rare steps where some pair hit, CS, RV and CT of the hit pairs (record_hits).
 // The per-step Philox draws of a row (noise, loss) are made first, for the whole row, by
-// philox_rows (kernel/philox_rows.inc); the lane loops read their words.
+// philox_rows (kernel/philox_rows.inc); the lane loops read their words, or (noise) the normals
+// noise_row made from them.
 // Lane loops have no lane-dependent branches; what is on (feed, noise, mixed platoon, integrator,
 // number of terms) is a template parameter, the rest (degrade, kinematic, followers_stop_at_rest,
 // leader_lag) is the same for every lane and step and costs a select.
 #include <cstdint>
 
 #include "kernel/batch_kernel.h"
+#include "kernel/lane_physics.h"
 #include "kernel/philox_rows.inc"
+#include "kernel/static_dispatch.h"
 #include "model/control_law.h"
 #include "model/measured_state.h"
 #include "model/radar_noise.h"
@@ -50,12 +53,40 @@ inline WordRows draw_row(const KernelConfig& k, BatchState& s, std::uint32_t w1,
   return out;
 }
 
-//! The pair (i + 1, i) after vehicle i moved: counts the lanes where it hit. Hits are rare, so
-//! CS, RV and CT are written by record_hits() after the step, only on steps where some lane hit,
-//! from the same state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by
-//! nobody later in the step: row i + 1 and row i read it before), as the fast path does.
-#define PLATOON_INFORMED_COUNT_HIT(j, x_new) \
-  hits += ((cs_behind == 0.0) & (xb[j] >= (x_new))) ? 1.0 : 0.0
+//! Follower i's two radar-noise words per lane at a step (counter words w1, w3), the radius's and
+//! the angle's. Followers 2p - 1 and 2p share one Philox draw (model/radar_noise.h): the step loop
+//! reaches 2p first (back to front), or N when N is odd, and draws there; 2p - 1 then reads the
+//! other half of the same words (nothing draws in between).
+struct NoiseWords {
+  const std::uint32_t* radius;
+  const std::uint32_t* angle;
+};
+inline NoiseWords noise_words(const KernelConfig& k, BatchState& s, std::uint32_t w1,
+                              std::uint32_t w3, int i) {
+  const bool high = radar_noise_high_words(i);
+  if (high || i == k.followers) draw_row(k, s, w1, static_cast<int>(radar_noise_draw(i)), w3);
+  return high ? NoiseWords{s.info.words2.data(), s.info.words3.data()}
+              : NoiseWords{s.info.words0.data(), s.info.words1.data()};
+}
+
+//! Follower i's radar-noise normals per lane at a step, into the batch's scratch rows, which it
+//! returns (gap, relative speed).
+struct NoiseRows {
+  const float* gap;
+  const float* rel;
+};
+inline NoiseRows noise_row(const KernelConfig& k, BatchState& s, std::uint32_t w1, std::uint32_t w3,
+                           int i) {
+  const NoiseWords w = noise_words(k, s, w1, w3, i);
+  const std::uint32_t* __restrict wr = w.radius;
+  const std::uint32_t* __restrict wa = w.angle;
+  float* __restrict gap = s.info.noise_gap.data();
+  float* __restrict rel = s.info.noise_rel.data();
+  const int L = s.stride;
+#pragma omp simd
+  for (int j = 0; j < L; ++j) box_muller(wr[j], wa[j], gap[j], rel[j]);
+  return {gap, rel};
+}
 
 //! What is the same for every follower within one step.
 struct StepView {
@@ -119,9 +150,9 @@ struct LaneConstants {
   double age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
   bool degrade;
   double gap_noise_m, rel_speed_noise_mps;
-  WordRows noise;  //!< the row's radar-noise draw per lane (noise only)
+  NoiseRows noise;  //!< the row's radar-noise normals per lane (noise only)
 
-  static LaneConstants make(const KernelConfig& k, const StepView& view, const WordRows& noise) {
+  static LaneConstants make(const KernelConfig& k, const StepView& view, const NoiseRows& noise) {
     const InformedConfig& c = k.info;
     LaneConstants l;
     l.ka = k.ka;
@@ -161,10 +192,8 @@ PLATOON_INLINE double radar_term(const LaneConstants& c, const TermSource& t, co
                                  double v) {
   double gap = xr[j] - x, rel = vr[j] - v;
   if constexpr (Noise) {
-    double z_gap, z_rel;
-    box_muller(c.noise.w0[j], c.noise.w1[j], c.noise.w2[j], c.noise.w3[j], z_gap, z_rel);
-    gap = gap + c.gap_noise_m * z_gap;
-    rel = rel + c.rel_speed_noise_mps * z_rel;
+    gap = gap + c.gap_noise_m * static_cast<double>(c.noise.gap[j]);
+    rel = rel + c.rel_speed_noise_mps * static_cast<double>(c.noise.rel[j]);
   }
   bool accel = message_fresh<F>(c, t, j);
   if constexpr (Mixed) accel = accel & (conn_i[j] != 0.0) & (t.connected[j] != 0.0);
@@ -194,13 +223,16 @@ PLATOON_INLINE double v2v_term(const LaneConstants& c, const TermSource& t, cons
 
 //! Moves follower i one step. M = 1..3: M terms in one lane loop; M = -1: any number, summed into
 //! s.u first (the same sum in the same order).
-//! Returns the number of lanes where the pair (i + 1, i) hit.
+//! Returns the number of lanes where the pair (i + 1, i) hit. Hits are rare, so CS, RV and CT are
+//! written by record_hits() after the step, only on steps where some lane hit, from the same
+//! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
+//! the step: row i + 1 and row i read it before), as the fast path does.
 template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
 double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   const int L = s.stride;
-  // This row's radar-noise draws, for every lane, before its lane loops.
-  const WordRows noise = Noise ? draw_row(k, s, view.noise_w1, i, view.noise_w3) : WordRows{};
+  // This row's radar-noise normals, for every lane, before its lane loops.
+  const NoiseRows noise = Noise ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
   const LaneConstants c = LaneConstants::make(k, view, noise);
   const double h = k.step.h, half_h2 = k.step.half_h2;
   const bool stop = k.options.followers_stop_at_rest;
@@ -248,24 +280,16 @@ double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, 
     } else {
       command = u[j];
     }
-    const double ub = saturate(command, Di[j]);
+    const double ub = lane::saturate(command, Di[j]);
     double xn, vn, an;
-    if constexpr (I == Integrator::paper)
-      lag_step_paper_closed_form(h, g0[j], x, v, a, ub, xn, vn, an);
-    else
-      lag_step_exact(h, half_h2, g0[j], g1[j], g2[j], x, v, a, ub, xn, vn, an);
+    lane::lag_step<I, true>(h, half_h2, g0[j], g1[j], g2[j], x, v, a, ub, xn, vn, an);
     // followers_stop_at_rest: the fast path's selects, switched by a flag the same in every lane.
-    const bool at_rest = stop & (v <= 0) & (ub <= 0);
-    const bool stops = at_rest | (stop & (vn < 0));
-    xn = at_rest ? x : xn;
-    vn = stops ? 0.0 : vn;
-    an = stops ? 0.0 : an;
-    const double x_new = frozen ? x : xn;
-    const double v_new = frozen ? 0.0 : vn;
-    xi[j] = x_new;
-    vi[j] = v_new;
-    ai[j] = frozen ? 0.0 : an;
-    PLATOON_INFORMED_COUNT_HIT(j, x_new);
+    lane::stop_follower(stop, x, v, ub, xn, vn, an);
+    lane::freeze(frozen, x, xn, vn, an);
+    xi[j] = xn;
+    vi[j] = vn;
+    ai[j] = an;
+    hits += lane::hits(cs_behind, xb[j], xn) ? 1.0 : 0.0;
   }
   return hits;
 }
@@ -286,34 +310,18 @@ double informed_leader(const KernelConfig& k, BatchState& s) {
 #pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
     const double x = xi[j], v = vi[j], cs_behind = csb[j];
-    const bool frozen = cs_behind != 0.0;
     double xn, vn, an;
-    if constexpr (!LeaderLag) {
-      direct_step(I, c, x, v, ai[j], xn, vn);
-      vn = 0.0 < vn ? vn : 0.0;  // max(0, v + a h)
-      an = vn > 0 ? -D0 : 0.0;
-    } else {
-      if constexpr (I == Integrator::paper)
-        lag_step_paper_closed_form(c, x, v, ai[j], -D0, xn, vn, an);
-      else
-        lag_step_exact(c, x, v, ai[j], -D0, xn, vn, an);
-      const bool at_rest = v <= 0;
-      const bool stops = at_rest | (vn <= 0);
-      xn = at_rest ? x : xn;
-      vn = stops ? 0.0 : vn;
-      an = stops ? 0.0 : an;
-    }
-    const double x_new = frozen ? x : xn;
-    const double v_new = frozen ? 0.0 : vn;
-    xi[j] = x_new;
-    vi[j] = v_new;
-    ai[j] = frozen ? 0.0 : an;
-    PLATOON_INFORMED_COUNT_HIT(j, x_new);
+    lane::leader_step<I, LeaderLag, true>(c.h, c.half_h2,
+                                          I == Integrator::paper ? c.rk4_gain : c.decay, c.v_gain,
+                                          c.x_gain, D0, x, v, ai[j], xn, vn, an);
+    lane::freeze(cs_behind != 0.0, x, xn, vn, an);
+    xi[j] = xn;
+    vi[j] = vn;
+    ai[j] = an;
+    hits += lane::hits(cs_behind, xb[j], xn) ? 1.0 : 0.0;
   }
   return hits;
 }
-
-#undef PLATOON_INFORMED_COUNT_HIT
 
 //! A first hit of pair l (follower l reaches vehicle l - 1) in the step that ends at step count
 //! step1 sets CS, RV and CT from the state after the step (the values the rows' checks saw); RV
@@ -329,12 +337,8 @@ __attribute__((noinline)) void record_hits(BatchState& s, double step1) {
     const double* __restrict xa = s.row(s.x, l - 1);
     const double* __restrict va = s.row(s.v, l - 1);
 #pragma omp simd
-    for (int j = 0; j < L; ++j) {
-      const bool hit = (cs[j] == 0.0) & (x[j] >= xa[j]);
-      cs[j] = cs[j] + (hit ? 1.0 : 0.0);
-      rv[j] = rv[j] + (hit ? v[j] - va[j] : 0.0);
-      ct[j] = ct[j] + (hit ? step1 : 0.0);
-    }
+    for (int j = 0; j < L; ++j)
+      lane::record_hit(x[j], xa[j], v[j], va[j], step1, cs[j], rv[j], ct[j]);
   }
 }
 
@@ -503,34 +507,10 @@ void informed_loop(const KernelConfig& k, BatchState& s) {
   }
 }
 
-template <Feed F, bool Noise, bool Mixed>
-void pick_integrator(const KernelConfig& k, BatchState& s) {
-  if (k.options.integrator == Integrator::paper)
-    informed_loop<F, Noise, Mixed, Integrator::paper>(k, s);
-  else
-    informed_loop<F, Noise, Mixed, Integrator::exact>(k, s);
-}
-
-template <Feed F, bool Noise>
-void pick_mixed(const KernelConfig& k, BatchState& s) {
-  if (k.info.mixed)
-    pick_integrator<F, Noise, true>(k, s);
-  else
-    pick_integrator<F, Noise, false>(k, s);
-}
-
-template <Feed F>
-void pick_noise(const KernelConfig& k, BatchState& s) {
-  if (k.info.noise)
-    pick_mixed<F, true>(k, s);
-  else
-    pick_mixed<F, false>(k, s);
-}
-
 //! The draws of informed_loop alone, for `platoon bench --informed`'s floor rows: for every step
-//! and follower, the radar-noise Philox draw of every lane (the counter words of informed_loop and
-//! radar_term), with the Box-Muller transform or only two uniforms from its words; no state moves.
-//! Returns their sum, so that nothing is optimised away.
+//! and follower, the radar noise of every lane (the counter words of informed_loop, noise_row's
+//! draws), as noise_row's normals or only the Philox words it reads (as two uniforms); no state
+//! moves. Returns their sum, so that nothing is optimised away.
 template <DrawFloor W>
 double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
@@ -541,17 +521,20 @@ double draw_floor(const KernelConfig& k, BatchState& s) {
     const std::uint32_t w1 = rng_counter_word1(0, index);
     const std::uint32_t w3 = rng_counter_word3(Stream::radar_noise, index);
     for (int i = N; i >= 1; --i) {
-      const WordRows u = draw_row(k, s, w1, i, w3);
+      if constexpr (W == DrawFloor::radar_noise) {
+        const NoiseRows z = noise_row(k, s, w1, w3, i);
 #pragma omp simd reduction(+ : sum)
-      for (int j = 0; j < L; ++j) {
-        double z_gap, z_rel;
-        if constexpr (W == DrawFloor::radar_noise) {
-          box_muller(u.w0[j], u.w1[j], u.w2[j], u.w3[j], z_gap, z_rel);
-        } else {
-          z_gap = uniform01_of_words(u.w0[j], u.w1[j]);
-          z_rel = uniform01_of_words(u.w2[j], u.w3[j]);
-        }
-        sum += c.gap_noise_m * z_gap + c.rel_speed_noise_mps * z_rel;
+        for (int j = 0; j < L; ++j)
+          sum += c.gap_noise_m * static_cast<double>(z.gap[j]) +
+                 c.rel_speed_noise_mps * static_cast<double>(z.rel[j]);
+      } else {
+        const NoiseWords w = noise_words(k, s, w1, w3, i);
+        const std::uint32_t* __restrict wr = w.radius;
+        const std::uint32_t* __restrict wa = w.angle;
+#pragma omp simd reduction(+ : sum)
+        for (int j = 0; j < L; ++j)
+          sum += c.gap_noise_m * (exact_double_of_u32(wr[j]) * 0x1.0p-32) +
+                 c.rel_speed_noise_mps * (exact_double_of_u32(wa[j]) * 0x1.0p-32);
       }
     }
   }
@@ -568,17 +551,11 @@ double PLATOON_INFORMED_DRAWS_ENTRY(const KernelConfig& k, BatchState& s, DrawFl
 }
 
 void PLATOON_INFORMED_ENTRY(const KernelConfig& k, BatchState& s) {
-  switch (k.info.feed) {
-    case Feed::direct:
-      PLATOON_KERNEL_NS::pick_noise<Feed::direct>(k, s);
-      break;
-    case Feed::delayed:
-      PLATOON_KERNEL_NS::pick_noise<Feed::delayed>(k, s);
-      break;
-    case Feed::lossy:
-      PLATOON_KERNEL_NS::pick_noise<Feed::lossy>(k, s);
-      break;
-  }
+  auto run = [&]<Feed F, bool Noise, bool Mixed, Integrator I>() {
+    PLATOON_KERNEL_NS::informed_loop<F, Noise, Mixed, I>(k, s);
+  };
+  dispatch(run, OneOf<Feed, Feed::direct, Feed::delayed, Feed::lossy>{k.info.feed},
+           flag(k.info.noise), flag(k.info.mixed), integrator_choice(k.options.integrator));
 }
 
 }  // namespace platoon

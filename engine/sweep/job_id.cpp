@@ -37,8 +37,12 @@ nlohmann::json without_negative_zeros(const nlohmann::json& j) {
 }
 
 std::string unit_identity_text(const Experiment& e) {
-  return fmt::format("platoon-unit\nlayout_version={}\nmodel_version={}\n{}", kCacheLayoutVersion,
-                     kModelVersion, without_negative_zeros(unit_identity_json(e)).dump());
+  // The noise model's version only where the job draws noise: every other job keeps its id.
+  const std::string noise = e.scenario.sensors.noisy()
+                                ? fmt::format("noise_model_version={}\n", kNoiseModelVersion)
+                                : std::string();
+  return fmt::format("platoon-unit\nlayout_version={}\nmodel_version={}\n{}{}", kCacheLayoutVersion,
+                     kModelVersion, noise, without_negative_zeros(unit_identity_json(e)).dump());
 }
 
 std::string unit_id(const Experiment& e) {

@@ -46,6 +46,11 @@ std::vector<Mode> informed_modes() {
     s.sensors.gap_noise_m = 0.3;
     s.sensors.rel_speed_noise_mps = 0.2;
   });
+  add("noise, odd N", [](Scenario& s) {  // the last follower has half a draw of its own
+    s.followers = 7;
+    s.sensors.gap_noise_m = 0.3;
+    s.sensors.rel_speed_noise_mps = 0.2;
+  });
   add("gap noise only, exact integrator", [](Scenario& s) {
     s.sensors.gap_noise_m = 0.5;
     s.options.integrator = Integrator::exact;
@@ -329,8 +334,8 @@ TEST_CASE("the bench's draw floor draws the step loop's radar noise", "[kernel][
   // (sample, follower, step), not some other work. Summed in another order: equal to 1e-12
   // relative (the sum has about 2e4 terms of order 0.1).
   Scenario s = base(2);
-  s.followers = 4;
-  s.T_s = 0.5;  // 50 steps
+  s.followers = 5;  // two pairs sharing a draw and a last follower with half of one
+  s.T_s = 0.5;      // 50 steps
   s.sensors.gap_noise_m = 0.3;
   s.sensors.rel_speed_noise_mps = 0.2;
   const std::uint64_t seed = 11;
@@ -345,10 +350,12 @@ TEST_CASE("the bench's draw floor draws the step loop's radar noise", "[kernel][
         for (int i = 1; i <= s.followers; ++i) {
           const RadarNoise n = radar_noise(s.sensors, seed, sample, i, k);
           expected += n.gap_m + n.rel_speed_mps;
-          const auto w = random_words(seed, sample, static_cast<std::uint32_t>(i),
-                                      Stream::radar_noise, static_cast<std::uint64_t>(k));
-          expected_uniform_words += s.sensors.gap_noise_m * uniform01_of_words(w[0], w[1]) +
-                                    s.sensors.rel_speed_noise_mps * uniform01_of_words(w[2], w[3]);
+          // The philox floor: the two words follower i's noise reads, each as w 2^-32.
+          const auto w = random_words(seed, sample, radar_noise_draw(i), Stream::radar_noise,
+                                      static_cast<std::uint64_t>(k));
+          const int at = radar_noise_high_words(i) ? 2 : 0;
+          expected_uniform_words += s.sensors.gap_noise_m * (w[at] * 0x1.0p-32) +
+                                    s.sensors.rel_speed_noise_mps * (w[at + 1] * 0x1.0p-32);
         }
     }
     for (const char* isa : available_kernel_isas()) {

@@ -45,12 +45,46 @@ TEST_CASE("radar noise: mean 0, standard deviations as given, uncorrelated", "[r
   CHECK(std::abs(g4 / n - 3) < 4 * std::sqrt(96.0 / n));
 }
 
+TEST_CASE("followers sharing a Philox draw have independent radar noise", "[radar_noise]") {
+  // Followers 2p - 1 and 2p take the two halves of one draw (model/radar_noise.h): their four
+  // errors are uncorrelated with each other (4 standard errors each), and not the same numbers
+  // as the next pair's.
+  SensorSpec spec;
+  spec.gap_noise_m = 1;
+  spec.rel_speed_noise_mps = 1;
+  const int n = 100000;
+  double gg = 0, rr = 0, gr = 0, rg = 0;
+  int same_as_next_pair = 0;
+  for (int k = 0; k < n; ++k) {
+    const auto sample = static_cast<std::uint64_t>(k % 13);
+    const int p = 1 + k % 5;
+    const std::int64_t step = k / 65;
+    const RadarNoise odd = radar_noise(spec, 5, sample, 2 * p - 1, step);
+    const RadarNoise even = radar_noise(spec, 5, sample, 2 * p, step);
+    const RadarNoise next = radar_noise(spec, 5, sample, 2 * p + 1, step);
+    gg += odd.gap_m * even.gap_m;
+    rr += odd.rel_speed_mps * even.rel_speed_mps;
+    gr += odd.gap_m * even.rel_speed_mps;
+    rg += odd.rel_speed_mps * even.gap_m;
+    same_as_next_pair += odd.gap_m == next.gap_m;
+  }
+  const double se = 1 / std::sqrt(n);
+  CHECK(std::abs(gg / n) < 4 * se);
+  CHECK(std::abs(rr / n) < 4 * se);
+  CHECK(std::abs(gr / n) < 4 * se);
+  CHECK(std::abs(rg / n) < 4 * se);
+  CHECK(same_as_next_pair == 0);
+}
+
 TEST_CASE("Box-Muller never takes the log of 0", "[radar_noise]") {
-  double zg, zr;
-  box_muller(0, 0, 0, 0, zg, zr);  // u1 = 2^-53, the smallest
+  float zg, zr;
+  box_muller(0, 0, zg, zr);  // u1 = 2^-32, the smallest; angle 0
   CHECK(std::isfinite(zg));
-  CHECK(zg == Approx(std::sqrt(2 * 53 * std::log(2.0))).epsilon(1e-14));
-  CHECK(zr == 0.0);
-  box_muller(0xffffffffu, 0xffffffffu, 0, 0, zg, zr);  // u1 = 1
-  CHECK(zg == 0.0);
+  CHECK(zg == Approx(std::sqrt(2 * 32 * std::log(2.0))).epsilon(1e-6));
+  CHECK(zr == 0.0f);
+  box_muller(0xffffffffu, 0, zg, zr);  // u1 = 1
+  CHECK(zg == 0.0f);
+  box_muller(0, 1u << 30, zg, zr);  // a quarter turn: all of it in the relative speed
+  CHECK(zg == 0.0f);
+  CHECK(zr == Approx(std::sqrt(2 * 32 * std::log(2.0))).epsilon(1e-6));
 }

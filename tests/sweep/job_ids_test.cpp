@@ -4,9 +4,11 @@
 // THESE IDS MUST NEVER CHANGE. A field added later to the experiment (a new option, a new model
 // part) must take a default that leaves experiment_identity_json, and so these ids, as they are:
 // the identity leaves out every key equal to its default. Only a change of what the numbers are
-// may change them, and then through kModelVersion (model/...) or kCacheLayoutVersion
-// (sweep/cache_layout.h), on purpose, with this list recomputed in the same commit.
+// may change them, and then through kModelVersion (model/...), kNoiseModelVersion (the jobs with
+// noise only) or kCacheLayoutVersion (sweep/cache_layout.h), on purpose, with this list recomputed
+// in the same commit.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <map>
 #include <string>
@@ -73,4 +75,31 @@ TEST_CASE("a job id does not change with n, the D0 list or a default written out
   e = job.experiment;
   e.scenario.kp += 1e-9;
   CHECK(unit_id(e) != job.id);
+}
+
+TEST_CASE("the noise model's version is in the identity of the jobs with noise only",
+          "[sweep][ids]") {
+  // Changing the radar noise's draws (kNoiseModelVersion) moves the ids of the jobs that draw
+  // noise, and no other: future_noise's noise-free jobs keep the paper's ids.
+  REQUIRE(kNoiseModelVersion == 2);
+  const SweepPlan plan =
+      plan_sweep(load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/future_noise.json"));
+  const std::vector<std::string>& paper = kPinned.at("paper_fig5-13");
+  const std::string line = "\nnoise_model_version=" + std::to_string(kNoiseModelVersion) + "\n";
+  int noisy = 0, quiet = 0;
+  for (const auto& job : plan.jobs) {
+    const std::string text = unit_identity_text(job.experiment);
+    INFO(text);
+    const bool has_noise = job.experiment.scenario.sensors.noisy();
+    CHECK((text.find(line) != std::string::npos) == has_noise);
+    CHECK((text.find("noise_model_version") != std::string::npos) == has_noise);
+    if (has_noise) {
+      ++noisy;
+    } else {
+      ++quiet;
+      CHECK(std::find(paper.begin(), paper.end(), job.id) != paper.end());
+    }
+  }
+  CHECK(quiet == 3);  // r = 1, 2, 3 without noise
+  CHECK(noisy == 69);
 }
