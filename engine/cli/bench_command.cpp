@@ -277,8 +277,8 @@ int bench_informed(const BenchFlags& f) {
                 << std::flush;
     }
     // The floor under every mode with noise: the kernel's radar-noise draws alone (one Philox
-    // draw per follower and step, as MODEL.md asks), without the dynamics. No informed run with
-    // noise on can be faster than the second row.
+    // draw per two followers and step, as MODEL.md asks), without the dynamics. No informed run
+    // with noise on can be faster than the second row.
     const std::pair<const char*, DrawFloor> floors[] = {
         {"floor: philox draws only", DrawFloor::philox},
         {"floor: noise draws only", DrawFloor::radar_noise}};
@@ -305,8 +305,8 @@ int bench_informed(const BenchFlags& f) {
     }
   }
   std::cout << "# floor rows: the radar-noise draws of the noisy modes alone (Philox4x32-10 per "
-               "follower and step; then Box-Muller), no dynamics: an upper bound on any rate with "
-               "noise on\n";
+               "two followers and step; then Box-Muller in float), no dynamics: an upper bound on "
+               "any rate with noise on\n";
   return 0;
 }
 
