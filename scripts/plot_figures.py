@@ -143,6 +143,28 @@ def constant(rows, column):
     return None
 
 
+def precision_target(rows):
+    """The precision target that chose the rows' n ({metric, halfwidth, confidence, cap}), or None.
+
+    Under a target, table.csv's samples is each row's n and every _lo/_hi is the anytime-valid
+    confidence sequence (docs/SWEEPS.md); precision_max_samples holds the cap."""
+    caps = {number(r.get("precision_max_samples")) for r in rows} - {None}
+    if not caps:
+        return None
+    return {"metric": constant(rows, "precision_metric"),
+            "halfwidth": constant(rows, "precision_halfwidth"),
+            "confidence": number(constant(rows, "precision_confidence")) or 0.95,
+            "cap": max(caps)}
+
+
+def interval_name(rows, metric):
+    """The interval the rows' _lo/_hi of metric are, as a footnote names it."""
+    target = precision_target(rows)
+    if target:
+        return "%g%% anytime-valid confidence sequence" % (100 * target["confidence"])
+    return "95% Wilson interval" if metric == "p_collision" else "95% normal interval"
+
+
 def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
     """n, seed, the intervals and the parameters the same in every plotted row (not those shown)."""
     ns = sorted({number(r.get("samples")) for r in rows if number(r.get("samples")) is not None})
@@ -153,6 +175,13 @@ def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
         n_text = "n = %d to %d samples per point" % (ns[0], ns[-1])
     else:
         n_text = "n unknown"
+    target = precision_target(rows)
+    if target:
+        n_text += (" (chosen per point by a precision target: %s half-width %s, at most %d)"
+                   % (target["metric"] or "?", target["halfwidth"] or "?", target["cap"]))
+        if intervals is INTERVALS:
+            intervals = ("error bars: %s (valid at the n the target chose, unlike a fixed-n "
+                         "Wilson or normal interval)" % interval_name(rows, None))
     parts = ["%s; seed %s" % (n_text, ", ".join(seeds) if seeds else "?")]
     if intervals:
         parts.append(intervals)
@@ -788,8 +817,8 @@ def map_figure(ctx, spec, out_dir, formats, written):
     if region_handles:
         fig.legend(list(region_handles.values()), list(region_handles.keys()), loc="upper center",
                    bbox_to_anchor=(0.5, 0.0), ncol=min(3, len(region_handles)), fontsize=7, frameon=False)
-    interval = ("colour: the estimate; its 95%% %s interval is at most -/+ %.3g wide here"
-                % ("Wilson" if z == "p_collision" else "normal", widest))
+    interval = ("colour: the estimate; its %s is at most -/+ %.3g wide here"
+                % (interval_name(rows, z), widest))
     shown = {x["column"], y["column"]} | ({facet["column"]} if facet else set())
     add_footnote(fig, footnote(ctx, rows, shown=shown, intervals=interval),
                  below_in=0.45 if region_handles else 0.0)

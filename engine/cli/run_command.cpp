@@ -37,6 +37,7 @@
 #include "stats/metrics.h"
 #include "sweep/aggregator.h"
 #include "sweep/cache_layout.h"
+#include "sweep/precision_table.h"
 #include "sweep/precision_target.h"
 
 namespace platoon::cli {
@@ -392,10 +393,11 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
 //! depends only on the seed and the experiment, never on --threads.
 std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
                                          const RunControl& control,
-                                         std::vector<PrecisionPoint>& points) {
+                                         std::vector<PrecisionPoint>& points,
+                                         std::vector<std::vector<BlockSums>>& blocks) {
   const std::size_t m = e.D0_mps2.size();
   std::vector<Tally> tallies(m, Tally(e.scenario.followers));
-  std::vector<std::vector<BlockSums>> blocks(m);
+  blocks.assign(m, {});
   std::vector<bool> open(m, true);
   for (std::int64_t done = 0;;) {
     Experiment round = e;
@@ -429,19 +431,27 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
 }
 
 //! The run's table as text. `target`: n was chosen per D0 (the header says so and the cap, rather
-//! than e.samples, which is only the cap; the rows' n follows).
+//! than e.samples, which is only the cap; the rows' n follows), and P's interval is its confidence
+//! sequence (blocks[j]: the block sums of D0 j), the one valid at that n.
 std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
-                       const std::optional<PrecisionSpec>& target) {
+                       const std::optional<PrecisionSpec>& target,
+                       const std::vector<std::vector<BlockSums>>& blocks) {
   struct Row {
     std::string D0, p, n, s, sc;
   };
-  std::vector<Row> rows = {{"D0", "P [95% interval]", "N +- se", "S +- se", "S|collision"}};
+  std::vector<Row> rows = {{"D0",
+                            target
+                                ? fmt::format("P [{:g}% conf. sequence]", 100 * target->confidence)
+                                : "P [95% interval]",
+                            "N +- se", "S +- se", "S|collision"}};
   for (std::size_t j = 0; j < tallies.size(); ++j) {
     const Metrics m = summarize(tallies[j]);
+    const Interval p_interval =
+        target ? metric_sequences(*target, e, e.D0_mps2[j], blocks.at(j)).p_collision
+               : Interval{m.p_collision.lo, m.p_collision.hi};
     rows.push_back(
         {fmt::format("{:g}", e.D0_mps2[j]),
-         fmt::format("{:.4f} [{:.4f}, {:.4f}]", m.p_collision.mean, m.p_collision.lo,
-                     m.p_collision.hi),
+         fmt::format("{:.4f} [{:.4f}, {:.4f}]", m.p_collision.mean, p_interval.lo, p_interval.hi),
          fmt::format("{:.3f} +- {:.3f}", m.expected_collisions.mean, m.expected_collisions.se),
          fmt::format("{:.3f} +- {:.3f}", m.severity.mean, m.severity.se),
          m.colliding_samples > 0 ? fmt::format("{:.3f}", m.severity_given_collision.mean) : "-"});
@@ -512,20 +522,19 @@ int run(const RunFlags& f) {
   control.cancel = &interrupt_flag();
   control.on_samples_done = [&progress](std::int64_t n) { progress.add(n); };
   std::vector<PrecisionPoint> points;
+  std::vector<std::vector<BlockSums>> blocks;
   const std::vector<Tally> tallies =
-      target ? simulate_to_precision(e, *target, control, points) : simulate(e, control);
+      target ? simulate_to_precision(e, *target, control, points, blocks) : simulate(e, control);
   progress.finish();
   finish_run(info);
 
-  std::cout << table_text(e, tallies, target) << std::flush;
+  std::cout << table_text(e, tallies, target, blocks) << std::flush;
   nlohmann::json precision = nullptr;
-  CsvTable csv = experiment_table(e, tallies);
+  const CsvTable csv = target ? precision_experiment_table(*target, e, tallies, blocks)
+                              : experiment_table(e, tallies);
   if (target) {
     precision = precision_to_json(*target);
     precision["points"] = nlohmann::json::array();
-    std::vector<std::string> columns = csv.columns();
-    for (std::string& c : precision_table_columns()) columns.push_back(std::move(c));
-    CsvTable with(columns);
     std::int64_t used = 0;
     for (std::size_t p = 0; p < points.size(); ++p) {
       const PrecisionPoint& pp = points[p];
@@ -540,13 +549,11 @@ int run(const RunFlags& f) {
                                      {"cs", {pp.cs.lo, pp.cs.hi}},
                                      {"cs_halfwidth", pp.cs.halfwidth()},
                                      {"fixed", {pp.fixed.lo, pp.fixed.hi}},
-                                     {"stopped_by", pp.stopped_by()}});
-      std::vector<std::string> row = csv.rows().at(p);
-      for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
-      with.add_row(std::move(row));
+                                     {"stopped_by", pp.stopped_by()},
+                                     {"sequences", metric_sequences_json(metric_sequences(
+                                                       *target, e, e.D0_mps2[p], blocks[p]))}});
     }
     precision["samples_used"] = used;
-    csv = std::move(with);
     std::cout << std::flush;
     log->info("precision target: {} samples in all over {} D0 value(s)", used, points.size());
   }

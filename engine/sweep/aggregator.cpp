@@ -35,13 +35,15 @@ int sweep_link_columns(const SweepPlan& plan) {
   return links;
 }
 
-ColumnDoc sweep_column_doc(const std::string& column) {
+ColumnDoc sweep_column_doc(const std::string& column, bool precision_target) {
   const auto doc = [&](std::string unit, std::string text) {
     return ColumnDoc{column, std::move(unit), std::move(text)};
   };
   if (column == "job_id")
     return doc("", "the job's id: the hash of its experiment without n and D0 (jobs/<id>.json)");
   if (column == "job_index") return doc("1", "the job's position in the sweep's plan, from 0");
+  if (precision_target)
+    if (std::optional<ColumnDoc> d = precision_column_doc(column)) return *d;
   if (column == "gains_in_stability_region")
     return doc("",
                "true when (ka, kv, kp) lie in the string-stability region for r (the paper's "
@@ -54,43 +56,7 @@ ColumnDoc sweep_column_doc(const std::string& column) {
     return doc("1",
                "ktv / a2 + ktp / b2 of the region's second condition, >= 1 inside it; empty "
                "without coordination");
-  if (column == "precision_metric") return doc("", "the metric of the precision target");
-  if (column == "precision_halfwidth")
-    return doc("metric's unit", "the half-width the precision target asked for");
-  if (column == "n_used") return doc("1", "samples this (job, D0) took to reach the target");
-  if (column == "cs_lo" || column == "cs_hi")
-    return doc("metric's unit",
-               "the anytime-valid confidence sequence at n_used (valid although n was chosen on "
-               "the data)");
-  if (column == "cs_halfwidth") return doc("metric's unit", "(cs_hi - cs_lo) / 2");
-  if (column == "fixed_lo" || column == "fixed_hi")
-    return doc("metric's unit",
-               "the fixed-n interval at n_used (Wilson for P, normal for N and S): for "
-               "comparison only, it does not account for stopping on the data");
-  if (column == "stopped_by")
-    return doc("", "what ended the sampling: halfwidth (target reached) or max_samples (the cap)");
   return experiment_column_doc(column);
-}
-
-std::vector<std::string> precision_table_cells(const PrecisionSpec& target,
-                                               const PrecisionPoint& pp) {
-  return {precision_metric_name(target.metric), CsvTable::number(target.halfwidth),
-          std::to_string(pp.samples),           CsvTable::number(pp.cs.lo),
-          CsvTable::number(pp.cs.hi),           CsvTable::number(pp.cs.halfwidth()),
-          CsvTable::number(pp.fixed.lo),        CsvTable::number(pp.fixed.hi),
-          pp.stopped_by()};
-}
-
-std::vector<std::string> precision_table_columns() {
-  return {"precision_metric",
-          "precision_halfwidth",
-          "n_used",
-          "cs_lo",
-          "cs_hi",
-          "cs_halfwidth",
-          "fixed_lo",
-          "fixed_hi",
-          "stopped_by"};
 }
 
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records) {
@@ -99,24 +65,22 @@ CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& record
   if (plan.spec.precision)
     for (auto& c : precision_table_columns()) columns.push_back(c);
   CsvTable table(columns);
-  std::size_t row_of_job = 0;
+  const std::size_t experiment_columns = experiment_table_columns(links).size();
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
-    const CsvTable part = experiment_table(job.experiment, rec.tallies, links);
+    const auto& target = plan.spec.precision;
+    const CsvTable part = target ? precision_experiment_table(*target, job.experiment, rec.tallies,
+                                                              rec.block_sums, links)
+                                 : experiment_table(job.experiment, rec.tallies, links);
     const JobStability& st = rec.stability;
-    row_of_job = 0;
     for (const auto& cells : part.rows()) {
+      // The experiment's columns, the stability columns, then a target's columns.
       std::vector<std::string> row = {job.id, std::to_string(job.index)};
-      row.insert(row.end(), cells.begin(), cells.end());
+      row.insert(row.end(), cells.begin(), cells.begin() + experiment_columns);
       row.push_back(st.applicable ? (st.inside ? "true" : "false") : "");
       row.push_back(st.applicable ? CsvTable::number(st.lhs1) : "");
       row.push_back(st.applicable ? CsvTable::number(st.lhs2) : "");
-      if (const auto& target = plan.spec.precision) {
-        const std::size_t p = row_of_job++;
-        const PrecisionPoint pp = precision_point(
-            *target, job.experiment, job.experiment.D0_mps2.at(p), rec.block_sums.at(p));
-        for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
-      }
+      row.insert(row.end(), cells.begin() + experiment_columns, cells.end());
       table.add_row(std::move(row));
     }
   }
@@ -163,7 +127,11 @@ nlohmann::json table_provenance_json(const SweepPlan& plan, const AggregateOptio
   p["summary"] = "summary.json";
   p["sweep"] = plan.spec.name;
   p["sweep_file"] = options.sweep_file.string();
-  p["samples"] = plan.spec.base.value("samples", std::int64_t{0});
+  if (plan.spec.precision) {  // n is chosen per row (the table's samples); this is only the cap
+    p["precision"] = precision_to_json(*plan.spec.precision);
+  } else {
+    p["samples"] = plan.spec.base.value("samples", std::int64_t{0});
+  }
   p["seed"] = plan.spec.base.value("seed", std::uint64_t{0});
   p["jobs"] = plan.jobs.size();
   p["jobs_done"] = records.size();
@@ -216,7 +184,9 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
                         {"cs", {pp.cs.lo, pp.cs.hi}},
                         {"cs_halfwidth", pp.cs.halfwidth()},
                         {"fixed", {pp.fixed.lo, pp.fixed.hi}},
-                        {"stopped_by", pp.stopped_by()}});
+                        {"stopped_by", pp.stopped_by()},
+                        {"sequences", metric_sequences_json(metric_sequences(
+                                          target, job.experiment, D0, rec.block_sums.at(p)))}});
       line +=
           fmt::format("{}{:g}: {}{}", p ? ", " : "", D0, pp.samples, pp.reached ? "" : " (cap)");
     }
@@ -286,7 +256,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   out.table_provenance = dir / kTableProvenanceFile;
   write_file_atomically(out.table_csv.string(), table.to_string());
   std::vector<ColumnDoc> docs;
-  for (const auto& c : table.columns()) docs.push_back(sweep_column_doc(c));
+  for (const auto& c : table.columns())
+    docs.push_back(sweep_column_doc(c, plan.spec.precision.has_value()));
   write_file_atomically(
       out.table_dictionary.string(),
       column_dictionary_json("table.csv", kTableProvenanceFile, docs, dropped).dump(1) + "\n");

@@ -18,6 +18,7 @@
 #include "io/csv_table.h"
 #include "io/provenance.h"
 #include "sweep/job_assembly.h"
+#include "sweep/precision_table.h"
 #include "sweep/precision_target.h"
 #include "sweep/result_layout.h"
 #include "sweep/sweep_plan.h"
@@ -32,14 +33,6 @@ std::vector<std::string> sweep_table_columns(int links);
 //! The number of link_collisions_<l> columns of a sweep's table: its largest platoon's followers.
 int sweep_link_columns(const SweepPlan& plan);
 
-//! The columns a precision target adds to the table: the metric and half-width asked for, the n
-//! used, the confidence sequence at it, the fixed-n interval (Wilson, normal) at it and what
-//! stopped the point ("halfwidth" or "max_samples").
-std::vector<std::string> precision_table_columns();
-//! A row's cells for precision_table_columns(): `point` under `target`.
-std::vector<std::string> precision_table_cells(const PrecisionSpec& target,
-                                               const PrecisionPoint& point);
-
 //! summary.json's "precision": the target, per (job, D0) the n used and the intervals, the
 //! samples used in all and (for P) the fixed n that would guarantee the target everywhere; logs
 //! the n each point took.
@@ -47,12 +40,14 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
 
 //! The tidy table of the records (plan order, then the experiment's D0 order), every column of
 //! sweep_table_columns(sweep_link_columns(plan)), the empty ones included; with a precision
-//! target, precision_table_columns() at the end.
+//! target, the rows as precision_experiment_table makes them (precision_table.h: samples the n
+//! used, every _lo/_hi the confidence sequence) and precision_table_columns() at the end.
 CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& records);
 
-//! The unit and meaning of a column of sweep_table, for the data dictionary; throws
-//! std::invalid_argument for a name that is not one.
-ColumnDoc sweep_column_doc(const std::string& column);
+//! The unit and meaning of a column of sweep_table, for the data dictionary (`precision_target`:
+//! the table's n was chosen by one, precision_column_doc); throws std::invalid_argument for a name
+//! that is not one.
+ColumnDoc sweep_column_doc(const std::string& column, bool precision_target = false);
 
 //! The file names written beside table.csv.
 inline constexpr const char* kTableDictionaryFile = "table.columns.json";

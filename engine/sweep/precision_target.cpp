@@ -43,40 +43,57 @@ std::int64_t wilson_worst_case_n(double halfwidth, double confidence) {
   return static_cast<std::int64_t>(std::ceil(z * z / (4 * halfwidth * halfwidth)));
 }
 
+MetricSequences metric_sequences(const PrecisionSpec& target, const Experiment& e, double D0_mps2,
+                                 const std::vector<BlockSums>& blocks) {
+  const Interval n_range = metric_value_range(PrecisionMetric::expected_collisions, e, D0_mps2);
+  const Interval s_range = metric_value_range(PrecisionMetric::severity, e, D0_mps2);
+  BoundedMeanCs n_seq(n_range.lo, n_range.hi), s_seq(s_range.lo, s_range.hi),
+      given_seq(s_range.lo, s_range.hi);
+  std::int64_t samples = 0, collided = 0;
+  for (const BlockSums& b : blocks) {
+    samples += b.samples;
+    collided += b.collided;
+    n_seq.add_block(b.samples, static_cast<double>(b.collisions),
+                    static_cast<double>(b.collisions_sq));
+    s_seq.add_block(b.samples, b.severity.value(), b.severity_sq.value());
+    given_seq.add_block(b.collided, b.severity.value(), b.severity_sq.value());
+  }
+  const double tuned_n =
+      target.metric == PrecisionMetric::p_collision ? precision_tuned_n(target) : 0.0;
+  MetricSequences out;
+  out.p_collision = bernoulli_cs(collided, samples, target.confidence, tuned_n);
+  out.expected_collisions = n_seq.interval(target.confidence);
+  out.severity = s_seq.interval(target.confidence);
+  out.severity_given_collision = given_seq.interval(target.confidence);
+  return out;
+}
+
 PrecisionPoint precision_point(const PrecisionSpec& target, const Experiment& e, double D0_mps2,
                                const std::vector<BlockSums>& blocks) {
   PrecisionPoint out;
-  const Interval range = metric_value_range(target.metric, e, D0_mps2);
-  BoundedMeanCs seq(range.lo, range.hi);
   Tally total(e.scenario.followers);
-  std::int64_t collided = 0;
   for (const BlockSums& b : blocks) {
     out.samples += b.samples;
-    collided += b.collided;
     total.samples += b.samples;
     total.collided += b.collided;
     total.collisions += b.collisions;
     total.collisions_sq += b.collisions_sq;
     total.severity.merge(b.severity);
     total.severity_sq.merge(b.severity_sq);
-    if (target.metric == PrecisionMetric::expected_collisions)
-      seq.add_block(b.samples, static_cast<double>(b.collisions),
-                    static_cast<double>(b.collisions_sq));
-    else if (target.metric == PrecisionMetric::severity)
-      seq.add_block(b.samples, b.severity.value(), b.severity_sq.value());
   }
   const Metrics m = summarize(total, target.confidence);
+  const MetricSequences seq = metric_sequences(target, e, D0_mps2, blocks);
   switch (target.metric) {
     case PrecisionMetric::p_collision:
-      out.cs = bernoulli_cs(collided, out.samples, target.confidence, precision_tuned_n(target));
+      out.cs = seq.p_collision;
       out.fixed = {m.p_collision.lo, m.p_collision.hi};
       break;
     case PrecisionMetric::expected_collisions:
-      out.cs = seq.interval(target.confidence);
+      out.cs = seq.expected_collisions;
       out.fixed = {m.expected_collisions.lo, m.expected_collisions.hi};
       break;
     case PrecisionMetric::severity:
-      out.cs = seq.interval(target.confidence);
+      out.cs = seq.severity;
       out.fixed = {m.severity.lo, m.severity.hi};
       break;
   }

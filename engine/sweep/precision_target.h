@@ -49,6 +49,25 @@ struct PrecisionPoint {
   std::string stopped_by() const;
 };
 
+//! The anytime-valid confidence sequence of every metric of a point at the target's confidence:
+//! what a table under a precision target gives as each metric's _lo/_hi (a fixed-n interval is
+//! not valid at an n chosen on the data; a sequence holds at every n at once, so at any n, chosen
+//! however). P: bernoulli_cs, tuned as the target's when P is the target metric, else the
+//! Jeffreys mixture (a tuning fixed in advance, never from the data); N: BoundedMeanCs over
+//! [0, followers]; S: BoundedMeanCs over [-2 vb, 2 vb]; S given a collision: BoundedMeanCs over
+//! the same range fed with the colliding samples only (each block's colliding count, its
+//! severity sums: a sample without collision adds 0 to them), a sequence over the subsequence of
+//! colliding samples, which holds at every length of it; with fewer than 2 such samples it is the
+//! whole range.
+struct MetricSequences {
+  Interval p_collision{0, 1}, expected_collisions{0, 0}, severity{0, 0},
+      severity_given_collision{0, 0};
+};
+
+//! metric_sequences of the point D0 = `D0_mps2` of `e` after `blocks` (in sample order).
+MetricSequences metric_sequences(const PrecisionSpec& target, const Experiment& e, double D0_mps2,
+                                 const std::vector<BlockSums>& blocks);
+
 //! The confidence sequence of `target.metric` after `blocks` (in sample order) of the point D0 =
 //! `D0_mps2` of `e`; `fixed` from the same sums.
 PrecisionPoint precision_point(const PrecisionSpec& target, const Experiment& e, double D0_mps2,
