@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -54,20 +55,37 @@ std::string Progress::short_duration(double seconds) {
 }
 
 std::string Progress::render(std::int64_t done, double elapsed_s, bool with_bar) const {
+  const std::int64_t total = std::max(total_, done);  // never "468/42"
   const double frac =
-      total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
+      total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 1.0;
   const double rate = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
-  const double left_s = rate > 0 ? static_cast<double>(total_ - done) / rate : NAN;
+  const double left_s = rate > 0 ? static_cast<double>(total - done) / rate : NAN;
   std::string bar;
   if (with_bar) {
     constexpr int width = 28;
     const int full = static_cast<int>(frac * width);
     bar = fmt::format("[{:#<{}}{:.<{}}] ", "", full, "", width - full);
   }
-  return fmt::format("{}: {}{:5.1f}%  {}/{} {}  {}/s  {} left", label_, bar, 100 * frac,
-                     short_count(static_cast<double>(done)),
-                     short_count(static_cast<double>(total_)), unit_, short_count(rate),
-                     done >= total_ ? "0s" : short_duration(left_s));
+  std::string percent, total_text = short_count(static_cast<double>(total)), left;
+  switch (kind_) {
+    case TotalKind::exact:
+      percent = fmt::format("{:5.1f}%  ", 100 * frac);
+      left = done >= total ? "0s left" : short_duration(left_s) + " left";
+      break;
+    case TotalKind::at_least:  // the known work; what follows it is not known yet
+      total_text += "+";
+      left = done >= total || !std::isfinite(left_s)
+                 ? "time left unknown (more may follow)"
+                 : "at least " + short_duration(left_s) + " left";
+      break;
+    case TotalKind::at_most:  // a cap: the work may end well before it
+      total_text += " max";
+      left = done >= total ? "0s left" : "at most " + short_duration(left_s) + " left";
+      break;
+  }
+  return fmt::format("{}: {}{}{}/{} {}  {}/s  {}", label_, bar, percent,
+                     short_count(static_cast<double>(done)), total_text, unit_, short_count(rate),
+                     left);
 }
 
 void Progress::draw_locked(bool final_line) {
@@ -82,9 +100,13 @@ void Progress::draw_locked(bool final_line) {
     }
     std::fflush(stderr);
   } else if (auto log = spdlog::get(kLoggerName)) {
-    if (final_line)
-      log->info("{}: {} of {} {} done in {} ({}/s)", label_,
-                short_count(static_cast<double>(done_)), short_count(static_cast<double>(total_)),
+    if (final_line && kind_ == TotalKind::exact)
+      log->info(
+          "{}: {} of {} {} done in {} ({}/s)", label_, short_count(static_cast<double>(done_)),
+          short_count(static_cast<double>(std::max(total_, done_))), unit_, short_duration(elapsed),
+          short_count(elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0));
+    else if (final_line)  // the total was a bound: the count done is the fact
+      log->info("{}: {} {} done in {} ({}/s)", label_, short_count(static_cast<double>(done_)),
                 unit_, short_duration(elapsed),
                 short_count(elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0));
     else
@@ -107,6 +129,11 @@ void Progress::add(std::int64_t items) {
 void Progress::add_total(std::int64_t items) {
   std::lock_guard lock(mutex_);
   total_ += items;
+}
+
+void Progress::set_total_kind(TotalKind kind) {
+  std::lock_guard lock(mutex_);
+  kind_ = kind;
 }
 
 void Progress::finish() {

@@ -3,6 +3,12 @@
 //! stderr is a terminal, a plain log line every few seconds otherwise. Thread-safe: add() may be
 //! called from worker threads (RunControl::on_samples_done). Generic: samples of a run, jobs of a
 //! sweep.
+//!
+//! The line says only what it knows. The count shown never passes the total (a total found too
+//! small grows to the count). Under a precision target the total is not known in advance: a sweep
+//! learns each round's work as it goes (TotalKind::at_least: "1.2k/2.7k+ samples ... at least 5s
+//! left", no percentage), a run knows only its cap (TotalKind::at_most: "1.2k/100k max samples ...
+//! at most 5m30s left"); an exact total gives the percentage and "5s left".
 
 #include <chrono>
 #include <cstdint>
@@ -10,6 +16,13 @@
 #include <string>
 
 namespace platoon::cli {
+
+//! What the total of a Progress is.
+enum class TotalKind {
+  exact,     //!< the work to do
+  at_least,  //!< the work known so far; more may be added (add_total)
+  at_most,   //!< a cap: the work may end before it
+};
 
 class Progress {
  public:
@@ -26,6 +39,8 @@ class Progress {
   void add(std::int64_t items);
   //! `items` more to do than the total said (work found on the way: a precision target's rounds).
   void add_total(std::int64_t items);
+  //! What the total is (exact unless told otherwise).
+  void set_total_kind(TotalKind kind);
   //! Clears the bar (terminal) or logs the final line (log); idempotent.
   void finish();
   std::int64_t done() const;
@@ -42,6 +57,7 @@ class Progress {
 
   std::string label_, unit_;
   std::int64_t total_;
+  TotalKind kind_ = TotalKind::exact;
   bool interactive_;
   std::chrono::milliseconds log_interval_;
   std::chrono::steady_clock::time_point start_, last_draw_;

@@ -517,6 +517,7 @@ int run(const RunFlags& f) {
 
   RunInfo info = start_run(e.seed, threads);
   Progress progress("run", e.samples * static_cast<std::int64_t>(e.D0_mps2.size()), "samples");
+  if (target) progress.set_total_kind(TotalKind::at_most);  // e.samples is the cap
   RunControl control;
   control.threads = threads;
   control.cancel = &interrupt_flag();

@@ -16,8 +16,8 @@
 #include <optional>
 
 #include "cli/command_registry.h"
-#include "cli/flag_parse.h"
 #include "cli/contrast_figures.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
@@ -54,13 +54,16 @@ struct SweepFlags {
 };
 
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
+//! `open_total`: a precision target, whose later rounds add work, so the bar's total is a lower
+//! bound (TotalKind::at_least) and its time left says so.
 class CommandProgress : public SweepProgress {
  public:
+  explicit CommandProgress(bool open_total) : open_total_(open_total) {}
   void begin(std::size_t blocks, std::int64_t samples) override {
-    if (blocks > 0) bar_ = std::make_unique<Progress>("sweep", samples, "samples");
+    if (blocks > 0) make_bar(samples);
   }
   void more(std::size_t blocks, std::int64_t samples) override {
-    if (!bar_ && blocks > 0) bar_ = std::make_unique<Progress>("sweep", 0, "samples");
+    if (!bar_ && blocks > 0) make_bar(0);
     if (bar_) bar_->add_total(samples);
   }
   void samples_done(std::int64_t samples) override {
@@ -75,6 +78,12 @@ class CommandProgress : public SweepProgress {
   }
 
  private:
+  void make_bar(std::int64_t samples) {
+    bar_ = std::make_unique<Progress>("sweep", samples, "samples");
+    if (open_total_) bar_->set_total_kind(TotalKind::at_least);
+  }
+
+  bool open_total_;
   std::unique_ptr<Progress> bar_;
 };
 
@@ -160,7 +169,7 @@ int run(const SweepFlags& f) {
     return 0;
   }
 
-  CommandProgress progress;
+  CommandProgress progress(spec.precision.has_value());
   SweepRunOptions options;
   options.results_dir = f.results;
   options.force = f.force;

@@ -18,8 +18,9 @@ struct SweepProgress {
   virtual void more(std::size_t /*blocks_to_compute*/, std::int64_t /*samples_to_compute*/) {}
   //! `samples` more computed (a block, or the end of one).
   virtual void samples_done(std::int64_t /*samples*/) {}
-  //! Every block a job needs is in: the k-th job so finished of `jobs_to_compute`, `wall_s` from
-  //! its first block handed out to its last stored.
+  //! Every block a job needs is in (after its last round, under a precision target): once per
+  //! job, the k-th job so finished (from 0) of `jobs_to_compute`, the jobs with work to compute so
+  //! far (k < jobs_to_compute always), `wall_s` from its first block handed out to its last stored.
   virtual void job_end(const SweepJob& /*job*/, std::size_t /*k*/, std::size_t /*jobs_to_compute*/,
                        double /*wall_s*/) {}
   virtual void end() {}

@@ -112,18 +112,16 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
 std::size_t WorkList::plan_round() {
   std::lock_guard lk(m_);
   std::vector<Pending> round;
-  std::size_t jobs_with_work = 0;
   for (Job& job : jobs_) {
     if (job.failed) continue;
     const std::size_t before = round.size();
     for (std::size_t p = 0; p < job.points.size(); ++p)
       if (!job.points[p].closed) plan_point(job, p, round);
-    if (round.size() > before) {
-      ++jobs_with_work;
-      job.ended = false;
+    if (round.size() > before && !job.counted) {  // counted once, whatever its rounds
+      job.counted = true;
+      ++jobs_to_compute_;
     }
   }
-  if (jobs_to_compute_ == 0) jobs_to_compute_ = jobs_with_work;
   // Costliest job first; within a job block by block, every D0 at each block. The queue is
   // popped from the back.
   std::stable_sort(round.begin(), round.end(), [](const Pending& a, const Pending& b) {
@@ -223,8 +221,16 @@ void WorkList::complete(const BlockTask& task, ComputedBlock&& computed) {
 
 void WorkList::maybe_end(Job& job) {
   if (job.ended || job.failed) return;
-  for (const Point& p : job.points)
-    if (!p.closed && (p.assembly.waiting() > 0 || p.assembly.done() < p.target)) return;
+  const SweepJob& sj = plan_.jobs[job.index];
+  for (std::size_t p = 0; p < job.points.size(); ++p) {
+    Point& pt = job.points[p];
+    if (pt.closed) continue;
+    if (pt.assembly.waiting() > 0 || pt.assembly.done() < pt.target) return;  // blocks out
+    // Its blocks are in: done only if the policy wants no more of it (else a later round follows,
+    // and the job ends once, after its last round).
+    if (policy_.samples_wanted(sj, p, pt.assembly) > pt.assembly.done()) return;
+    pt.closed = true;
+  }
   job.ended = true;
   if (progress_ && job.started)
     progress_->job_end(plan_.jobs[job.index], jobs_ended_++, jobs_to_compute_,

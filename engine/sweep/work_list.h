@@ -98,7 +98,9 @@ class WorkList {
     BlockCounts blocks;
     bool failed = false;
     std::string error;
-    bool started = false, ended = false;
+    bool started = false;
+    bool ended = false;    //!< every point closed and job_end told (once)
+    bool counted = false;  //!< among the jobs to compute (it had work in some round)
     std::chrono::steady_clock::time_point t0{};
   };
   //! Consecutive tasks of one (job, D0): blocks [next, end), the first with `have` kept.
@@ -124,6 +126,7 @@ class WorkList {
   std::vector<Pending> queue_;               //!< front at the back (popped)
   //! (job, point, block) -> the stored block an extension task appends to.
   std::map<std::tuple<std::size_t, std::size_t, std::int64_t>, Block> kept_;
+  //! jobs_ended_ <= jobs_to_compute_ always: a job is counted before its first task and ends once.
   std::size_t next_id_ = 0, in_flight_ = 0, jobs_to_compute_ = 0, jobs_ended_ = 0;
   bool aborted_ = false;
 };

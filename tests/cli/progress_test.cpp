@@ -45,3 +45,49 @@ TEST_CASE("progress: add is thread-safe", "[progress]") {
   for (auto& t : threads) t.join();
   CHECK(p.done() == 80000);
 }
+
+TEST_CASE("progress: the count shown never passes the total, whatever the kind", "[progress]") {
+  using platoon::cli::TotalKind;
+  for (const TotalKind kind : {TotalKind::exact, TotalKind::at_least, TotalKind::at_most}) {
+    Progress p("sweep", 42, "jobs", false);
+    p.set_total_kind(kind);
+    for (const std::int64_t done : {0, 41, 42, 43, 468}) {
+      const std::string line = p.render(done, 2.0, true);
+      INFO(line);
+      const auto slash = line.find('/');
+      REQUIRE(slash != std::string::npos);
+      const auto start = line.rfind(' ', slash) + 1;
+      const double shown_done = std::stod(line.substr(start, slash - start));
+      const double shown_total = std::stod(line.substr(slash + 1));
+      CHECK(shown_done <= shown_total);
+      CHECK_THAT(line, !Catch::Contains("100.1%") && !Catch::Contains("1114"));
+    }
+  }
+}
+
+TEST_CASE("progress: a total that may grow says so, and a cap gives an upper bound", "[progress]") {
+  using platoon::cli::TotalKind;
+  // A precision target's sweep: the work known so far, more may follow.
+  Progress open("sweep", 1000, "samples", false);
+  open.set_total_kind(TotalKind::at_least);
+  const std::string line = open.render(500, 10.0, false);
+  CHECK_THAT(line, Catch::Contains("500/1.00k+ samples") && Catch::Contains("at least 10s left"));
+  CHECK_THAT(line, !Catch::Contains("%"));  // no fraction of a total not known
+  // All the known work done: the time left is not known, never "0s left".
+  CHECK_THAT(open.render(1000, 10.0, false),
+             Catch::Contains("time left unknown") && !Catch::Contains("0s left"));
+  CHECK_THAT(open.render(0, 0.0, false), Catch::Contains("time left unknown"));
+  open.add_total(500);
+  CHECK_THAT(open.render(1000, 10.0, false),
+             Catch::Contains("1.00k/1.50k+") && Catch::Contains("at least 5s left"));
+  // A run under a target: the total is the cap, the work may end before it.
+  Progress capped("run", 100000, "samples", false);
+  capped.set_total_kind(TotalKind::at_most);
+  CHECK_THAT(capped.render(1000, 1.0, false),
+             Catch::Contains("1.00k/100k max samples") && Catch::Contains("at most 1m39s left"));
+  // An exact total keeps its percentage and plain time left.
+  Progress exact("sweep", 1000, "samples", false);
+  CHECK_THAT(exact.render(500, 10.0, false), Catch::Contains("50.0%") &&
+                                                 Catch::Contains(" 10s left") &&
+                                                 !Catch::Contains("at least"));
+}

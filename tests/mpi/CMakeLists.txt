@@ -11,6 +11,10 @@ set_tests_properties(mpi/shards_then_merge PROPERTIES TIMEOUT 300)
 
 if(PLATOON_HAVE_MPI)
   find_program(PLATOON_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  add_test(NAME mpi/precision_progress
+           COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_progress_test.sh $<TARGET_FILE:platoon>
+                   ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
+  set_tests_properties(mpi/precision_progress PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   add_test(NAME mpi/ranks_1_2_3
            COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh ranks $<TARGET_FILE:platoon>
                    ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
