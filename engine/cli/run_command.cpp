@@ -32,6 +32,7 @@
 #include "io/provenance.h"
 #include "io/result_json.h"
 #include "kernel/simulate.h"
+#include "model/burst_spelling.h"
 #include "model/validate.h"
 #include "stability/string_stability_region.h"
 #include "stats/metrics.h"
@@ -334,11 +335,12 @@ OutputFiles check_outputs(const std::string& out) {
   return files;
 }
 
-//! validate() with each error pointed at where its value came from: a flag, a file's line.
-void validate_with_origins(const Experiment& e, const std::string& where,
-                           const std::string& config_text, const Origins& origins,
-                           const std::string& pmf_text) {
+//! resolve_burst_spelling() (the channel in seconds to its per-message form, once every flag is
+//! in) and validate(), with each error pointed at where its value came from: a flag, a file's line.
+void validate_with_origins(Experiment& e, const std::string& where, const std::string& config_text,
+                           const Origins& origins, const std::string& pmf_text) {
   try {
+    resolve_burst_spelling(e, where);
     validate(e, where);
   } catch (const FieldError& err) {
     std::string key = err.field();

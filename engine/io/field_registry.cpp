@@ -97,6 +97,24 @@ FieldSpec derived(std::string column, FieldKind kind, std::string unit, std::str
   return f;
 }
 
+//! A number that is part of the experiment only when given (std::optional): written back, and
+//! shown, only then. The Gilbert-Elliott seconds spelling (model/burst_spelling.h), which
+//! resolve_burst_spelling turns into p_gb, p_bg before validation.
+template <class Acc>
+FieldSpec given_number(std::string key, std::string flag, std::string unit, std::string help,
+                       Acc acc) {
+  FieldSpec f;
+  f.key = std::move(key), f.flag = std::move(flag);
+  f.kind = FieldKind::number, f.unit = std::move(unit), f.help = std::move(help);
+  f.get = [acc](const Experiment& e) {
+    const auto& v = read(acc, e);
+    return v ? json(*v) : json(nullptr);
+  };
+  f.set = [acc](Experiment& e, const json& v) { acc(e) = v.get<double>(); };
+  f.present = [acc](const Experiment& e) { return read(acc, e).has_value(); };
+  return f;
+}
+
 FieldSpec with_present(FieldSpec f, std::function<bool(const Experiment&)> present,
                        std::string mode) {
   f.present = std::move(present);
@@ -271,6 +289,19 @@ std::vector<FieldSpec> build_fields() {
           "comms.e_bad", "e-bad", "comms_e_bad", "1", "gilbert_elliott: loss probability in Bad",
           [](E & e) -> auto& { return e.scenario.comms.e_bad; }),
       "comms.loss", "gilbert_elliott"));
+  v.push_back(
+      with_implies(given_number(
+                       "comms.mean_loss", "mean-loss", "1",
+                       "gilbert_elliott in seconds: the long-run fraction of messages lost, with "
+                       "comms.burst (mapped onto p_gb, p_bg; docs/MODEL.md)",
+                       [](E & e) -> auto& { return e.scenario.comms.given_mean_loss; }),
+                   "comms.loss", "gilbert_elliott"));
+  v.push_back(with_implies(given_number(
+                               "comms.burst", "burst", "s",
+                               "gilbert_elliott in seconds: the mean duration of a Bad burst, with "
+                               "comms.mean_loss (p_bg = time between messages / burst)",
+                               [](E & e) -> auto& { return e.scenario.comms.given_burst_s; }),
+                           "comms.loss", "gilbert_elliott"));
   v.push_back(derived("comms_mean_loss", FieldKind::number, "1",
                       "long-run fraction of messages lost",
                       [](const E& e) { return json(e.scenario.comms.mean_loss()); }));

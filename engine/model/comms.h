@@ -3,6 +3,8 @@
 //! latency, the loss process and what the controller does with missing or old messages.
 //! A plain struct; its defaults are the ideal channel of the paper (every step, no delay, no loss).
 
+#include <optional>
+
 namespace platoon {
 
 //! How messages are lost on each directed link (j -> i).
@@ -31,6 +33,11 @@ struct CommsSpec {
   double p_bg = 1;    //!< gilbert_elliott: P(Bad -> Good) per message (mean burst 1 / p_bg)
   double e_good = 0;  //!< gilbert_elliott: loss probability in Good
   double e_bad = 1;   //!< gilbert_elliott: loss probability in Bad
+  //! gilbert_elliott in the units people think in (model/burst_spelling.h): the mean loss and the
+  //! mean Bad-burst duration (s), as given. resolve_burst_spelling maps them onto p_gb and p_bg
+  //! and clears them, before an experiment is validated or its id computed: the kernel and every
+  //! written experiment see the per-message form only.
+  std::optional<double> given_mean_loss, given_burst_s;
   OnLoss on_loss = OnLoss::hold;
   double max_age_s = 0.5;  //!< degrade: a message older than this is not used
   Compensation compensation = Compensation::none;

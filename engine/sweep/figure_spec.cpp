@@ -12,6 +12,7 @@
 #include "io/experiment_json.h"
 #include "io/field_registry.h"
 #include "io/json_fields.h"
+#include "model/burst_spelling.h"
 #include "model/validate.h"
 #include "sweep/json_path.h"
 #include "sweep/sweep_plan.h"
@@ -283,6 +284,7 @@ class FigureReader {
       Experiment e;
       try {
         e = experiment_from_json(doc, spec_.where);
+        resolve_burst_spelling(e, spec_.where);  // the columns are the per-message form's
       } catch (const std::exception&) {
         return rows_;
       }

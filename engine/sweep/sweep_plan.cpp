@@ -6,6 +6,7 @@
 
 #include "io/experiment_json.h"
 #include "io/json_fields.h"
+#include "model/burst_spelling.h"
 #include "model/validate.h"
 #include "sweep/job_id.h"
 #include "sweep/json_path.h"
@@ -93,6 +94,7 @@ SweepPlan plan_sweep(const SweepSpec& spec) {
     job.index = n;
     try {
       job.experiment = experiment_from_json(doc, spec.where);
+      resolve_burst_spelling(job.experiment, spec.where);  // with this job's beacon period
       validate(job.experiment, spec.where);
     } catch (const FieldError& e) {
       const std::string origin = origin_of(spec, point, e.field());
@@ -105,7 +107,11 @@ SweepPlan plan_sweep(const SweepSpec& spec) {
     job.id = unit_id(job.experiment);
     job.varying = nlohmann::json::object();
     for (const auto& a : spec.axes)
-      for (const auto& f : a.fields) job.varying[f] = *find_path(job.canonical, f);
+      for (const auto& f : a.fields) {
+        // A field the canonical form spells otherwise (comms.burst: p_bg) keeps its given value.
+        const nlohmann::json* v = find_path(job.canonical, f);
+        job.varying[f] = v ? *v : *find_path(doc, f);
+      }
     if (const auto it = seen.find(job.id); it != seen.end())
       throw ValidationError(fmt::format(
           "{}: duplicate jobs: job {} ({}) and job {} ({}) are the same experiment (id {}); remove "

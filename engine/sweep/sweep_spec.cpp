@@ -8,6 +8,7 @@
 #include <set>
 
 #include "io/experiment_json.h"
+#include "io/field_registry.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "model/validate.h"
@@ -184,7 +185,11 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
   if (in.has("samples")) base.samples = read_samples(in);
   if (in.has("seed")) base.seed = read_seed(in);
   spec.base = experiment_to_json(base);
-  const std::vector<std::string> known = all_paths(spec.base);
+  std::vector<std::string> known = all_paths(spec.base);
+  for (const FieldSpec& f : experiment_fields())  // written only when given (comms.burst)
+    if (f.is_input() && f.present && f.present_mode.empty() &&
+        std::find(known.begin(), known.end(), f.key) == known.end())
+      known.push_back(f.key);
 
   std::vector<std::pair<std::string, std::string>> used;  // (field, origin)
   const auto claim = [&](const std::string& field, const std::string& origin) {

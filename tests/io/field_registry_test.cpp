@@ -23,8 +23,8 @@ namespace {
 //! the identity does not validate).
 json other_value(const FieldSpec& f, const json& current, int variant) {
   switch (f.kind) {
-    case FieldKind::number:
-      return current.get<double>() + 0.25 * (variant + 1);
+    case FieldKind::number:  // null: a field given only when wanted (comms.burst)
+      return (current.is_null() ? 0.0 : current.get<double>()) + 0.25 * (variant + 1);
     case FieldKind::integer:
     case FieldKind::unsigned_integer: {
       const auto c = current.get<std::int64_t>();
