@@ -36,6 +36,8 @@
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
+#include "sweep/work_estimate.h"
+#include "sweep/work_list.h"
 
 namespace platoon::cli {
 
@@ -166,6 +168,12 @@ int run(const SweepFlags& f) {
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
+    // What is left after the cache, and the time it takes at the kernel's rate for each job.
+    const std::vector<std::size_t> selected =
+        shard ? shard_jobs(plan, shard->first, shard->second) : selected_jobs(plan, {});
+    std::cout << describe_work(
+                     estimate_work(plan, selected, f.results, f.force, threads, &interrupt_flag()))
+              << std::flush;
     return 0;
   }
 

@@ -277,6 +277,14 @@ BlockCounts WorkList::counts() const {
   return c;
 }
 
+std::int64_t WorkList::merged_samples() const {
+  std::lock_guard lk(m_);
+  std::int64_t n = 0;
+  for (const Job& j : jobs_)
+    for (const Point& p : j.points) n += p.assembly.done();
+  return n;
+}
+
 SweepRunSummary WorkList::summary() const {
   std::lock_guard lk(m_);
   SweepRunSummary s;

@@ -82,6 +82,8 @@ class WorkList {
   std::size_t in_flight() const;
   //! The counts so far.
   BlockCounts counts() const;
+  //! Samples merged so far over every (job, D0): after the first plan_round, what the cache held.
+  std::int64_t merged_samples() const;
 
   //! The records of the jobs done and the failures, once every round is over.
   SweepRunSummary summary() const;
