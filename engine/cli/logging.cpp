@@ -69,6 +69,19 @@ std::string WarningDeduplicator::message_class(const std::string& m) {
            std::isdigit(static_cast<unsigned char>(m[k + 1])) && (k == 0 || !is_word(m[k - 1]));
   };
   while (i < m.size()) {
+    // A path (a word with a '/' and a letter) is kept whole: a damaged block per file is news.
+    if (i == 0 || m[i - 1] == ' ') {
+      const std::size_t end = std::min(m.find(' ', i), m.size());
+      const auto first = m.begin() + static_cast<std::ptrdiff_t>(i);
+      const auto last = m.begin() + static_cast<std::ptrdiff_t>(end);
+      if (std::find(first, last, '/') != last && std::any_of(first, last, [](char c) {
+            return std::isalpha(static_cast<unsigned char>(c));
+          })) {
+        out.append(first, last);
+        i = end;
+        continue;
+      }
+    }
     // A 16-digit hex id (a job id) as a word of its own.
     if ((i == 0 || !is_word(m[i - 1])) && i + 16 <= m.size() &&
         std::all_of(m.begin() + static_cast<std::ptrdiff_t>(i),

@@ -1,9 +1,9 @@
 #pragma once
 //! The one named logger of the command ("platoon"), on stderr, and the rule that a run prints each
 //! warning once: a warning of the same class as one printed before (the same text once numbers,
-//! ids and key=value settings are set aside: "job 3 (r=2): gains ... outside the region" and
-//! "job 7 (r=3): gains ... outside the region" are one class) is counted, not printed, and the
-//! end of the run says how many were held back: `<the first one> (and 27 more like it)`.
+//! ids and key=value settings are set aside, paths kept: "job 3 (r=2): gains ... outside the
+//! region" and "job 7 (r=3): gains ... outside the region" are one class) is counted, not printed,
+//! and the end of the run says how many were held back: `<the first one> (and 27 more like it)`.
 
 #include <cstddef>
 #include <map>
@@ -27,7 +27,8 @@ void log_repeated_warnings();
 class WarningDeduplicator {
  public:
   //! The class of a message: numbers (-1.5e3, 0.92, 468/42), 16-digit hex ids and the values of
-  //! key=value settings replaced by '#'.
+  //! key=value settings replaced by '#'; a path (a word with a '/' and a letter) is kept whole, so
+  //! that a warning about each of several files is printed for each.
   static std::string message_class(const std::string& message);
   //! True for the first message of its class (print it); false for a later one (counted).
   bool admit(const std::string& message);

@@ -168,12 +168,17 @@ int run(const SweepFlags& f) {
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
-    // What is left after the cache, and the time it takes at the kernel's rate for each job.
+    // What is left after the cache, and the time it takes at the kernel's rate for each job: in
+    // the log, as a run reports its cache, so that stdout stays the job listing scripts read.
     const std::vector<std::size_t> selected =
         shard ? shard_jobs(plan, shard->first, shard->second) : selected_jobs(plan, {});
-    std::cout << describe_work(
-                     estimate_work(plan, selected, f.results, f.force, threads, &interrupt_flag()))
-              << std::flush;
+    const std::string work = describe_work(
+        estimate_work(plan, selected, f.results, f.force, threads, &interrupt_flag()));
+    for (std::size_t a = 0, b; a < work.size(); a = b + 1) {
+      b = work.find('\n', a);
+      if (b == std::string::npos) b = work.size();
+      if (b > a) log->info("sweep {}: {}", spec.name, work.substr(a, b - a));
+    }
     return 0;
   }
 

@@ -33,8 +33,10 @@ TEST_CASE("logging: messages that differ in numbers, ids and settings are one cl
             "outside the string-stability region for r = 3 (hw = 1 s; 0.5 <= 1 needed)"));
   // Settings with text values, damaged blocks at different paths.
   CHECK(cls("job 1 (options.integrator=exact): x") == cls("job 2 (options.integrator=paper): x"));
-  CHECK(cls("results/.cache/blocks/0123456789abcdef/D0=6.25/3.json fails its checksum") ==
-        cls("results/.cache/blocks/fedcba9876543210/D0=7/12.json fails its checksum"));
+  // A warning about each of several files names each: paths are kept whole.
+  CHECK(cls("results/.cache/blocks/0123456789abcdef/D0=6.25/3.json fails its checksum") !=
+        cls("results/.cache/blocks/0123456789abcdef/D0=6.25/4.json fails its checksum"));
+  CHECK(cls("sweeps/x.json: few samples: n = 20") == cls("sweeps/x.json: few samples: n = 30"));
   // Different sentences stay apart; words with digits in them are words.
   CHECK(cls("h = 0.01 s is close to tau") != cls("tau = 0.3 s exceeds tau0"));
   CHECK(cls("ISA avx2 chosen") != cls("ISA avx512 chosen"));
