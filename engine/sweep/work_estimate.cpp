@@ -12,6 +12,7 @@
 #include "kernel/simulate.h"
 #include "sweep/block_store.h"
 #include "sweep/block_task.h"
+#include "sweep/cache_layout.h"
 #include "sweep/precision_target.h"
 #include "sweep/work_list.h"
 
@@ -21,10 +22,10 @@ namespace {
 
 //! Cached blocks read per job for its rate.
 constexpr int kRateBlocks = 4;
-//! Calibration: samples doubled from this until a job's run takes kCalibrationS, and the budget
-//! for the whole sweep (past it, rates are scaled by sample_cost).
+//! Calibration: samples doubled from this up to one block, the size of a run's tasks (each call
+//! pays the kernel's set-up once, as a block does), or until a call takes kCalibrationS; and the
+//! budget for the whole sweep (past it, rates are scaled by sample_cost).
 constexpr std::int64_t kFirstCalibrationSamples = 16;
-constexpr std::int64_t kMaxCalibrationSamples = 4096;
 constexpr double kCalibrationS = 0.05, kCalibrationBudgetS = 1.0;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -75,13 +76,12 @@ double calibrated_rate(const SweepJob& job, const std::atomic<bool>* cancel, dou
   RunControl control;
   control.threads = 1;
   control.cancel = cancel;
-  for (std::int64_t n = kFirstCalibrationSamples;; n *= 2) {
+  for (std::int64_t n = kFirstCalibrationSamples;; n = std::min(2 * n, kBlockSamples)) {
     const auto t0 = std::chrono::steady_clock::now();
     simulate_block(e.scenario, e.D0_mps2.at(0), e.seed, 0, n, control, /*keep_samples=*/true);
     const double s = seconds_since(t0);
     spent_s += s;
-    if (s >= kCalibrationS || n >= kMaxCalibrationSamples)
-      return s > 0 ? static_cast<double>(n) / s : 0;
+    if (s >= kCalibrationS || n >= kBlockSamples) return s > 0 ? static_cast<double>(n) / s : 0;
   }
 }
 

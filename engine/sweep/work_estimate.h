@@ -5,8 +5,8 @@
 //! each job's kernel rate, in samples per second on one thread, is measured for that job's own
 //! mode (its channel, platoon and horizon):
 //!  - from its blocks already in the cache: their provenance records the wall time each took;
-//!  - else by a short timed calibration: the job's first D0 simulated on this machine, a few
-//!    hundred samples, at most about a second for the whole sweep;
+//!  - else by a short timed calibration: the job's first D0 simulated on this machine, up to one
+//!    block of samples in one call (as a run computes it), at most about a second for the sweep;
 //!  - else (past that budget) scaled from a calibrated job of the same kind by sample_cost.
 //! The time is the single-thread seconds over the threads a run would use. Under a precision
 //! target only the first round is known (one block per open point); the most it can take is
