@@ -8,6 +8,7 @@
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
+#include "model/burst_spelling.h"
 #include "model/validate.h"
 #include "sweep/job_id.h"
 #include "sweep/json_path.h"
@@ -81,7 +82,9 @@ std::vector<JsonPathStep> value_path(const SweepAxis& axis, std::size_t k) {
 //! Whether the experiment `doc` breaks the same rule, on the same field, as `e`.
 bool same_error(const nlohmann::json& doc, const SweepSpec& spec, const FieldError& e) {
   try {
-    validate(experiment_from_json(doc, spec.where), spec.where);
+    Experiment x = experiment_from_json(doc, spec.where);
+    resolve_burst_spelling(x, spec.where);  // as plan_sweep does, with this job's beacon period
+    validate(x, spec.where);
   } catch (const FieldError& other) {
     return other.field() == e.field() && other.detail() == e.detail();
   } catch (const ValidationError&) {
@@ -182,6 +185,7 @@ SweepPlan plan_sweep(const SweepSpec& spec, const std::atomic<bool>* cancel) {
     job.index = n;
     try {
       job.experiment = experiment_from_json(doc, spec.where);
+      resolve_burst_spelling(job.experiment, spec.where);  // with this job's beacon period
       validate(job.experiment, spec.where);
     } catch (const FieldError& e) {
       throw attributed_error(spec, base, point, e);
@@ -191,7 +195,11 @@ SweepPlan plan_sweep(const SweepSpec& spec, const std::atomic<bool>* cancel) {
     job.id = unit_id(job.experiment);
     job.varying = nlohmann::json::object();
     for (const auto& a : spec.axes)
-      for (const auto& f : a.fields) job.varying[f] = *find_path(job.canonical, f);
+      for (const auto& f : a.fields) {
+        // A field the canonical form spells otherwise (comms.burst: p_bg) keeps its given value.
+        const nlohmann::json* v = find_path(job.canonical, f);
+        job.varying[f] = v ? *v : *find_path(doc, f);
+      }
     if (const auto it = seen.find(job.id); it != seen.end())
       throw ValidationError(fmt::format(
           "{}: duplicate jobs: job {} ({}) and job {} ({}) are the same experiment (id {}); remove "
