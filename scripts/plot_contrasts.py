@@ -25,12 +25,8 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-matplotlib.rcParams["svg.hashsalt"] = "platoon"  # reproducible SVG ids
+from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
+import sweep_labels  # noqa: E402
 
 METRICS = [
     ("p", "P_A - P_B (probability of collision)"),
@@ -119,11 +115,15 @@ def contrast_figure(name, rows, summary, out_dir, formats, written):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.18), ncol=2,
                   frameon=False)
-    a, b = rows[0]["a_label"], rows[0]["b_label"]
-    fig.suptitle("contrast %s: A = %s minus B = %s, paired on the same samples (%s, %s); "
-                 "%g%% intervals (Newcombe for P, normal for N and S), equivalence by TOST"
-                 % (name, a, b, n_text, sweep_facts(summary), 100 * conf), fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    # The sides' labels name every field in which A and B differ: cut to a bounded length, the
+    # title wrapped to the figure's width (a long title once made a figure 3575 px wide).
+    a, b = (sweep_labels.abbreviate(rows[0][k], 60) for k in ("a_label", "b_label"))
+    title = ("contrast %s: A = %s minus B = %s, paired on the same samples (%s, %s); "
+             "%g%% intervals (Newcombe for P, normal for N and S), equivalence by TOST"
+             % (sweep_labels.abbreviate(name, 60), a, b, n_text, sweep_facts(summary), 100 * conf))
+    title = sweep_labels.wrap(title, 170)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 0.975 - 0.035 * (title.count("\n") + 1)))
     save(fig, out_dir, "contrast_%s" % name, formats, written)
 
 
@@ -135,7 +135,7 @@ def fig14_paired(contrasts, table, summary, out_dir, formats, written):
         for side in ("a", "b"):
             jid = rows[0][side + "_job_id"]
             if jid not in [j for j, _ in jobs]:
-                jobs.append((jid, rows[0][side + "_label"]))
+                jobs.append((jid, sweep_labels.short(rows[0][side + "_label"])))
     for k, (jid, label) in enumerate(jobs):
         pts = sorted((number(r["D0"]), number(r["p_collision"]), number(r["p_collision_lo"]),
                       number(r["p_collision_hi"])) for r in table if r["job_id"] == jid)
@@ -160,7 +160,7 @@ def fig14_paired(contrasts, table, summary, out_dir, formats, written):
         bottom.errorbar([v + off for v in x], d, yerr=[[d[i] - lo[i] for i in range(len(d))],
                                                        [hi[i] - d[i] for i in range(len(d))]],
                         marker="o", color=COLOURS[k % len(COLOURS)], capsize=3,
-                        label="%s - %s" % (rows[0]["a_label"], rows[0]["b_label"]))
+                        label=sweep_labels.short("%s - %s" % (rows[0]["a_label"], rows[0]["b_label"])))
         margin = number(rows[0]["p_margin"])
         if margin is not None and k == 0:
             bottom.axhspan(-margin, margin, color="tab:green", alpha=0.12, lw=0,

@@ -11,10 +11,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
 from matplotlib.patches import Polygon  # noqa: E402
 
 

@@ -36,13 +36,9 @@ import os
 import sys
 import textwrap
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
+import sweep_labels  # noqa: E402
 import numpy as np  # noqa: E402
-
-matplotlib.rcParams["svg.hashsalt"] = "platoon"  # reproducible SVG ids
 
 METRIC_KEYS = {"P": "p_collision", "N": "expected_collisions", "S": "severity",
                "Sc": "severity_given_collision"}
@@ -130,6 +126,17 @@ class Context:
         self.columns = list(rows[0].keys()) if rows else []
         self.fields = summary.get("figure_fields") or []
         self.name = summary.get("name", os.path.basename(os.path.normpath(sweep_dir)))
+        self.dictionary = sweep_labels.read_dictionary(sweep_dir)
+
+    def label(self, field):
+        """An axis label with its unit from the data dictionary ("time between V2V broadcasts
+        (s)"), for a figure FIELD {"field", "column"}."""
+        return sweep_labels.axis_label(field["column"], self.dictionary, field["field"])
+
+    def value(self, field, cell):
+        """"d = 4 m": a FIELD and a cell with its unit."""
+        return sweep_labels.value_label(field["column"], self.dictionary, field["field"],
+                                        cell_text(cell))
 
     def has(self, column):
         return column in self.columns
@@ -205,6 +212,9 @@ def legend_outside(ax_or_fig, handles=None, labels=None, title=None, fontsize=7)
         handles, labels = ax_or_fig.get_legend_handles_labels()
     if not handles:
         return
+    labels = [sweep_labels.short(label) for label in labels]
+    if title:
+        title = sweep_labels.short(title, sweep_labels.AXIS_LABEL_CHARS)
     ncol = 1 if len(handles) <= 20 else 2
     if hasattr(ax_or_fig, "add_subplot"):  # a figure
         ax_or_fig.legend(handles, labels, loc="center left", bbox_to_anchor=(1.0, 0.5),
@@ -292,12 +302,17 @@ def draw_series(ax, series, key, label, colour, index):
     errorbar(ax, series.xs(), series.rows, key, label, colour, MARKERS[index % len(MARKERS)])
 
 
-def style_axes(ax, key, xlabel=X_LABEL, ylabel=True):
+def style_axes(ax, key, xlabel=X_LABEL, ylabel=True, log=()):
+    """Labels and grid; `log` names the axes drawn on a log scale ("x", "y": zeros not drawn)."""
     ax.set_xlabel(xlabel)
     if ylabel:
         ax.set_ylabel(METRIC_LABELS[key], fontsize=8)
     ax.grid(True, alpha=0.3)
-    if key == "p_collision":
+    if "x" in log:
+        ax.set_xscale("log")
+    if "y" in log:
+        ax.set_yscale("log", nonpositive="mask")
+    elif key == "p_collision":
         ax.set_ylim(-0.03, 1.03)
 
 
@@ -502,7 +517,7 @@ def metrics_vs_D0(ctx, jobs, out_dir, formats, written):
                 style_axes(ax, key, xlabel=X_LABEL if p_index // ncols == nrows - 1 else "",
                            ylabel=p_index % ncols == 0)
                 if panel:
-                    ax.set_title(panel, fontsize=9)
+                    ax.set_title(sweep_labels.short(panel, 50), fontsize=9)
                 for h, label in zip(*ax.get_legend_handles_labels()):
                     handles.setdefault(label, h)
             for p_index in range(len(page), nrows * ncols):
@@ -585,7 +600,7 @@ def distributions(ctx, jobs, out_dir, formats, written):
                 any_drawn |= step_histogram(ax_t, ht, n, colour)
                 step_histogram(ax_v, hv, n, colour)
             label = other_varying(summary, s.job_id, set()).strip(" ()") or "job %s" % s.job_id
-            ax_t.set_title(label, fontsize=8, loc="left")
+            ax_t.set_title(sweep_labels.short(label, 70), fontsize=8, loc="left")
             for ax in (ax_t, ax_v):
                 ax.grid(True, alpha=0.3)
                 ax.tick_params(labelsize=7)
@@ -658,32 +673,35 @@ def line_figure(ctx, spec, out_dir, formats, written):
             for c_index, cv in enumerate(colour_values):
                 line = [r for r in in_panel if color is None or r.get(color["column"]) == cv]
                 line.sort(key=lambda r: positions[r.get(x["column"])])
-                label = ("%s = %s" % (color["field"], cell_text(cv))) if color else METRIC_SHORT[key]
+                label = cell_text(cv) if color else METRIC_SHORT[key]
                 errorbar(ax, [positions[r.get(x["column"])] for r in line], line, key, label,
                          cs[c_index], MARKERS[c_index % len(MARKERS)])
-            style_axes(ax, key, xlabel=x["field"] if m_index == len(metrics) - 1 else "",
-                       ylabel=f_index == 0)
+            style_axes(ax, key, xlabel=ctx.label(x) if m_index == len(metrics) - 1 else "",
+                       ylabel=f_index == 0, log=spec.get("log") or ())
             if tick_labels:
                 ax.set_xticks(range(len(tick_labels)))
                 ax.set_xticklabels(tick_labels, rotation=30, fontsize=7)
             if facet and m_index == 0:
-                ax.set_title("%s = %s" % (facet["field"], cell_text(fv)), fontsize=9)
+                ax.set_title(ctx.value(facet, fv), fontsize=9)
             for h, label in zip(*ax.get_legend_handles_labels()):
                 handles.setdefault(label, h)
     title = "%s: %s against %s" % (spec["name"], ", ".join(METRIC_SHORT[m] for m in metrics), x["field"])
     if where_text(spec):
         title += " (%s)" % where_text(spec)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(sweep_labels.wrap(title, fig.get_size_inches()[0] * 14), fontsize=10)
     fig.tight_layout()
     if color:
-        legend_outside(fig, list(handles.values()), list(handles.keys()), title=color["field"])
+        legend_outside(fig, list(handles.values()), list(handles.keys()), title=ctx.label(color))
     shown = {x["column"]} | ({color["column"]} if color else set()) | ({facet["column"]} if facet else set())
     add_footnote(fig, footnote(ctx, rows, shown=shown))
     save(fig, out_dir, spec["name"], formats, written)
 
 
-def cell_edges(values):
-    """Edges of cells centred on sorted values (midpoints inside, half a step outside)."""
+def cell_edges(values, log=False):
+    """Edges of cells centred on sorted values (midpoints inside, half a step outside); on a log
+    axis the same in log space (geometric midpoints)."""
+    if log:
+        return np.exp(cell_edges(np.log(np.asarray(values, dtype=float))))
     v = np.asarray(values, dtype=float)
     if len(v) == 1:
         return np.array([v[0] - 0.5, v[0] + 0.5])
@@ -733,8 +751,13 @@ def map_figure(ctx, spec, out_dir, formats, written):
                 L1[i, j] = number(r.get("stability_lhs1")) if number(r.get("stability_lhs1")) is not None else np.nan
                 L2[i, j] = number(r.get("stability_lhs2")) if number(r.get("stability_lhs2")) is not None else np.nan
                 inside[i, j] = r.get("gains_in_stability_region") == "true"
-        mesh = ax.pcolormesh(cell_edges(xs), cell_edges(ys), Z, cmap="viridis", vmin=vmin, vmax=vmax,
-                             shading="flat")
+        log = spec.get("log") or ()
+        mesh = ax.pcolormesh(cell_edges(xs, "x" in log), cell_edges(ys, "y" in log), Z, cmap="viridis",
+                             vmin=vmin, vmax=vmax, shading="flat")
+        if "x" in log:
+            ax.set_xscale("log")
+        if "y" in log:
+            ax.set_yscale("log")
         if len(xs) * len(ys) <= 144:
             for i in range(len(ys)):
                 for j in range(len(xs)):
@@ -743,7 +766,7 @@ def map_figure(ctx, spec, out_dir, formats, written):
                         ax.text(xs[j], ys[i], "%.2g" % Z[i, j], ha="center", va="center", fontsize=6,
                                 color="black" if shade > 0.6 else "white")
         if regions:
-            ex, ey = cell_edges(xs), cell_edges(ys)
+            ex, ey = cell_edges(xs, "x" in log), cell_edges(ys, "y" in log)
             for i in range(len(ys)):
                 for j in range(len(xs)):
                     if inside[i, j]:
@@ -763,17 +786,17 @@ def map_figure(ctx, spec, out_dir, formats, written):
             names = (x["field"], y["field"])
             if names in (("kv", "kp"), ("kp", "kv")):
                 px, py = PAPER_GAINS if names == ("kv", "kp") else PAPER_GAINS[::-1]
-                ex, ey = cell_edges(xs), cell_edges(ys)
+                ex, ey = cell_edges(xs, "x" in log), cell_edges(ys, "y" in log)
                 if ex[0] <= px <= ex[-1] and ey[0] <= py <= ey[-1]:
                     ax.plot([px], [py], marker="*", color="red", markersize=12, markeredgecolor="white",
                             linestyle="none")
                     region_handles["the paper's gains (kv 0.92, kp 0.03)"] = matplotlib.lines.Line2D(
                         [], [], marker="*", color="red", markeredgecolor="white", linestyle="none",
                         markersize=10, label="the paper's gains (kv 0.92, kp 0.03)")
-        ax.set_xlabel(x["field"])
-        ax.set_ylabel(y["field"])
+        ax.set_xlabel(ctx.label(x))
+        ax.set_ylabel(ctx.label(y))
         if facet:
-            ax.set_title("%s = %s" % (facet["field"], cell_text(fv)), fontsize=9)
+            ax.set_title(ctx.value(facet, fv), fontsize=9)
     for f_index in range(len(facets), nrows * ncols):
         axes[f_index // ncols][f_index % ncols].axis("off")
     title = "%s: %s over %s and %s" % (spec["name"], METRIC_SHORT[z], x["field"], y["field"])
@@ -781,7 +804,7 @@ def map_figure(ctx, spec, out_dir, formats, written):
         title += " (%s)" % where_text(spec)
     if regions:
         title += ";\nstring-stability region (the paper's Fig. 4)"
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(sweep_labels.wrap(title, fig.get_size_inches()[0] * 14), fontsize=10)
     fig.tight_layout()
     bar = fig.colorbar(mesh, ax=axes.ravel().tolist(), location="right", shrink=0.85, pad=0.02)
     bar.set_label(METRIC_LABELS[z], fontsize=8)

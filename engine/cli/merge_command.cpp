@@ -16,6 +16,7 @@
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/sweep_figures.h"
+#include "cli/sweep_page.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
@@ -100,9 +101,12 @@ int run(const MergeFlags& f) {
               f.into, plan.spec.name, plan.spec.name);
   const AggregateResult out = write_sweep_outputs(plan, m.summary.records, layout, agg);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
-  if (f.no_figures) return 0;
-  const int rc = draw_sweep_figures(f.sweep_file, layout.sweep_dir());
-  return std::max(rc, draw_contrast_figures(f.sweep_file, layout.sweep_dir()));
+  int rc = 0;
+  if (!f.no_figures) {
+    rc = draw_sweep_figures(f.sweep_file, layout.sweep_dir());
+    rc = std::max(rc, draw_contrast_figures(f.sweep_file, layout.sweep_dir()));
+  }
+  return std::max(rc, write_sweep_page(f.sweep_file, layout.sweep_dir()));
 }
 
 RegisterCommand reg{

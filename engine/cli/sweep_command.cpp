@@ -16,12 +16,13 @@
 #include <optional>
 
 #include "cli/command_registry.h"
-#include "cli/flag_parse.h"
 #include "cli/contrast_figures.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
 #include "cli/sweep_figures.h"
+#include "cli/sweep_page.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
 #include "kernel/simulate.h"
@@ -115,7 +116,7 @@ int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::
   const fs::path out = fs::path(f.results) / name;
   run_stability_sweep(j, where, out, options);
   spdlog::get(kLoggerName)->info("stability sweep {} written to {}", name, out.string());
-  return 0;
+  return write_sweep_page(f.file == "-" ? fs::path("sweep.json") : fs::path(f.file), out);
 }
 
 void log_run(const SweepPlan& plan, const SweepRunSummary& run) {
@@ -215,6 +216,7 @@ int run(const SweepFlags& f) {
     rc = draw_sweep_figures(agg.sweep_file, layout.sweep_dir());
     rc = std::max(rc, draw_contrast_figures(agg.sweep_file, layout.sweep_dir()));
   }
+  rc = std::max(rc, write_sweep_page(agg.sweep_file, layout.sweep_dir()));
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (failed)

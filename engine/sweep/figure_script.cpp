@@ -15,20 +15,38 @@ namespace platoon {
 
 namespace fs = std::filesystem;
 
-std::optional<fs::path> find_source_file(const fs::path& start, const fs::path& relative) {
+fs::path executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+std::vector<fs::path> script_roots(const fs::path& start) {
+  std::vector<fs::path> roots;
+  if (const char* src = std::getenv("PLATOON_SOURCE_DIR"); src && *src) roots.emplace_back(src);
+  if (const fs::path bin = executable_dir(); !bin.empty()) {
+    roots.push_back(bin.parent_path() / "share" / "platoon");
+    roots.push_back(bin / "share" / "platoon");
+  }
   std::error_code ec;
   fs::path dir = fs::absolute(start, ec);
-  if (!ec) {
+  if (!ec && !start.empty()) {
     if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
     for (int up = 0; up < 8 && !dir.empty(); ++up) {
-      if (fs::is_regular_file(dir / relative, ec)) return dir / relative;
+      roots.push_back(dir);
       if (dir == dir.parent_path()) break;
       dir = dir.parent_path();
     }
   }
-  if (const char* src = std::getenv("PLATOON_SOURCE_DIR"); src && *src)
-    if (fs::is_regular_file(fs::path(src) / relative, ec)) return fs::path(src) / relative;
-  if (fs::is_regular_file(relative, ec)) return fs::absolute(relative, ec);
+  roots.push_back(fs::current_path(ec));
+  return roots;
+}
+
+std::optional<fs::path> find_source_file(const fs::path& start, const fs::path& relative) {
+  std::error_code ec;
+  for (const fs::path& root : script_roots(start))
+    if (!root.empty() && fs::is_regular_file(root / relative, ec))
+      return fs::absolute(root / relative, ec);
   return std::nullopt;
 }
 

@@ -10,10 +10,24 @@
 
 namespace platoon {
 
-//! A file of the repository: searched upwards from `start` (the sweep file), then under
-//! $PLATOON_SOURCE_DIR, then under the working folder.
+//! The folder of the running binary (/proc/self/exe, links resolved); empty when unknown.
+std::filesystem::path executable_dir();
+
+//! The folders that may hold platoon's scripts/, in the order they are searched:
+//! $PLATOON_SOURCE_DIR when set (an override); beside the binary, <bin>/../share/platoon (the
+//! installed layout: bin/platoon, share/platoon/scripts/) and <build>/share/platoon (the build
+//! tree, a link to the checkout's scripts/); then upwards from `start` (the sweep file: a
+//! checkout); then the working folder.
+std::vector<std::filesystem::path> script_roots(const std::filesystem::path& start);
+
+//! A file shipped with platoon ("scripts/plot_figures.py"), under the first of script_roots(start)
+//! that holds it.
 std::optional<std::filesystem::path> find_source_file(const std::filesystem::path& start,
                                                       const std::filesystem::path& relative);
+
+//! Exit status of a figure script that cannot import matplotlib (it draws nothing; the sweep
+//! warns and goes on).
+inline constexpr int kScriptLacksMatplotlib = 3;
 
 //! Exit status of run_program when it was stopped by `cancel`.
 inline constexpr int kProgramCancelled = -2;

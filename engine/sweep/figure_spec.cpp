@@ -23,8 +23,8 @@ namespace {
 
 using nlohmann::json;
 
-const std::vector<std::string> kFigureKeys = {"name",  "kind",  "x",     "y",      "z",
-                                              "color", "facet", "where", "regions"};
+const std::vector<std::string> kFigureKeys = {"name",  "kind",  "x",     "y",       "z",
+                                              "color", "facet", "where", "regions", "log"};
 
 const std::vector<std::string> kDefaultLineMetrics = {"p_collision", "expected_collisions",
                                                       "severity"};
@@ -141,6 +141,30 @@ class FigureReader {
     return v.get<std::string>();
   }
 
+  //! "log": "x", ["x"], ["y"] or ["x", "y"]: the axes on a log scale.
+  std::vector<std::string> read_log_axes(const JsonObjectReader& in, const FigureSpec& f) const {
+    const json& v = in.at("log");
+    const std::string fo = in.field("log");
+    const json list = v.is_string() ? json::array({v}) : v;
+    if (!list.is_array())
+      in.type_error("log", v,
+                    "a list of the axes on a log scale: [\"x\"], [\"y\"] or [\"x\", \"y\"]");
+    std::vector<std::string> axes;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string fi = v.is_string() ? fo : fmt::format("{}[{}]", fo, i);
+      if (!list[i].is_string() || (list[i] != "x" && list[i] != "y"))
+        fail(fi,
+             fmt::format(
+                 "{} = {} is not an axis: expected \"x\" or \"y\" ({})", fi, json_excerpt(list[i]),
+                 f.kind == "map" ? "the map's two fields" : "x: the field, y: the metrics"));
+      const std::string axis = list[i].get<std::string>();
+      if (std::find(axes.begin(), axes.end(), axis) != axes.end())
+        fail(fi, fmt::format("{} = \"{}\" is listed twice", fi, axis));
+      axes.push_back(axis);
+    }
+    return axes;
+  }
+
   FigureSpec read_one(const json& j, const std::string& origin) const {
     JsonObjectReader in(j, spec_.where, origin);
     in.reject_unknown(kFigureKeys);
@@ -214,6 +238,7 @@ class FigureReader {
                fmt::format("{}.{} = \"{}\" is also its {}: a figure's x, y, color and facet must "
                            "be different fields",
                            origin, roles[a].first, roles[a].second->field, roles[b].first));
+    if (in.has("log")) f.log_axes = read_log_axes(in, f);
     if (in.has("where")) {
       const json& w = in.at("where");
       if (!w.is_object())
@@ -355,6 +380,21 @@ class FigureReader {
                  fmt::format("{}.{} = \"{}\" is \"{}\" in row {}: a map's axes must be numbers",
                              f.origin, role, field->field, r->cells.at(field->column), r->label));
 
+    // A log axis that holds a field needs positive numbers (a line's y holds the metrics, whose
+    // zeros are simply not drawn).
+    for (const std::string& axis : f.log_axes) {
+      const FigureField* field = axis == "x" ? &f.x : (f.y_field ? &*f.y_field : nullptr);
+      if (!field) continue;
+      for (const Row* r : rows) {
+        const std::string& cell = r->cells.at(field->column);
+        if (!is_number_cell(cell) || !(cell_number(cell) > 0))
+          fail(f.origin + ".log",
+               fmt::format("{}.log: {} = \"{}\" is \"{}\" in row {}: a log axis needs positive "
+                           "numbers",
+                           f.origin, axis, field->field, cell, r->label));
+      }
+    }
+
     // A point of a line (or a cell of a map) holds one row.
     const FigureField& second = f.y_field ? *f.y_field : (f.color ? *f.color : f.x);
     std::map<std::vector<std::string>, const Row*> at;
@@ -436,6 +476,7 @@ nlohmann::json figure_to_json(const FigureSpec& f) {
   } else {
     out["y"] = f.metrics;
   }
+  if (!f.log_axes.empty()) out["log"] = f.log_axes;
   return out;
 }
 

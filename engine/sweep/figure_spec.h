@@ -3,7 +3,7 @@
 //! sweep's own rows before any work starts:
 //!
 //!   "figures": [{"name": "loss_P", "kind": "line", "x": "comms.loss_p", "y": ["p_collision"],
-//!                "color": "d", "facet": "r", "where": {"D0": 7.25}},
+//!                "color": "d", "facet": "r", "where": {"D0": 7.25}, "log": ["x"]},
 //!               {"name": "gains", "kind": "map", "x": "kv", "y": "kp", "z": "p_collision",
 //!                "facet": "r", "regions": "string_stability"}]
 //!
@@ -11,7 +11,9 @@
 //! "options.integrator"), a column name ("comms_mean_loss", "integrator"), or "D0". A line figure
 //! draws its metrics against x, one line per value of color, one panel per value of facet, over
 //! the rows that match where; a map draws z over a grid of two numeric swept fields x and y, one
-//! panel per value of facet. scripts/plot_figures.py draws them from summary.json's "figures".
+//! panel per value of facet; "log" names the axes ("x", "y") drawn on a log scale. Axes are
+//! labelled from the data dictionary. scripts/plot_figures.py draws them from summary.json's
+//! "figures".
 
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -44,7 +46,8 @@ struct FigureSpec {
   std::optional<FigureField> color;    //!< line only
   std::optional<FigureField> facet;
   std::vector<FigureCondition> where;
-  std::string regions;  //!< map: "" or "string_stability"
+  std::string regions;                //!< map: "" or "string_stability"
+  std::vector<std::string> log_axes;  //!< "x" and/or "y", drawn on a log scale (positive values)
 };
 
 //! The metrics a figure may draw: p_collision, expected_collisions, severity,
@@ -60,7 +63,8 @@ std::vector<FigureSpec> figures_from_json(const nlohmann::json& list, const Swee
 
 //! {"name", "kind", "x": {"field", "column"}, "y": [metrics] (line) or {"field", "column"} (map),
 //!  "z" (map), "color", "facet" ({"field", "column"} or null), "where": [{"field", "column",
-//!  "value"}], "regions"}: what summary.json hands to scripts/plot_figures.py.
+//!  "value"}], "regions", "log" (only when some axis is)}: what summary.json hands to
+//!  scripts/plot_figures.py.
 nlohmann::json figure_to_json(const FigureSpec& f);
 
 //! The table column of a FIELD (see above), or "" when it names none.

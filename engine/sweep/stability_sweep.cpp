@@ -236,21 +236,10 @@ const char* yes(bool b) {
 
 fs::path find_plot_script(const StabilitySweepOptions& o, const std::string& sweep_file) {
   const fs::path rel = fs::path("scripts") / "plot_fig4.py";
-  std::vector<fs::path> roots;
-  if (!o.source_dir.empty()) roots.push_back(o.source_dir);
   std::error_code ec;
-  if (!sweep_file.empty()) {
-    fs::path dir = fs::absolute(fs::path(sweep_file), ec).parent_path();
-    for (int i = 0; i < 4 && !dir.empty(); ++i, dir = dir.parent_path()) {
-      roots.push_back(dir);
-      if (dir == dir.parent_path()) break;
-    }
-  }
-  if (const char* env = std::getenv("PLATOON_SOURCE_DIR")) roots.emplace_back(env);
-  roots.push_back(fs::current_path(ec));
-  for (const fs::path& root : roots)
-    if (fs::is_regular_file(root / rel, ec)) return fs::absolute(root / rel, ec);
-  return {};
+  if (!o.source_dir.empty() && fs::is_regular_file(o.source_dir / rel, ec))
+    return fs::absolute(o.source_dir / rel, ec);
+  return find_source_file(sweep_file, rel).value_or(fs::path());
 }
 
 }  // namespace
@@ -336,21 +325,29 @@ void run_stability_sweep(const json& sweep, const std::string& sweep_file, const
 
   json figures = {{"status", "skipped"}, {"files", json::array()}};
   std::string plot_error;
+  bool no_matplotlib = false;
   if (options.plot) {
     const fs::path script = find_plot_script(options, sweep_file);
     if (script.empty()) {
       plot_error =
-          "scripts/plot_fig4.py not found (set StabilitySweepOptions::source_dir or "
-          "$PLATOON_SOURCE_DIR)";
+          "scripts/plot_fig4.py not found beside the binary (share/platoon/scripts/; "
+          "$PLATOON_SOURCE_DIR overrides)";
     } else {
       const int rc =
           run_program({options.python, script.string(), out_dir.string()}, options.cancel);
       if (rc == kProgramCancelled) throw Cancelled();
-      if (rc != 0)
+      if (rc == kScriptLacksMatplotlib) {
+        spdlog::warn("{}: matplotlib not found: no figures drawn (install python3-matplotlib)",
+                     script.string());
+        no_matplotlib = true;
+      } else if (rc != 0) {
         plot_error = fmt::format("{} {} {} exited with status {}", options.python, script.string(),
                                  out_dir.string(), rc);
+      }
     }
-    if (plot_error.empty()) {
+    if (no_matplotlib) {
+      figures = {{"status", "skipped"}, {"message", "no matplotlib"}, {"files", json::array()}};
+    } else if (plot_error.empty()) {
       figures = {
           {"status", "written"},
           {"files", {"figures/fig4_stability_region.png", "figures/fig4_stability_region.svg"}}};

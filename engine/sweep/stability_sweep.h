@@ -25,8 +25,8 @@ namespace platoon {
 //! How to run a stability sweep beyond what its file says.
 struct StabilitySweepOptions {
   bool plot = true;                  //!< run the figure script after the data files
-  std::filesystem::path source_dir;  //!< repository root holding scripts/; empty: search upwards
-                                     //!< from the sweep file, then $PLATOON_SOURCE_DIR, then cwd
+  std::filesystem::path source_dir;  //!< a folder holding scripts/, searched first; empty:
+                                     //!< script_roots() (figure_script.h), the binary's first
   std::string python = "/usr/bin/python3";    //!< interpreter for the figure script
   const std::atomic<bool>* cancel = nullptr;  //!< when set, the figure script is stopped and
                                               //!< Cancelled thrown
