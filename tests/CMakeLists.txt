@@ -36,7 +36,7 @@ function(platoon_test_folder dir)
   endif()
 endfunction()
 
-foreach(dir core model kernel stats stability io sweep cli regression faults mpi)
+foreach(dir core model kernel stats stability io sweep cli regression faults mpi scripts docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   else()

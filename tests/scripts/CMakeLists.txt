@@ -1,0 +1,12 @@
+# Script tests of scripts/ and of what the binary does with them (not Catch2):
+#   scripts/install_layout  cmake --install into a temporary prefix; the installed binary, run in
+#                           an empty folder with a scrubbed environment, draws a sweep's figures
+#                           and writes its index.html (install_test.sh)
+#   scripts/page_chromium   a sweep's index.html opened in headless Chromium (page_test.py); skipped
+#                           (exit 77) without chromium unless CI is set, where it fails
+add_test(NAME scripts/install_layout
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+add_test(NAME scripts/page_chromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/page_test.py $<TARGET_FILE:platoon>)
+set_tests_properties(scripts/install_layout scripts/page_chromium PROPERTIES TIMEOUT 600)
+set_tests_properties(scripts/page_chromium PROPERTIES SKIP_RETURN_CODE 77 LABELS pages)
