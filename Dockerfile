@@ -3,8 +3,10 @@
 #            README's make targets, runs the tests but the `faults` label (a failing test fails
 #            the build; --build-arg TESTS=all|none, below),
 #            and collects the binary, the packages its libraries come from and two package lists
-#   runtime  debian:12 with those libraries and matplotlib, /usr/local/bin/platoon, the sweeps and
-#            the figure scripts; no compiler, no build folder, no apt lists; runs as any user
+#   runtime  debian:12 with those libraries and matplotlib, platoon as `cmake --install` lays it
+#            out (/usr/local/bin/platoon, its figure and page scripts in
+#            /usr/local/share/platoon/scripts/, where the binary finds them) and the sweeps; no
+#            compiler, no build folder, no apt lists; runs as any user
 #
 #   docker build -t platoon .                     (podman build -t platoon . works the same)
 #   mkdir -p results
@@ -12,7 +14,7 @@
 #   docker run --rm --user "$(id -u):$(id -g)" -v "$PWD/results:/results" platoon sweep sweeps/paper_fig5-13.json
 #
 # The entry point is platoon itself: the arguments are a platoon command line, run in
-# /opt/platoon, where sweeps/ and scripts/ are and results/ is a link to the /results mount.
+# /opt/platoon, where sweeps/ is and results/ is a link to the /results mount.
 # The default command is `platoon sweep sweeps/paper_table1.json`. Results belong to the user the
 # container runs as (--user; 1000:1000 when none is given), who needs no entry in /etc/passwd.
 #
@@ -62,8 +64,9 @@ RUN if [ -n "$(git status --porcelain --untracked-files=no)" ]; then \
     && /build/platoon --version
 RUN case "$TESTS" in none) exit 0 ;; all) exclude= ;; *) exclude="-LE faults" ;; esac \
     && ctest --test-dir /build --output-on-failure -j"${JOBS:-$(nproc)}" $exclude
-# The binary, and the Debian packages its shared libraries come from (the runtime installs them).
-RUN install -m 0755 /build/platoon /out/bin/platoon \
+# The binary and its scripts (cmake --install: bin/, share/platoon/scripts/), and the Debian
+# packages its shared libraries come from (the runtime installs them).
+RUN cmake --install /build --prefix /out \
     && for lib in $(ldd /build/platoon | awk '$2 == "=>" && $3 ~ /^\// { print $3 }'); do \
          real=$(readlink -f "$lib"); \
          pkg=$(dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null \
@@ -101,12 +104,11 @@ RUN missing=""; \
     && if ldd /usr/local/bin/platoon | grep 'not found'; then exit 1; fi \
     && dpkg-query -W -f='${Package} ${Version}\n' | sort >/usr/local/share/platoon/packages-runtime.txt
 COPY --from=builder /src/sweeps/ /opt/platoon/sweeps/
-COPY --from=builder /src/scripts/plot_figures.py /src/scripts/plot_fig4.py /src/scripts/plot_contrasts.py /opt/platoon/scripts/
 # /results is open to every user (1777), so any --user can write there when nothing is mounted;
 # a bind mount brings the host folder's own owner and mode (it must be writable by that user).
 # HOME and matplotlib's cache go to /tmp, writable by anyone.
 RUN mkdir -m 1777 /results && ln -s /results /opt/platoon/results
-ENV PLATOON_SOURCE_DIR=/opt/platoon HOME=/tmp MPLCONFIGDIR=/tmp/matplotlib
+ENV HOME=/tmp MPLCONFIGDIR=/tmp/matplotlib
 WORKDIR /opt/platoon
 VOLUME ["/results"]
 USER 1000:1000

@@ -3,7 +3,8 @@
 #   make platoon      the binary only (and the libraries it links): what a sweep needs
 #   make sweep        make platoon, then run sweeps/$(SWEEP).json into results/
 #   make build        everything, the test suites included
-#   make test         make build, then every test
+#   make test         make build, then every test (installing headless Chromium for the page test)
+#   make install      the binary and its scripts under PREFIX (~/.local): bin/, share/platoon/
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SWEEP ?= paper_table1
@@ -11,8 +12,13 @@ PYTHON ?= /usr/bin/python3
 CMAKE_FLAGS ?=
 # OpenMPI is installed by default so that the MPI tests run too; DEPS_FLAGS= skips it.
 DEPS_FLAGS ?= --with-mpi
+# `make test` also installs headless Chromium for the page test (about 50 s once); TEST_DEPS_FLAGS=
+# skips it (the test then skips, loudly, outside CI).
+TEST_DEPS_FLAGS ?= --with-pages
 
-.PHONY: all deps configure platoon build test sweep figures bench clean
+PREFIX ?= $(HOME)/.local
+
+.PHONY: all deps configure platoon build test sweep figures bench install clean
 
 all: build
 
@@ -31,6 +37,7 @@ build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
 test: build
+	@bash scripts/install_deps.sh $(TEST_DEPS_FLAGS)
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 sweep: platoon
@@ -38,6 +45,9 @@ sweep: platoon
 
 figures: deps
 	@$(PYTHON) scripts/plot_figures.py results/$(SWEEP)
+
+install: platoon
+	@cmake --install $(BUILD) --prefix $(PREFIX)
 
 bench: platoon
 	@$(BUILD)/platoon bench

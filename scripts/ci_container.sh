@@ -257,9 +257,14 @@ check_run() {
   fi
   for f in "$published"/*; do
     [ -f "$f" ] || continue
-    # The provenance sidecar says when, where and by which build a table was made: it differs
-    # by design (the data files beside it are what must be identical).
+    # The provenance sidecar says when, where and by which build a table was made, and the page
+    # (index.html) shows it: they differ by design (the data files beside them are what must be
+    # identical). The container's page must exist, though.
     [ "$(basename "$f")" = table.provenance.json ] && continue
+    if [ "$(basename "$f")" = index.html ]; then
+      [ -s "$out/$sweep/index.html" ] || { echo "ci_container.sh: $label: no index.html" >&2; status=1; }
+      continue
+    fi
     if cmp -s "$f" "$out/$sweep/$(basename "$f")"; then
       echo "ci_container.sh: $label: $(basename "$f") identical to $f" >&2
     elif python3 - "$f" "$out/$sweep/$(basename "$f")" <<'PY'

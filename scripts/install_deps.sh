@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project builds and runs with; does nothing when all are present.
 # Usage: scripts/install_deps.sh [--with-mpi] [--with-fuzz] [--with-container] [--with-slurm]
+#                                [--with-pages]
+#   --with-pages      headless Chromium, its driver and Selenium: the test that opens a sweep's
+#                     index.html (tests/scripts/page_test.py); about 50 s to install
 #   --with-container  podman (with runc), debootstrap: scripts/ci_container.sh builds the image
 #   --with-slurm      a one-node Slurm (slurmctld, slurmd, client) and munge: scripts/ci_slurm.sh
 set -euo pipefail
@@ -18,6 +21,7 @@ for arg in "$@"; do
     # runc: podman's default crun fails on this kind of machine's hybrid cgroups (ci_container.sh)
     --with-container) packages+=(podman runc debootstrap iptables) ;;
     --with-slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
+    --with-pages) packages+=(chromium chromium-driver python3-selenium) ;;
     *) echo "install_deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
