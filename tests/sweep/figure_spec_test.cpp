@@ -190,3 +190,41 @@ TEST_CASE("figures: a map must be a full grid of two crossed fields", "[sweep][f
     CHECK_THAT(std::string(e.what()), Catch::Contains("must be numbers"));
   }
 }
+
+TEST_CASE("figures: log axes on request, each positive in every row of the figure",
+          "[sweep][figures]") {
+  const SweepSpec spec = read(json::parse(R"([
+    {"name": "gains_log", "kind": "map", "x": "kv", "y": "kp", "facet": "d",
+     "where": {"comms.loss_p": 0.1, "D0": 8.25}, "log": ["x", "y"]},
+    {"name": "loss_log_y", "x": "comms.loss_p", "color": "d",
+     "where": {"kv": 0.92, "kp": 0.03, "D0": 6.25}, "log": "y"},
+    {"name": "plain", "x": "D0", "color": "d",
+     "where": {"kv": 0.92, "kp": 0.03, "comms.loss_p": 0.1}}])"));
+  REQUIRE(spec.figures.size() == 3);
+  CHECK(spec.figures[0].log_axes == std::vector<std::string>{"x", "y"});
+  CHECK(spec.figures[1].log_axes == std::vector<std::string>{"y"});  // a line's metric axis
+  CHECK(spec.figures[2].log_axes.empty());
+  CHECK(figure_to_json(spec.figures[0])["log"] == json::array({"x", "y"}));
+  CHECK_FALSE(figure_to_json(spec.figures[2]).contains("log"));  // summary.json as before
+
+  // x = comms.loss_p holds 0 in some row: no log scale for it; nor for a map's y = a zero.
+  auto [field, what] = error_of(json::parse(
+      R"([{"name": "f", "x": "comms.loss_p", "color": "d",
+           "where": {"kv": 0.92, "kp": 0.03, "D0": 6.25}, "log": ["x"]}])"));
+  CHECK(field == "figures[0].log");
+  CHECK_THAT(what, Catch::Contains("a log axis needs positive numbers") &&
+                       Catch::Contains("comms.loss_p") && Catch::Contains("\"0\""));
+  std::tie(field, what) = error_of(json::parse(
+      R"([{"name": "f", "kind": "map", "x": "kv", "y": "comms.loss_p", "facet": "d",
+           "where": {"kp": 0.03, "D0": 6.25}, "log": ["y"]}])"));
+  CHECK(field == "figures[0].log");
+  // Only "x" and "y", once each, in a string or a list.
+  for (const char* bad : {R"(["z"])", R"(["x", "x"])", R"(3)", R"([true])"}) {
+    std::tie(field, what) =
+        error_of(json::parse(std::string(R"([{"name": "f", "x": "D0", "color": "d",
+                       "where": {"kv": 0.92, "kp": 0.03, "comms.loss_p": 0.1}, "log": )") +
+                             bad + "}]"));
+    INFO(bad << ": " << what);
+    CHECK(field.rfind("figures[0].log", 0) == 0);
+  }
+}
