@@ -8,8 +8,8 @@ The rule: a command line is a line of a fenced block marked ```sh (blocks with n
 another one are output, JSON or layout, and are not read; inline `code` is not read either). A
 line ending in a backslash continues on the next. Comments (# ...) are dropped. Each block's
 lines run in order, in one temporary folder per block (so `platoon run --dump-default > my.json`
-feeds the next line), through bash, with `platoon` and `build/platoon` the build's binary and
-sweeps/ the checkout's sweep files. What happens to a line, by its first word:
+feeds the next line), through bash, the folder laid out as a checkout: `platoon` (on PATH) and
+`build/platoon` the build's binary, sweeps/ the checkout's sweep files, an empty results/. What happens to a line, by its first word:
 
   run      platoon, build/platoon, mkdir, for ... platoon ...: run, and must exit 0. A small n
            where the line allows it: --samples N becomes --samples 200; `platoon run` without
@@ -172,6 +172,7 @@ class Checker:
         os.symlink(self.binary, os.path.join(work, "build", "platoon"))
         os.symlink(self.binary, os.path.join(work, "bin", "platoon"))
         os.symlink(os.path.join(self.source, "sweeps"), os.path.join(work, "sweeps"))
+        os.makedirs(os.path.join(work, "results"))  # a clone has results/ (published/ in it)
         env = {"PATH": os.path.join(work, "bin") + ":/usr/bin:/bin", "HOME": work,
                "MPLCONFIGDIR": os.path.join(work, "mpl"), "OMP_NUM_THREADS": "2"}
         ok = True
