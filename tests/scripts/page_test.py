@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A sweep's index.html, opened in headless Chromium (issue 17).
 
-Usage: /usr/bin/python3 tests/scripts/page_test.py PLATOON_BINARY [--keep DIR]
+Usage: /usr/bin/python3 tests/scripts/page_test.py PLATOON_BINARY [--published DIR] [--keep DIR]
 
 Runs a small sweep with the real binary in a temporary folder (a scrubbed environment: PATH, HOME
 and MPLCONFIGDIR only) whose contrast compares two jobs that differ in nine fields, then checks:
@@ -17,6 +17,9 @@ and MPLCONFIGDIR only) whose contrast compares two jobs that differ in nine fiel
              page (1280 px wide) is a PNG of at least 1280 x 1000 px and 40 kB (a blank page
              compresses to a few kB); the same checker reports a page with a missing image as
              broken (so it can fail)
+  published  every results/published/<sweep>/index.html (--published, the checkout's by default):
+             the static checks above (but the contrasts section, where there are no contrasts)
+             and every image loaded in Chromium
   no matplotlib  the same sweep with matplotlib hidden (PYTHONPATH to a stub that raises
              ImportError): the sweep exits 0 with a warning, and its index.html has no image,
              says why, and renders in Chromium
@@ -106,7 +109,7 @@ class Links(html.parser.HTMLParser):
             self.verdicts += 1
 
 
-def check_static(sweep_dir, want_figures):
+def check_static(sweep_dir, want_figures, sweep=True):
     text = open(os.path.join(sweep_dir, "index.html"), encoding="utf-8").read()
     page = Links()
     page.feed(text)
@@ -121,10 +124,14 @@ def check_static(sweep_dir, want_figures):
                   if f.endswith(".png")) if os.path.isdir(os.path.join(sweep_dir, "figures")) else []
     check(sorted(page.imgs) == pngs, "images %s, figures/ has %s" % (page.imgs, pngs))
     check(bool(pngs) == want_figures, "figures %s, expected %s" % (pngs, want_figures))
-    for section in ("figures", "table", "contrasts", "provenance", "files"):
-        check(section in page.ids, "no section #%s" % section)
-    check("m/s\u00b2" in text, "no unit m/s² in the table's header")
-    check(page.verdicts > 0, "no verdict cell in the contrasts")
+    for section in ("figures", "table", "provenance", "files"):
+        check(section in page.ids, "%s: no section #%s" % (sweep_dir, section))
+    has_contrasts = os.path.exists(os.path.join(sweep_dir, "contrasts.csv"))
+    check(("contrasts" in page.ids) == has_contrasts, "%s: the contrasts section" % sweep_dir)
+    if sweep:
+        check("m/s\u00b2" in text, "no unit m/s² in the table's header")
+    if has_contrasts:
+        check(page.verdicts > 0, "%s: no verdict cell in the contrasts" % sweep_dir)
     return len(pngs)
 
 
@@ -187,7 +194,11 @@ def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("platoon")
     ap.add_argument("--keep", help="copy the sweep folders and screenshots here")
+    ap.add_argument("--published", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                        "..", "..", "results", "published"))
     args = ap.parse_args(argv)
+    published = sorted(os.path.join(args.published, d) for d in os.listdir(args.published)
+                       if os.path.isdir(os.path.join(args.published, d)))
     binary = os.path.abspath(args.platoon)
     tmp = tempfile.mkdtemp(prefix="platoon-page-test.")
     driver = None
@@ -210,6 +221,12 @@ def main(argv):
         check("No figures" in open(os.path.join(bare_dir, "index.html")).read(),
               "the page without figures does not say why")
         print("page_test: without matplotlib the sweep warns and writes a page without images")
+        published_images = 0
+        for d in published:
+            check(os.path.exists(os.path.join(d, "index.html")), "%s has no index.html" % d)
+            published_images += check_static(d, True, sweep=False)
+        print("page_test: %d published pages, %d images, static checks pass"
+              % (len(published), published_images))
 
         t1 = time.time()
         driver, why = browser()
@@ -229,6 +246,10 @@ def main(argv):
         broken, _ = broken_images(driver, os.path.join(sweep_dir, "broken.html"))
         os.remove(os.path.join(sweep_dir, "broken.html"))
         check(broken == ["figures/none.png"], "the checker missed a broken image: %s" % broken)
+        for d in published:
+            broken, count = broken_images(driver, os.path.join(d, "index.html"))
+            check(not broken and count > 0, "%s in Chromium: %d images, broken %s" % (d, count, broken))
+        print("page_test: Chromium loaded every image of the %d published pages" % len(published))
         print("page_test: Chromium loaded all %d images; screenshot %d x %d px, %d bytes (without "
               "matplotlib: %d x %d px, %d bytes); sweep %.1f s, browser checks %.1f s"
               % ((n,) + shot + shot_bare + (t_sweep, time.time() - t1)))
