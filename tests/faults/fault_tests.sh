@@ -425,7 +425,8 @@ readonly_cache)
 
 sigterm_figures)
   # SIGTERM while the figures are drawn stops the plot script at once: a fake repository whose
-  # scripts/plot_figures.py sleeps, so the figure phase is long.
+  # scripts/plot_figures.py sleeps, so the figure phase is long (named by PLATOON_SOURCE_DIR,
+  # which overrides the scripts beside the binary).
   [ -x /usr/bin/python3 ] || skip "no /usr/bin/python3 to draw figures with"
   mkdir -p repo/scripts repo/sweeps
   cat >repo/scripts/plot_figures.py <<'PYEOF'
@@ -434,7 +435,7 @@ open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").
 time.sleep(60)
 PYEOF
   write_sweep repo/sweeps/faults.json faults 16
-  "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
+  PLATOON_SOURCE_DIR="$WORK/repo" "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
   pid=$!
   for _ in $(seq 1 3000); do [ -s repo/scripts/plot.pid ] && break; sleep 0.02; done
   [ -s repo/scripts/plot.pid ] || { kill -KILL $pid; fail "the plot script never started"; }
