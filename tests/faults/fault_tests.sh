@@ -144,7 +144,9 @@ open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").
 time.sleep(60)
 PYEOF
   write_sweep repo/sweeps/faults.json faults 16
-  "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
+  # The sleeping script is named by PLATOON_SOURCE_DIR, which overrides the scripts beside the
+  # binary.
+  PLATOON_SOURCE_DIR="$WORK/repo" "$BIN" sweep repo/sweeps/faults.json --results res >run1.log 2>&1 &
   local pid=$!
   for _ in $(seq 1 3000); do [ -s repo/scripts/plot.pid ] && break; sleep 0.02; done
   [ -s repo/scripts/plot.pid ] || { kill -KILL $pid; fail "the plot script never started"; }
