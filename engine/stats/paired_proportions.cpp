@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "stats/log_gamma.h"
@@ -43,12 +44,16 @@ Interval newcombe_paired_difference(std::int64_t n11, std::int64_t n10, std::int
   return {std::min(d, std::max(-1.0, d - down)), std::max(d, std::min(1.0, d + up))};
 }
 
-double mcnemar_exact_p(std::int64_t n10, std::int64_t n01) {
+namespace {
+
+//! ln of McNemar's one-sided tail P(X <= min(n10, n01)) without the factor 2, or nullopt when
+//! the two-sided p is 1 (no discordant pair, or a tie n10 = n01).
+std::optional<long double> mcnemar_log_tail(std::int64_t n10, std::int64_t n01) {
   if (n10 < 0 || n01 < 0) throw std::invalid_argument("discordant counts must be >= 0");
   const std::int64_t m = n10 + n01;
-  if (m == 0) return 1.0;
+  if (m == 0) return std::nullopt;
   const std::int64_t k = std::min(n10, n01);
-  if (2 * k == m) return 1.0;  // P(X <= m/2) > 1/2
+  if (2 * k == m) return std::nullopt;  // P(X <= m/2) > 1/2
   // P(X <= k) = sum_{j <= k} C(m, j) 2^-m. For k < m/2 the terms grow with j: start from the
   // largest, t_k, and walk down with t_(j-1) = t_j j / (m - j + 1) until they stop counting.
   using L = long double;
@@ -61,8 +66,22 @@ double mcnemar_exact_p(std::int64_t n10, std::int64_t n01) {
     sum += term;
     if (term < 1e-21L * sum) break;
   }
-  const L p = 2 * std::exp(log_top + std::log(sum));
-  return static_cast<double>(std::min<L>(1, p));
+  return log_top + std::log(sum);
+}
+
+}  // namespace
+
+double mcnemar_exact_p(std::int64_t n10, std::int64_t n01) {
+  const std::optional<long double> log_tail = mcnemar_log_tail(n10, n01);
+  if (!log_tail) return 1.0;
+  const long double p = 2 * std::exp(*log_tail);
+  return static_cast<double>(std::min<long double>(1, p));
+}
+
+double mcnemar_exact_log_p(std::int64_t n10, std::int64_t n01) {
+  const std::optional<long double> log_tail = mcnemar_log_tail(n10, n01);
+  if (!log_tail) return 0.0;
+  return static_cast<double>(std::min<long double>(0, std::log(2.0L) + *log_tail));
 }
 
 }  // namespace platoon

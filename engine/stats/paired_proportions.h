@@ -34,7 +34,14 @@ Interval newcombe_paired_difference(std::int64_t n11, std::int64_t n10, std::int
 //! is A-only with probability 1/2, so the two-sided p-value is
 //! min(1, 2 P(X <= min(n10, n01))), X ~ Binomial(m, 1/2); 1 when m = 0. Summed in log space from
 //! the largest term down, stopping once the terms no longer matter: O(sqrt(m)) work, accurate
-//! for discordant counts in the millions. Throws std::invalid_argument for a negative count.
+//! for discordant counts in the millions. Below about 1e-4951 (long double's range) the value
+//! underflows to 0, and below about 1e-308 the double does: mcnemar_exact_log_p keeps those.
+//! Throws std::invalid_argument for a negative count.
 double mcnemar_exact_p(std::int64_t n10, std::int64_t n01);
+
+//! The natural log of mcnemar_exact_p, from the same log-space sum, so it never underflows:
+//! ln p = ln 2 + ln C(m, k) - m ln 2 + ln(sum of the tail terms relative to the largest), at most
+//! 0. Accurate to about 1e-15 relative in ln p for any counts (0 discordant gives 0).
+double mcnemar_exact_log_p(std::int64_t n10, std::int64_t n01);
 
 }  // namespace platoon

@@ -9,8 +9,10 @@
 #include "core/exact_sum.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
+#include "io/p_value_cell.h"
 #include "model/validate.h"
 #include "stats/equivalence.h"
+#include "stats/holm.h"
 #include "stats/paired_mean.h"
 #include "stats/paired_proportions.h"
 #include "sweep/json_path.h"
@@ -98,11 +100,12 @@ std::vector<ResolvedContrast> resolve_contrasts(const SweepPlan& plan) {
 
 namespace {
 
-//! Verdict from the two-sided interval alone (no margin): a difference shown, or nothing.
-std::string difference_verdict(const Interval& ci) {
-  if (ci.hi < 0) return equivalence_name(Equivalence::a_lower);
-  if (ci.lo > 0) return equivalence_name(Equivalence::a_higher);
-  return equivalence_name(Equivalence::inconclusive);
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const PValue kNoTest{kNaN, kNaN};
+
+//! The p of a one-sided test from a double p in [0, 1] (the bisected Newcombe tests).
+PValue p_value_of(double p) {
+  return {p, std::log(p)};
 }
 
 //! The p-value of the one-sided test H0: theta <= bound against theta > bound, given the lower
@@ -120,24 +123,36 @@ double one_sided_p(const Lower& lower, double bound) {
   return hi;
 }
 
+//! The tests with a margin, from the two one-sided tests as functions of the bound:
+//! p_above(x) tests H0: theta <= -x, p_below(x) tests H0: theta >= x.
+template <class Above, class Below>
+void margin_tests(PairedComparison& out, const Above& p_above, const Below& p_below,
+                  std::optional<double> margin, const NonInferiority& ni,
+                  std::optional<double> ni_margin) {
+  out.margin = margin;
+  out.p_tost_lo = out.p_tost_hi = kNaN;
+  out.tost_p = kNoTest;
+  if (margin) {
+    out.p_tost_lo = p_above(*margin).value;
+    out.p_tost_hi = p_below(*margin).value;
+    out.tost_p = out.p_tost_lo >= out.p_tost_hi ? p_above(*margin) : p_below(*margin);
+  }
+  out.ni_margin = ni_margin;
+  out.ni_p = kNoTest;
+  // A harm (better = lower) is non-inferior when A - B < margin: reject H0: A - B >= margin.
+  if (ni_margin) out.ni_p = ni.better == Better::lower ? p_below(*ni_margin) : p_above(*ni_margin);
+}
+
 PairedComparison proportion_comparison(std::int64_t n11, std::int64_t n10, std::int64_t n01,
-                                       std::int64_t n00, std::optional<double> margin,
-                                       double confidence) {
+                                       std::int64_t n00, const ContrastSpec& spec) {
   PairedComparison out;
   const double n = static_cast<double>(n11 + n10 + n01 + n00);
   out.a = static_cast<double>(n11 + n10) / n;
   out.b = static_cast<double>(n11 + n01) / n;
   out.diff = static_cast<double>(n10 - n01) / n;
-  out.ci = newcombe_paired_difference(n11, n10, n01, n00, confidence);
-  out.margin = margin;
-  out.p_tost_lo = out.p_tost_hi = std::numeric_limits<double>::quiet_NaN();
-  if (!margin) {
-    out.verdict = difference_verdict(out.ci);
-    return out;
-  }
-  const double alpha = 1 - confidence;
-  out.verdict =
-      equivalence_name(paired_proportions_equivalence(n11, n10, n01, n00, *margin, alpha).verdict);
+  out.ci = newcombe_paired_difference(n11, n10, n01, n00, spec.confidence);
+  out.diff_p = {mcnemar_exact_p(n10, n01), mcnemar_exact_log_p(n10, n01)};
+  out.diff_test = "mcnemar_exact";
   // One-sided bounds at level 1 - a from Newcombe's two-sided interval at 1 - 2 a (a < 1/2) or,
   // past 1/2, its upper end at 2 a - 1: increasing in a through the estimate at a = 1/2.
   const auto lower = [&](double a) {
@@ -145,49 +160,86 @@ PairedComparison proportion_comparison(std::int64_t n11, std::int64_t n10, std::
     if (a > 0.5) return newcombe_paired_difference(n11, n10, n01, n00, 2 * a - 1).hi;
     return out.diff;
   };
-  // theta <= -margin: lower bound above -margin. theta >= margin: by symmetry, the lower bound
-  // of B - A (the counts n10, n01 swapped) above -margin.
+  // theta <= -x: lower bound above -x. theta >= x: by symmetry, the lower bound of B - A (the
+  // counts n10, n01 swapped) above -x.
   const auto lower_swapped = [&](double a) {
     if (a < 0.5) return newcombe_paired_difference(n11, n01, n10, n00, 1 - 2 * a).lo;
     if (a > 0.5) return newcombe_paired_difference(n11, n01, n10, n00, 2 * a - 1).hi;
     return -out.diff;
   };
-  out.p_tost_lo = one_sided_p(lower, -*margin);
-  out.p_tost_hi = one_sided_p(lower_swapped, -*margin);
+  margin_tests(
+      out, [&](double x) { return p_value_of(one_sided_p(lower, -x)); },
+      [&](double x) { return p_value_of(one_sided_p(lower_swapped, -x)); }, spec.margin.p_collision,
+      spec.non_inferiority, spec.non_inferiority.margin.p_collision);
   return out;
 }
 
 PairedComparison mean_comparison(std::int64_t n, double mean_a, double mean_b, long double sum_d,
                                  long double sum_d_sq, std::optional<double> margin,
-                                 double confidence) {
+                                 std::optional<double> ni_margin, const ContrastSpec& spec) {
   PairedComparison out;
   out.a = mean_a;
   out.b = mean_b;
-  const Estimate e = paired_mean_difference(n, sum_d, sum_d_sq, confidence);
+  const Estimate e = paired_mean_difference(n, sum_d, sum_d_sq, spec.confidence);
   out.diff = e.mean;
   out.ci = {e.lo, e.hi};
-  out.margin = margin;
-  out.p_tost_lo = out.p_tost_hi = std::numeric_limits<double>::quiet_NaN();
-  if (!margin) {
-    out.verdict = difference_verdict(out.ci);
-    return out;
-  }
-  out.verdict = equivalence_name(
-      paired_means_equivalence(n, sum_d, sum_d_sq, *margin, 1 - confidence).verdict);
-  // The normal tests: p = P(Z > (theta_hat + margin) / se) and P(Z > (margin - theta_hat) / se).
-  const auto upper_tail = [&](double excess) {
-    if (e.se == 0 || !std::isfinite(e.se)) {
-      if (!std::isfinite(e.se)) return 0.5;
-      return excess > 0 ? 0.0 : 1.0;
-    }
-    return 0.5 * std::erfc(excess / (e.se * std::sqrt(2.0)));
-  };
-  out.p_tost_lo = upper_tail(e.mean + *margin);
-  out.p_tost_hi = upper_tail(*margin - e.mean);
+  out.diff_p = normal_two_sided_p(e.mean, e.se);
+  out.diff_test = "paired_z";
+  // The normal tests: p = P(Z > (theta_hat + x) / se) and P(Z > (x - theta_hat) / se).
+  margin_tests(
+      out, [&](double x) { return normal_one_sided_p(e.mean, e.se, -x); },
+      [&](double x) { return normal_one_sided_p(-e.mean, e.se, -x); }, margin, spec.non_inferiority,
+      ni_margin);
   return out;
 }
 
+//! The raw verdicts of a comparison, at the contrast's alpha.
+void decide(PairedComparison& c, double alpha) {
+  c.raw = comparison_verdict(c, c.diff_p, c.tost_p, c.ni_p, alpha);
+  c.diff_p_holm = c.tost_p_holm = c.ni_p_holm = kNoTest;
+}
+
 }  // namespace
+
+ComparisonVerdict comparison_verdict(const PairedComparison& c, const PValue& diff_p,
+                                     const PValue& tost_p, const PValue& ni_p, double alpha) {
+  ComparisonVerdict v;
+  if (c.margin && tost_p.below(alpha)) {
+    v.verdict = equivalence_name(Equivalence::equivalent);
+    v.verdict_test = "tost";
+  } else if (diff_p.below(alpha)) {
+    v.verdict = equivalence_name(c.diff < 0 ? Equivalence::a_lower : Equivalence::a_higher);
+    v.verdict_test = c.diff_test;
+  } else {
+    v.verdict = equivalence_name(Equivalence::inconclusive);
+    v.verdict_test = c.margin ? "tost+" + c.diff_test : c.diff_test;
+  }
+  if (c.ni_margin) v.ni_verdict = ni_p.below(alpha) ? "non_inferior" : "not_shown";
+  return v;
+}
+
+void adjust_holm(const std::vector<ContrastRow*>& family, const std::vector<double>& alpha) {
+  if (alpha.size() != family.size()) throw std::invalid_argument("adjust_holm: one alpha per row");
+  for (PairedComparison ContrastRow::*m : {&ContrastRow::p, &ContrastRow::N, &ContrastRow::S}) {
+    for (PValue PairedComparison::*test :
+         {&PairedComparison::diff_p, &PairedComparison::tost_p, &PairedComparison::ni_p}) {
+      std::vector<double> logs;
+      for (const ContrastRow* r : family) logs.push_back(((*r).*m.*test).log);
+      const std::vector<double> adjusted = holm_adjusted_log_p(logs);
+      PValue PairedComparison::*holm_test =
+          test == &PairedComparison::diff_p   ? &PairedComparison::diff_p_holm
+          : test == &PairedComparison::tost_p ? &PairedComparison::tost_p_holm
+                                              : &PairedComparison::ni_p_holm;
+      for (std::size_t k = 0; k < family.size(); ++k)
+        (*family[k]).*m.*holm_test =
+            std::isnan(adjusted[k]) ? kNoTest : p_value_from_log(adjusted[k]);
+    }
+    for (std::size_t k = 0; k < family.size(); ++k) {
+      PairedComparison& c = (*family[k]).*m;
+      c.holm = comparison_verdict(c, c.diff_p_holm, c.tost_p_holm, c.ni_p_holm, alpha[k]);
+    }
+  }
+}
 
 ContrastRow compare_samples(const std::vector<SampleRecord>& a, const std::vector<SampleRecord>& b,
                             const ContrastSpec& spec, double D0_mps2) {
@@ -218,16 +270,18 @@ ContrastRow compare_samples(const std::vector<SampleRecord>& a, const std::vecto
     ds_sq += du * du;
   }
   const double n = static_cast<double>(row.n);
-  row.mcnemar_p = mcnemar_exact_p(row.n10, row.n01);
-  row.p = proportion_comparison(row.n11, row.n10, row.n01, row.n00, spec.margin.p_collision,
-                                spec.confidence);
+  row.p = proportion_comparison(row.n11, row.n10, row.n01, row.n00, spec);
+  row.mcnemar = row.p.diff_p;
+  row.mcnemar_p = row.mcnemar.value;
   row.N = mean_comparison(row.n, static_cast<double>(n_a) / n, static_cast<double>(n_b) / n,
                           static_cast<long double>(dn), static_cast<long double>(dn_sq),
-                          spec.margin.expected_collisions, spec.confidence);
+                          spec.margin.expected_collisions,
+                          spec.non_inferiority.margin.expected_collisions, spec);
   const auto mps = [](Int128 units) { return static_cast<long double>(units) * 0x1.0p-40L; };
-  row.S =
-      mean_comparison(row.n, static_cast<double>(mps(s_a) / n), static_cast<double>(mps(s_b) / n),
-                      mps(ds), ds_sq, spec.margin.severity, spec.confidence);
+  row.S = mean_comparison(row.n, static_cast<double>(mps(s_a) / n),
+                          static_cast<double>(mps(s_b) / n), mps(ds), ds_sq, spec.margin.severity,
+                          spec.non_inferiority.margin.severity, spec);
+  for (PairedComparison* c : {&row.p, &row.N, &row.S}) decide(*c, 1 - spec.confidence);
   return row;
 }
 
@@ -239,11 +293,19 @@ std::vector<std::string> contrast_table_columns() {
          {"a", "b", "diff", "diff_lo", "diff_hi", "margin", "tost_lo", "tost_hi", "verdict"})
       c.push_back(fmt::format("{}_{}", m, what));
   c.push_back("confidence");
+  c.push_back("mcnemar_log10_p");
+  for (const char* m : {"p", "N", "S"})
+    for (const char* what : {"diff_p", "diff_test", "tost_p", "verdict_test", "ni_margin",
+                             "ni_better", "ni_p", "ni_verdict", "diff_p_holm", "tost_p_holm",
+                             "ni_p_holm", "verdict_holm", "verdict_test_holm", "ni_verdict_holm"})
+      c.push_back(fmt::format("{}_{}", m, what));
+  c.push_back("holm_family");
+  c.push_back("holm_family_size");
   return c;
 }
 
 void add_contrast_rows(CsvTable& table, const SweepPlan& plan, const ResolvedContrast& c,
-                       const std::vector<ContrastRow>& rows) {
+                       const std::vector<ContrastRow>& rows, std::size_t family_size) {
   const SweepJob& a = plan.jobs.at(c.a);
   const SweepJob& b = plan.jobs.at(c.b);
   const auto num = [](double x) { return std::isnan(x) ? std::string() : CsvTable::number(x); };
@@ -259,15 +321,34 @@ void add_contrast_rows(CsvTable& table, const SweepPlan& plan, const ResolvedCon
                                       std::to_string(r.n10),
                                       std::to_string(r.n01),
                                       std::to_string(r.n00),
-                                      num(r.mcnemar_p)};
+                                      p_value_cell(r.mcnemar)};
     for (const PairedComparison* m : {&r.p, &r.N, &r.S}) {
       for (const double x : {m->a, m->b, m->diff, m->ci.lo, m->ci.hi}) cells.push_back(num(x));
       cells.push_back(m->margin ? CsvTable::number(*m->margin) : "");
       cells.push_back(num(m->p_tost_lo));
       cells.push_back(num(m->p_tost_hi));
-      cells.push_back(m->verdict);
+      cells.push_back(m->verdict());
     }
     cells.push_back(CsvTable::number(c.spec.confidence));
+    cells.push_back(log10_p_cell(r.mcnemar));
+    for (const PairedComparison* m : {&r.p, &r.N, &r.S}) {
+      cells.push_back(p_value_cell(m->diff_p));
+      cells.push_back(m->diff_test);
+      cells.push_back(p_value_cell(m->tost_p));
+      cells.push_back(m->raw.verdict_test);
+      cells.push_back(m->ni_margin ? CsvTable::number(*m->ni_margin) : "");
+      cells.push_back(m->ni_margin ? better_name(c.spec.non_inferiority.better) : "");
+      cells.push_back(p_value_cell(m->ni_p));
+      cells.push_back(m->raw.ni_verdict);
+      cells.push_back(p_value_cell(m->diff_p_holm));
+      cells.push_back(p_value_cell(m->tost_p_holm));
+      cells.push_back(p_value_cell(m->ni_p_holm));
+      cells.push_back(m->holm.verdict);
+      cells.push_back(m->holm.verdict_test);
+      cells.push_back(m->holm.ni_verdict);
+    }
+    cells.push_back(holm_family_name(c.spec.holm));
+    cells.push_back(std::to_string(family_size));
     table.add_row(std::move(cells));
   }
 }
@@ -285,7 +366,12 @@ ContrastOutput write_contrasts(const SweepPlan& plan, const std::vector<JobRecor
     return nullptr;
   };
   std::size_t written = 0;
-  for (const ResolvedContrast& c : contrasts) {
+  // Every contrast's rows first: a Holm family may span contrasts, so no row is final before all
+  // are computed.
+  std::vector<std::vector<ContrastRow>> rows(contrasts.size());
+  std::vector<bool> done(contrasts.size(), false);
+  for (std::size_t k = 0; k < contrasts.size(); ++k) {
+    const ResolvedContrast& c = contrasts[k];
     const SweepJob& a = plan.jobs[c.a];
     const SweepJob& b = plan.jobs[c.b];
     nlohmann::json j = contrast_to_json(c.spec);
@@ -297,15 +383,14 @@ ContrastOutput write_contrasts(const SweepPlan& plan, const std::vector<JobRecor
       if (!ra || !rb)
         throw std::runtime_error(fmt::format("job {} ({}) is not done (it failed or did not run)",
                                              ra ? b.label() : a.label(), ra ? b.id : a.id));
-      std::vector<ContrastRow> rows;
       for (std::size_t p = 0; p < a.experiment.D0_mps2.size(); ++p) {
         const std::int64_t n = std::min(ra->tallies.at(p).samples, rb->tallies.at(p).samples);
         const std::vector<SampleRecord> sa = load_sample_records(store, a, p, n);
         const std::vector<SampleRecord> sb = load_sample_records(store, b, p, n);
-        rows.push_back(compare_samples(sa, sb, c.spec, a.experiment.D0_mps2[p]));
+        rows[k].push_back(compare_samples(sa, sb, c.spec, a.experiment.D0_mps2[p]));
       }
-      add_contrast_rows(table, plan, c, rows);
-      j["rows"] = rows.size();
+      j["rows"] = rows[k].size();
+      done[k] = true;
       ++written;
     } catch (const std::runtime_error& e) {
       out.complete = false;
@@ -318,6 +403,31 @@ ContrastOutput write_contrasts(const SweepPlan& plan, const std::vector<JobRecor
     j["file"] = "contrasts.csv";
     out.summary.push_back(std::move(j));
   }
+  // Holm families: each "d0" contrast alone, and every written "sweep" contrast together.
+  const auto family_of = [&](const std::vector<std::size_t>& members) {
+    std::vector<ContrastRow*> family;
+    std::vector<double> alpha;
+    for (const std::size_t k : members)
+      for (ContrastRow& r : rows[k]) {
+        family.push_back(&r);
+        alpha.push_back(1 - contrasts[k].spec.confidence);
+      }
+    adjust_holm(family, alpha);
+    return family.size();
+  };
+  std::vector<std::size_t> sweep_family;
+  std::vector<std::size_t> family_size(contrasts.size(), 0);
+  for (std::size_t k = 0; k < contrasts.size(); ++k) {
+    if (!done[k]) continue;
+    if (contrasts[k].spec.holm == HolmFamily::sweep)
+      sweep_family.push_back(k);
+    else
+      family_size[k] = family_of({k});
+  }
+  const std::size_t sweep_size = sweep_family.empty() ? 0 : family_of(sweep_family);
+  for (const std::size_t k : sweep_family) family_size[k] = sweep_size;
+  for (std::size_t k = 0; k < contrasts.size(); ++k)
+    if (done[k]) add_contrast_rows(table, plan, contrasts[k], rows[k], family_size[k]);
   if (written > 0) {
     out.csv = layout.sweep_dir() / "contrasts.csv";
     write_file_atomically(out.csv->string(), table.to_string());

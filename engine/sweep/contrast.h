@@ -9,7 +9,9 @@
 //! Per contrast and D0: the joint counts of [any collision] and Newcombe's paired interval of
 //! P_A - P_B with McNemar's exact p (stats/paired_proportions.h); the paired mean differences of
 //! N and S with their normal intervals (stats/paired_mean.h); and, against each margin given, the
-//! two one-sided tests (stats/equivalence.h) with their p-values.
+//! two one-sided tests (stats/equivalence.h) with their p-values; against each non-inferiority
+//! margin, the one-sided test; and every p Holm-adjusted over the contrast's family (stats/holm.h).
+//! Each verdict is decided on the p-values its row shows, and names the test it comes from.
 
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +23,7 @@
 
 #include "io/csv_table.h"
 #include "stats/interval.h"
+#include "stats/p_value.h"
 #include "stats/sample_record.h"
 #include "sweep/block_store.h"
 #include "sweep/contrast_spec.h"
@@ -41,25 +44,56 @@ struct ResolvedContrast {
 //! see the same samples). Throws FieldError naming "contrasts[k].a" (or .b) and the sweep file.
 std::vector<ResolvedContrast> resolve_contrasts(const SweepPlan& plan);
 
-//! One side of a metric's comparison: the difference A - B, its interval and its equivalence test.
+//! The verdicts of one metric's tests, decided on the p-values beside them.
+struct ComparisonVerdict {
+  //! "equivalent" (TOST rejects both sides: tost_p < alpha), else "a_lower" / "a_higher" (the
+  //! difference test's p < alpha, by the sign of A - B), else "inconclusive".
+  std::string verdict;
+  //! The test(s) the verdict rests on: "tost" for equivalent, the difference test's name for
+  //! a_lower / a_higher, and for inconclusive every test asked ("tost+mcnemar_exact", ...).
+  std::string verdict_test;
+  //! "non_inferior" (ni_p < alpha), "not_shown", or "" without a non-inferiority margin.
+  std::string ni_verdict;
+};
+
+//! One side of a metric's comparison: the difference A - B, its interval and its tests.
 struct PairedComparison {
   double a = 0, b = 0, diff = 0;  //!< the two means and A - B
   Interval ci{0, 0};              //!< two-sided interval of A - B at the contrast's confidence
-  std::optional<double> margin;   //!< the equivalence margin, when given
+  //! The two-sided test of A = B: McNemar's exact test for P, the paired z test for N and S.
+  PValue diff_p;
+  std::string diff_test;         //!< "mcnemar_exact" or "paired_z"
+  std::optional<double> margin;  //!< the equivalence margin, when given
   //! TOST p-values of H0: A - B <= -margin and H0: A - B >= margin (NaN without a margin).
   double p_tost_lo = 0, p_tost_hi = 0;
-  //! "equivalent", "a_lower", "a_higher" or "inconclusive" (stats/equivalence.h); without a
-  //! margin only the last three, from the two-sided interval.
-  std::string verdict;
+  PValue tost_p;                    //!< TOST's p, max(p_tost_lo, p_tost_hi); NaN without a margin
+  std::optional<double> ni_margin;  //!< the non-inferiority margin, when given
+  //! The one-sided p of H0: A is worse than B by at least ni_margin (NaN without one).
+  PValue ni_p;
+  ComparisonVerdict raw;  //!< verdicts at level alpha, each test on its own
+  //! The Holm-adjusted p-values (over the contrast's family) and the verdicts they give.
+  PValue diff_p_holm, tost_p_holm, ni_p_holm;
+  ComparisonVerdict holm;
+  //! raw.verdict, the column `<m>_verdict` (kept for the figures).
+  const std::string& verdict() const { return raw.verdict; }
 };
 
 //! A contrast at one D0.
 struct ContrastRow {
   double D0_mps2 = 0;
   std::int64_t n = 0, n11 = 0, n10 = 0, n01 = 0, n00 = 0;  //!< joint counts of [collided]
-  double mcnemar_p = 1;
+  double mcnemar_p = 1;                                    //!< p.diff_p.value
+  PValue mcnemar{1, 0};      //!< p.diff_p: McNemar's exact p with its log, never underflowing
   PairedComparison p, N, S;  //!< P, N (collisions), S (m/s)
 };
+
+//! The verdicts from the p-values of a comparison at level alpha (raw or Holm-adjusted).
+ComparisonVerdict comparison_verdict(const PairedComparison& c, const PValue& diff_p,
+                                     const PValue& tost_p, const PValue& ni_p, double alpha);
+
+//! Holm-adjusts every p of the rows (one family per metric and test: diff_p, tost_p, ni_p
+//! each over all the rows given) and sets their holm verdicts; `alpha[k]` is row k's level.
+void adjust_holm(const std::vector<ContrastRow*>& family, const std::vector<double>& alpha);
 
 //! Compares the records of the two sides sample by sample (equal lengths; throws
 //! std::invalid_argument otherwise).
@@ -69,9 +103,9 @@ ContrastRow compare_samples(const std::vector<SampleRecord>& a, const std::vecto
 //! The columns of contrasts.csv.
 std::vector<std::string> contrast_table_columns();
 
-//! Rows of contrasts.csv for one contrast.
+//! Rows of contrasts.csv for one contrast, whose Holm family held `family_size` rows.
 void add_contrast_rows(CsvTable& table, const SweepPlan& plan, const ResolvedContrast& c,
-                       const std::vector<ContrastRow>& rows);
+                       const std::vector<ContrastRow>& rows, std::size_t family_size);
 
 //! What write_contrasts did: its JSON for summary.json (per contrast the jobs, the file, or an
 //! error) and whether every contrast was written.

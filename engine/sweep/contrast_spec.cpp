@@ -61,7 +61,44 @@ std::optional<double> read_margin(const JsonObjectReader& in, const std::string&
   return m;
 }
 
+ContrastMargins read_margins(const JsonObjectReader& in, const std::string& key) {
+  ContrastMargins out;
+  JsonObjectReader m(in.at(key), in.where(), in.field(key));
+  m.reject_unknown({"p_collision", "expected_collisions", "severity"});
+  out.p_collision = read_margin(m, "p_collision");
+  out.expected_collisions = read_margin(m, "expected_collisions");
+  out.severity = read_margin(m, "severity");
+  if (out.p_collision && *out.p_collision >= 1)
+    throw FieldError(m.field("p_collision"), in.where(),
+                     fmt::format("{} = {} is not allowed: a margin of P must be below 1",
+                                 m.field("p_collision"), *out.p_collision));
+  return out;
+}
+
+NonInferiority read_non_inferiority(const JsonObjectReader& in) {
+  NonInferiority out;
+  JsonObjectReader ni(in.at("non_inferiority"), in.where(), in.field("non_inferiority"));
+  ni.reject_unknown({"margin", "better"});
+  if (!ni.has("margin"))
+    throw FieldError(ni.field("margin"), in.where(),
+                     fmt::format("{} is missing: expected the non-inferiority margins, e.g. "
+                                 "{{\"p_collision\": 0.01}}",
+                                 ni.field("margin")));
+  out.margin = read_margins(ni, "margin");
+  const int b = ni.read_choice("better", {"lower", "higher"});
+  if (b >= 0) out.better = static_cast<Better>(b);
+  return out;
+}
+
 }  // namespace
+
+const char* better_name(Better b) {
+  return b == Better::lower ? "lower" : "higher";
+}
+
+const char* holm_family_name(HolmFamily f) {
+  return f == HolmFamily::d0 ? "d0" : "sweep";
+}
 
 std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const std::string& where,
                                               const std::vector<std::string>& known_paths) {
@@ -75,7 +112,7 @@ std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const 
     ContrastSpec c;
     c.origin = fmt::format("contrasts[{}]", k);
     JsonObjectReader in(list[k], where, c.origin);
-    in.reject_unknown({"name", "a", "b", "margin", "confidence"});
+    in.reject_unknown({"name", "a", "b", "margin", "non_inferiority", "holm", "confidence"});
     if (!in.has("name"))
       throw FieldError(in.field("name"), where,
                        fmt::format("{}.name is missing: expected the contrast's name", c.origin));
@@ -91,17 +128,10 @@ std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const 
           fmt::format("{}.name = \"{}\" is used by an earlier contrast", c.origin, c.name));
     c.a = read_selector(in, "a", known_paths);
     c.b = read_selector(in, "b", known_paths);
-    if (in.has("margin")) {
-      JsonObjectReader m(in.at("margin"), where, in.field("margin"));
-      m.reject_unknown({"p_collision", "expected_collisions", "severity"});
-      c.margin.p_collision = read_margin(m, "p_collision");
-      c.margin.expected_collisions = read_margin(m, "expected_collisions");
-      c.margin.severity = read_margin(m, "severity");
-      if (c.margin.p_collision && *c.margin.p_collision >= 1)
-        throw FieldError(m.field("p_collision"), where,
-                         fmt::format("{} = {} is not allowed: a margin of P must be below 1",
-                                     m.field("p_collision"), *c.margin.p_collision));
-    }
+    if (in.has("margin")) c.margin = read_margins(in, "margin");
+    if (in.has("non_inferiority")) c.non_inferiority = read_non_inferiority(in);
+    const int holm = in.read_choice("holm", {"d0", "sweep"});
+    if (holm >= 0) c.holm = static_cast<HolmFamily>(holm);
     if (in.has("confidence")) {
       c.confidence = json_number(in.at("confidence"), where, in.field("confidence"));
       if (!(c.confidence >= 0.5 && c.confidence < 1))
@@ -115,13 +145,30 @@ std::vector<ContrastSpec> contrasts_from_json(const nlohmann::json& list, const 
   return out;
 }
 
+namespace {
+
+nlohmann::json margins_to_json(const ContrastMargins& m) {
+  nlohmann::json out = nlohmann::json::object();
+  if (m.p_collision) out["p_collision"] = *m.p_collision;
+  if (m.expected_collisions) out["expected_collisions"] = *m.expected_collisions;
+  if (m.severity) out["severity"] = *m.severity;
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json contrast_to_json(const ContrastSpec& c) {
-  nlohmann::json margin = nlohmann::json::object();
-  if (c.margin.p_collision) margin["p_collision"] = *c.margin.p_collision;
-  if (c.margin.expected_collisions) margin["expected_collisions"] = *c.margin.expected_collisions;
-  if (c.margin.severity) margin["severity"] = *c.margin.severity;
-  return {
-      {"name", c.name}, {"a", c.a}, {"b", c.b}, {"margin", margin}, {"confidence", c.confidence}};
+  nlohmann::json j = {{"name", c.name},
+                      {"a", c.a},
+                      {"b", c.b},
+                      {"margin", margins_to_json(c.margin)},
+                      {"confidence", c.confidence},
+                      {"holm", holm_family_name(c.holm)}};
+  const ContrastMargins& ni = c.non_inferiority.margin;
+  if (ni.p_collision || ni.expected_collisions || ni.severity)
+    j["non_inferiority"] = {{"margin", margins_to_json(ni)},
+                            {"better", better_name(c.non_inferiority.better)}};
+  return j;
 }
 
 }  // namespace platoon

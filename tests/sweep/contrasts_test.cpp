@@ -9,6 +9,8 @@
 #include "core/pmf.h"
 #include "kernel/reference.h"
 #include "model/validate.h"
+#include "stats/paired_proportions.h"
+#include "stats/seeded_uniform.h"
 #include "sweep/block_store.h"
 #include "sweep/contrast.h"
 #include "sweep/job_assembly.h"
@@ -115,7 +117,7 @@ TEST_CASE("a contrast at P = 0 or 1 on both sides stays sensible", "[sweep][cont
       CHECK(std::isfinite(m->ci.hi));
       CHECK(m->ci.contains(0.0));
       CHECK(m->diff == 0.0);
-      CHECK(m->verdict == "equivalent");  // identical outcomes, n = 2000: inside any margin
+      CHECK(m->verdict() == "equivalent");  // identical outcomes, n = 2000: inside any margin
       CHECK(m->p_tost_lo < 0.05);
       CHECK(m->p_tost_hi < 0.05);
     }
@@ -126,10 +128,10 @@ TEST_CASE("a contrast at P = 0 or 1 on both sides stays sensible", "[sweep][cont
   bare.name = "bare";
   const std::vector<SampleRecord> none(500, record(0, 0.0)), all(500, record(1, 2.0));
   const ContrastRow same = compare_samples(none, none, bare, 5);
-  CHECK(same.p.verdict == "inconclusive");
+  CHECK(same.p.verdict() == "inconclusive");
   CHECK(std::isnan(same.p.p_tost_lo));
   const ContrastRow apart = compare_samples(none, all, bare, 5);
-  CHECK(apart.p.verdict == "a_lower");
+  CHECK(apart.p.verdict() == "a_lower");
   CHECK(apart.p.diff == -1.0);
   CHECK(apart.p.ci.lo >= -1.0);
   CHECK(apart.mcnemar_p < 1e-100);
@@ -148,7 +150,7 @@ TEST_CASE("TOST p-values agree with the verdict", "[sweep][contrast]") {
   const ContrastRow row = compare_samples(a, b, spec, 6);
   CHECK(row.p.diff == Approx(0.03));
   const bool tost_rejects = std::max(row.p.p_tost_lo, row.p.p_tost_hi) < 0.05;
-  CHECK(tost_rejects == (row.p.verdict == "equivalent"));
+  CHECK(tost_rejects == (row.p.verdict() == "equivalent"));
   CHECK(row.p.p_tost_lo < row.p.p_tost_hi);  // the difference is positive: the upper test is hard
 }
 
@@ -201,4 +203,199 @@ TEST_CASE("contrasts that do not select one job each, or jobs without shared sam
   json extra = two_jobs(100);
   extra["contrasts"][0]["colour"] = "red";
   bad_file(extra, "contrasts[0].colour");
+}
+
+namespace {
+
+//! Records for a paired table: n11 both collide, n10 A only, n01 B only, n00 neither; the
+//! severities differ a little between the sides so that S has a spread.
+std::pair<std::vector<SampleRecord>, std::vector<SampleRecord>> table(int n11, int n10, int n01,
+                                                                      int n00) {
+  std::vector<SampleRecord> a, b;
+  const auto add = [&](int count, bool ca, bool cb) {
+    for (int i = 0; i < count; ++i) {
+      a.push_back(ca ? record(1 + i % 2, 1.0 + 0.25 * (i % 3)) : record(0, 0.0));
+      b.push_back(cb ? record(1, 1.0 + 0.5 * (i % 2)) : record(0, 0.0));
+    }
+  };
+  add(n11, true, true);
+  add(n10, true, false);
+  add(n01, false, true);
+  add(n00, false, false);
+  return {a, b};
+}
+
+//! The verdict rule, restated from the p-values a row shows.
+void check_verdict_follows_p(const PairedComparison& m, const ComparisonVerdict& v,
+                             const PValue& diff_p, const PValue& tost_p, const PValue& ni_p,
+                             double alpha) {
+  const bool equivalent = m.margin && tost_p.value < alpha;
+  const bool differ = diff_p.value < alpha;
+  if (equivalent) {
+    REQUIRE(v.verdict == "equivalent");
+    REQUIRE(v.verdict_test == "tost");
+  } else if (differ) {
+    REQUIRE(v.verdict == (m.diff < 0 ? "a_lower" : "a_higher"));
+    REQUIRE(v.verdict_test == m.diff_test);
+  } else {
+    REQUIRE(v.verdict == "inconclusive");
+    REQUIRE(v.verdict_test == (m.margin ? "tost+" : "") + m.diff_test);
+  }
+  if (m.ni_margin)
+    REQUIRE(v.ni_verdict == (ni_p.value < alpha ? "non_inferior" : "not_shown"));
+  else
+    REQUIRE(v.ni_verdict.empty());
+}
+
+}  // namespace
+
+TEST_CASE("a P verdict comes from McNemar's exact test, the p shown beside it",
+          "[sweep][contrast]") {
+  // The reported case: Newcombe's 95% interval excludes 0 while McNemar's exact p is above 0.05
+  // (the exact test is the more conservative at few discordant pairs). The verdict used to read
+  // the interval (a_lower) beside p = 0.05..; it now names the test and follows its p.
+  ContrastSpec bare;
+  bare.name = "bare";
+  int found = 0;
+  for (int n10 = 0; n10 <= 12; ++n10)
+    for (int n01 = n10 + 1; n01 <= 30; ++n01) {
+      const auto [a, b] = table(20, n10, n01, 1000);
+      const ContrastRow row = compare_samples(a, b, bare, 6);
+      REQUIRE(row.p.diff_test == "mcnemar_exact");
+      REQUIRE(row.p.diff_p.value == row.mcnemar_p);
+      REQUIRE(row.mcnemar_p == mcnemar_exact_p(n10, n01));
+      const bool interval_excludes_0 = row.p.ci.hi < 0;
+      if (interval_excludes_0 && row.mcnemar_p >= 0.05) {
+        ++found;
+        CHECK(row.p.verdict() == "inconclusive");
+        CHECK(row.p.raw.verdict_test == "mcnemar_exact");
+      }
+      REQUIRE(row.p.verdict() == (row.mcnemar_p < 0.05 ? "a_lower" : "inconclusive"));
+    }
+  CHECK(found > 0);  // the class of tables the report hit exists in this range
+}
+
+TEST_CASE("every verdict agrees with the p-values shown, over many random tables",
+          "[sweep][contrast]") {
+  test::SeededUniform u(20);
+  int seen_equivalent = 0, seen_differ = 0, seen_ni = 0, seen_holm_change = 0;
+  for (int t = 0; t < 300; ++t) {
+    ContrastSpec spec;
+    spec.name = "random";
+    spec.confidence = u() < 0.5 ? 0.95 : 0.9;
+    if (u() < 0.7) spec.margin.p_collision = 0.005 + 0.1 * u();
+    if (u() < 0.5) spec.margin.expected_collisions = 0.01 + 0.3 * u();
+    if (u() < 0.5) spec.margin.severity = 0.01 + 0.5 * u();
+    if (u() < 0.6) {
+      spec.non_inferiority.margin.p_collision = 0.002 + 0.05 * u();
+      spec.non_inferiority.margin.severity = 0.01 + 0.3 * u();
+      spec.non_inferiority.better = u() < 0.5 ? Better::lower : Better::higher;
+    }
+    const double alpha = 1 - spec.confidence;
+    // A family of a few D0 per contrast, each a random table of 50..3000 samples.
+    std::vector<ContrastRow> rows;
+    const int d0s = 1 + static_cast<int>(4 * u());
+    for (int k = 0; k < d0s; ++k) {
+      const int n = 50 + static_cast<int>(3000 * u());
+      const double p11 = 0.3 * u() * u(), p10 = 0.05 * u(), p01 = 0.05 * u();
+      int n11 = 0, n10 = 0, n01 = 0;
+      for (int i = 0; i < n; ++i) {
+        const double x = u();
+        if (x < p11)
+          ++n11;
+        else if (x < p11 + p10)
+          ++n10;
+        else if (x < p11 + p10 + p01)
+          ++n01;
+      }
+      const auto [a, b] = table(n11, n10, n01, n - n11 - n10 - n01);
+      rows.push_back(compare_samples(a, b, spec, 5 + k));
+    }
+    std::vector<ContrastRow*> family;
+    for (ContrastRow& r : rows) family.push_back(&r);
+    adjust_holm(family, std::vector<double>(rows.size(), alpha));
+    for (const ContrastRow& r : rows)
+      for (const PairedComparison* m : {&r.p, &r.N, &r.S}) {
+        check_verdict_follows_p(*m, m->raw, m->diff_p, m->tost_p, m->ni_p, alpha);
+        check_verdict_follows_p(*m, m->holm, m->diff_p_holm, m->tost_p_holm, m->ni_p_holm, alpha);
+        if (m->margin) REQUIRE(m->tost_p.value == std::max(m->p_tost_lo, m->p_tost_hi));
+        // An adjusted p is never below the raw one, and a family of one leaves it alone.
+        REQUIRE(!(m->diff_p_holm.value < m->diff_p.value * (1 - 1e-12)));
+        if (rows.size() == 1)
+          REQUIRE(m->diff_p_holm.value == Approx(m->diff_p.value).epsilon(1e-12));
+        seen_equivalent += m->raw.verdict == "equivalent";
+        seen_differ += m->raw.verdict == "a_lower" || m->raw.verdict == "a_higher";
+        seen_ni += m->raw.ni_verdict == "non_inferior";
+        seen_holm_change += m->raw.verdict != m->holm.verdict;
+      }
+  }
+  // The random tables reach every kind of verdict, so the checks above were all exercised.
+  CHECK(seen_equivalent > 20);
+  CHECK(seen_differ > 20);
+  CHECK(seen_ni > 20);
+  CHECK(seen_holm_change > 0);
+}
+
+TEST_CASE("non-inferiority tests the side the spec names", "[sweep][contrast]") {
+  // A collides in 10 more of 2000 samples than B: P_A - P_B = +0.005.
+  const auto [a, b] = table(40, 14, 4, 1942);
+  ContrastSpec spec;
+  spec.name = "ni";
+  spec.non_inferiority.margin.p_collision = 0.02;
+  const ContrastRow lower = compare_samples(a, b, spec, 6);
+  // Lower is better: A is worse by 0.005 only, well inside 0.02: non-inferior.
+  CHECK(lower.p.raw.ni_verdict == "non_inferior");
+  CHECK(std::isnan(lower.p.p_tost_hi));
+  spec.margin.p_collision = 0.02;
+  const ContrastRow both = compare_samples(a, b, spec, 6);
+  CHECK(both.p.ni_p.value == both.p.p_tost_hi);  // the same one-sided test at the same margin
+  // Higher is better: A is then the better one, so "not worse by 0.02" holds even more easily.
+  spec.non_inferiority.better = Better::higher;
+  const ContrastRow higher = compare_samples(a, b, spec, 6);
+  CHECK(higher.p.ni_p.value == higher.p.p_tost_lo);
+  CHECK(higher.p.ni_p.value < lower.p.ni_p.value);
+  // A margin too small for 2000 samples: not shown, whichever way.
+  spec.non_inferiority.margin.p_collision = 0.001;
+  spec.non_inferiority.better = Better::lower;
+  CHECK(compare_samples(a, b, spec, 6).p.raw.ni_verdict == "not_shown");
+}
+
+TEST_CASE("a contrast's non-inferiority and Holm keys are read and checked", "[sweep][contrast]") {
+  const std::vector<std::string> known = {"r", "d"};
+  const json ok = json::parse(R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1},
+      "non_inferiority": {"margin": {"p_collision": 0.01, "severity": 0.2}, "better": "higher"},
+      "holm": "sweep"}])");
+  const std::vector<ContrastSpec> c = contrasts_from_json(ok, "f.json", known);
+  REQUIRE(c.size() == 1);
+  CHECK(c[0].non_inferiority.margin.p_collision == 0.01);
+  CHECK(c[0].non_inferiority.margin.severity == 0.2);
+  CHECK(!c[0].non_inferiority.margin.expected_collisions);
+  CHECK(c[0].non_inferiority.better == Better::higher);
+  CHECK(c[0].holm == HolmFamily::sweep);
+  CHECK(contrast_to_json(c[0]).at("non_inferiority").at("better") == "higher");
+  // Defaults: lower is better, Holm over the contrast's D0.
+  const json plain = json::parse(R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1},
+      "non_inferiority": {"margin": {"expected_collisions": 0.1}}}])");
+  const ContrastSpec d = contrasts_from_json(plain, "f.json", known).at(0);
+  CHECK(d.non_inferiority.better == Better::lower);
+  CHECK(d.holm == HolmFamily::d0);
+  const auto refused = [&](const char* text, const char* field) {
+    const json j = json::parse(text);
+    try {
+      contrasts_from_json(j, "f.json", known);
+      FAIL("accepted " << text);
+    } catch (const FieldError& e) {
+      CHECK(e.field() == field);
+    }
+  };
+  refused(R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1}, "holm": "all"}])", "contrasts[0].holm");
+  refused(R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1},
+              "non_inferiority": {"margin": {"p_collision": 0.01}, "better": "up"}}])",
+          "contrasts[0].non_inferiority.better");
+  refused(
+      R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1}, "non_inferiority": {"better": "lower"}}])",
+      "contrasts[0].non_inferiority.margin");
+  refused(R"([{"name": "c", "a": {"r": 2}, "b": {"r": 1},
+              "non_inferiority": {"margin": {"p_collision": -1}}}])",
+          "contrasts[0].non_inferiority.margin.p_collision");
 }
