@@ -31,7 +31,7 @@ PValue normal_tail_p(double excess, double se, int sides) {
   const double factor = sides == 2 ? 1.0 : 0.5;
   if (se == 0)
     return excess > 0 ? PValue{0.0, -std::numeric_limits<double>::infinity()} : PValue{1.0, 0.0};
-  if (!std::isfinite(se)) return p_value_from_log(std::log(2.0 * factor));
+  if (!std::isfinite(se)) return p_value_from_log(std::log(factor));  // factor erfc(0)
   const double value = std::min(1.0, factor * std::erfc(excess / (se * std::sqrt(2.0))));
   if (value >= std::numeric_limits<double>::min()) return {value, std::log(value)};
   return {value, std::log(2.0 * factor) + log_normal_upper_tail(excess / se)};
