@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <climits>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -38,6 +39,8 @@
 #include "sweep/aggregator.h"
 #include "sweep/cache_layout.h"
 #include "sweep/precision_target.h"
+#include "sweep/threshold_table.h"
+#include "sweep/threshold_target.h"
 
 namespace platoon::cli {
 
@@ -128,10 +131,18 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
   o["precision-metric"] = add_value(
       cmd, "--precision-metric",
       "the metric --halfwidth narrows: p_collision | expected_collisions | severity (p_collision)");
-  o["max-samples"] = add_value(cmd, "--max-samples",
-                               "cap on n per D0 under --halfwidth; integer 1..2^40 (100000)");
-  o["target-confidence"] = add_value(cmd, "--target-confidence",
-                                     "confidence of --halfwidth's confidence sequence (0.95)");
+  o["at-most"] = add_value(
+      cmd, "--at-most",
+      "threshold target: is P <= P0? sample each D0 in blocks of 500 until the anytime-valid "
+      "confidence sequence of P excludes P0 (or --max-samples), and say below / above / "
+      "undecided; replaces --samples");
+  o["at-least"] = add_value(cmd, "--at-least", "threshold target: is P >= P0? (as --at-most)");
+  o["max-samples"] = add_value(
+      cmd, "--max-samples",
+      "cap on n per D0 under --halfwidth, --at-most or --at-least; integer 1..2^40 (100000)");
+  o["target-confidence"] = add_value(
+      cmd, "--target-confidence",
+      "confidence of the confidence sequence of --halfwidth, --at-most or --at-least (0.95)");
   for (const auto& field : experiment_fields()) {
     if (field.flag.empty()) continue;
     const std::string name = "--" + field.flag;
@@ -144,7 +155,7 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
     o[field.flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
   for (const char* name : {"config", "out", "threads", "pmf", "halfwidth", "precision-metric",
-                           "max-samples", "target-confidence"})
+                           "max-samples", "target-confidence", "at-most", "at-least"})
     o[name]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->allow_extras();  // reject_extras names what is left over
 }
@@ -359,9 +370,15 @@ void validate_with_origins(const Experiment& e, const std::string& where,
 std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
   const std::string* h = f.value("halfwidth");
   if (!h) {
-    for (const char* name : {"precision-metric", "max-samples", "target-confidence"})
+    if (const std::string* v = f.value("precision-metric"))
+      flag_error("precision-metric", *v,
+                 "it goes with --halfwidth H (a precision target); give --halfwidth");
+    if (f.given("at-most") || f.given("at-least")) return std::nullopt;  // threshold_flags
+    for (const char* name : {"max-samples", "target-confidence"})
       if (const std::string* v = f.value(name))
-        flag_error(name, *v, "it goes with --halfwidth H (a precision target); give --halfwidth");
+        flag_error(name, *v,
+                   "it goes with --halfwidth H, --at-most P0 or --at-least P0 (a target); give "
+                   "one of them");
     return std::nullopt;
   }
   PrecisionSpec p;
@@ -387,15 +404,53 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
   return p;
 }
 
-//! Samples each D0 block by block, in index order, until its precision target is met
-//! (precision_target.h): every open D0 takes the same block in a round, so the n each stops at
-//! depends only on the seed and the experiment, never on --threads.
-std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
-                                         const RunControl& control,
-                                         std::vector<PrecisionPoint>& points) {
+//! The threshold target of --at-most / --at-least and its companions, or nullopt without either.
+std::optional<ThresholdSpec> threshold_flags(const RunFlags& f) {
+  const std::string* most = f.value("at-most");
+  const std::string* least = f.value("at-least");
+  if (!most && !least) return std::nullopt;
+  const char* name = most ? "at-most" : "at-least";
+  const std::string& text = most ? *most : *least;
+  if (most && least)
+    flag_error("at-least", *least,
+               "--at-most and --at-least both given: a threshold target tests one claim");
+  if (const std::string* h = f.value("halfwidth"))
+    flag_error("halfwidth", *h,
+               fmt::format("--halfwidth and --{} both given: a D0 stops either when its interval "
+                           "is narrow enough or when it excludes P0; choose one",
+                           name));
+  if (f.given("samples"))
+    flag_error("samples", *f.value("samples"),
+               fmt::format("--samples and --{} both set n: with a threshold target n is chosen "
+                           "per D0; cap it with --max-samples",
+                           name));
+  ThresholdSpec t;
+  t.side = most ? ThresholdSide::at_most : ThresholdSide::at_least;
+  t.p0 = parse_number_flag(name, text);
+  if (const std::string* c = f.value("target-confidence"))
+    t.confidence = parse_number_flag("target-confidence", *c);
+  if (const std::string* n = f.value("max-samples"))
+    t.max_samples = parse_integer_flag("max-samples", *n, 1, kMaxSamples);
+  if (!(t.p0 > 0 && t.p0 < 1)) flag_error(name, text, "a threshold of P in (0, 1)");
+  if (!(t.confidence > 0 && t.confidence < 1))
+    flag_error("target-confidence", *f.value("target-confidence"), "a confidence in (0, 1)");
+  return t;
+}
+
+//! How many samples point p wants after `done`, given its blocks so far (a sample policy).
+using WantedSamples =
+    std::function<std::int64_t(std::size_t, std::int64_t, const std::vector<BlockSums>&)>;
+
+//! Samples each D0 block by block, in index order, until `wanted` closes it (a precision or a
+//! threshold target): every open D0 takes the same block in a round, so the n each stops at
+//! depends only on the seed and the experiment, never on --threads. `blocks` gets each D0's
+//! block sums.
+std::vector<Tally> simulate_in_blocks(const Experiment& e, const WantedSamples& wanted,
+                                      const RunControl& control,
+                                      std::vector<std::vector<BlockSums>>& blocks) {
   const std::size_t m = e.D0_mps2.size();
   std::vector<Tally> tallies(m, Tally(e.scenario.followers));
-  std::vector<std::vector<BlockSums>> blocks(m);
+  blocks.assign(m, {});
   std::vector<bool> open(m, true);
   for (std::int64_t done = 0;;) {
     Experiment round = e;
@@ -404,7 +459,7 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
     std::int64_t want = done;
     for (std::size_t p = 0; p < m; ++p) {
       if (!open[p]) continue;
-      const std::int64_t w = precision_samples_wanted(target, e, e.D0_mps2[p], done, blocks[p]);
+      const std::int64_t w = wanted(p, done, blocks[p]);
       if (w <= done) {
         open[p] = false;
         continue;
@@ -422,16 +477,90 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
     }
     done = want;
   }
+  return tallies;
+}
+
+//! simulate_in_blocks under a precision target, with each D0's final sequence in `points`.
+std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
+                                         const RunControl& control,
+                                         std::vector<PrecisionPoint>& points) {
+  std::vector<std::vector<BlockSums>> blocks;
+  const std::vector<Tally> tallies = simulate_in_blocks(
+      e,
+      [&](std::size_t p, std::int64_t done, const std::vector<BlockSums>& b) {
+        return precision_samples_wanted(target, e, e.D0_mps2[p], done, b);
+      },
+      control, blocks);
   points.clear();
-  for (std::size_t p = 0; p < m; ++p)
+  for (std::size_t p = 0; p < e.D0_mps2.size(); ++p)
     points.push_back(precision_point(target, e, e.D0_mps2[p], blocks[p]));
   return tallies;
 }
 
-//! The run's table as text. `target`: n was chosen per D0 (the header says so and the cap, rather
-//! than e.samples, which is only the cap; the rows' n follows).
+//! simulate_in_blocks under a threshold target, with each D0's verdict in `points`.
+std::vector<Tally> simulate_to_threshold(const Experiment& e, const ThresholdSpec& target,
+                                         const RunControl& control,
+                                         std::vector<ThresholdPoint>& points) {
+  std::vector<std::vector<BlockSums>> blocks;
+  const std::vector<Tally> tallies = simulate_in_blocks(
+      e,
+      [&](std::size_t, std::int64_t done, const std::vector<BlockSums>& b) {
+        return threshold_samples_wanted(target, done, b);
+      },
+      control, blocks);
+  points.clear();
+  for (const std::vector<BlockSums>& b : blocks) points.push_back(threshold_point(target, b));
+  return tallies;
+}
+
+//! Prints each D0's threshold verdict and adds the threshold columns to `csv`; returns the
+//! result file's "threshold".
+nlohmann::json report_threshold(const Experiment& e, const ThresholdSpec& target,
+                                const std::vector<ThresholdPoint>& points, CsvTable& csv) {
+  nlohmann::json out = threshold_to_json(target);
+  out["points"] = nlohmann::json::array();
+  std::vector<std::string> columns = csv.columns();
+  for (std::string& c : threshold_table_columns()) columns.push_back(std::move(c));
+  CsvTable with(columns);
+  std::int64_t used = 0;
+  const char* claim = target.side == ThresholdSide::at_most ? "<=" : ">=";
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const ThresholdPoint& tp = points[p];
+    used += tp.samples;
+    std::cout << fmt::format(
+        "# D0 = {:g}: n = {} ({}), P confidence sequence [{:.6g}, {:.6g}]: {} {:g}, so P {} {:g} "
+        "is {}\n",
+        e.D0_mps2[p], tp.samples, tp.stopped_by(), tp.cs.lo, tp.cs.hi,
+        threshold_verdict_name(tp.verdict), target.p0, claim, target.p0,
+        tp.met(target)                              ? "met"
+        : tp.verdict == ThresholdVerdict::undecided ? "undecided"
+                                                    : "not met");
+    out["points"].push_back({{"D0", e.D0_mps2[p]},
+                             {"n", tp.samples},
+                             {"collided", tp.collided},
+                             {"cs", {tp.cs.lo, tp.cs.hi}},
+                             {"verdict", threshold_verdict_name(tp.verdict)},
+                             {"met", tp.met(target)},
+                             {"stopped_by", tp.stopped_by()}});
+    std::vector<std::string> row = csv.rows().at(p);
+    for (std::string& cell : threshold_table_cells(target, tp)) row.push_back(std::move(cell));
+    with.add_row(std::move(row));
+  }
+  out["samples_used"] = used;
+  csv = std::move(with);
+  std::cout << std::flush;
+  spdlog::get(kLoggerName)
+      ->info(
+          "threshold target: {} samples in all over {} D0 value(s); each verdict is wrong with "
+          "probability at most {:g}",
+          used, points.size(), 1 - target.confidence);
+  return out;
+}
+
+//! The run's table as text. `cap`: n was chosen per D0 by a target (the header says so and the
+//! cap, rather than e.samples, which is only the cap; the rows' n follows).
 std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
-                       const std::optional<PrecisionSpec>& target) {
+                       const std::optional<std::int64_t>& cap) {
   struct Row {
     std::string D0, p, n, s, sc;
   };
@@ -459,8 +588,7 @@ std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
       coordination_name(s.coordination),
       s.coordination == Coordination::cacc ? fmt::format(" (r = {})", s.r) : "", s.followers, s.d_m,
       s.hw_s, s.v0_mps,
-      target ? fmt::format("chosen per D0 (at most {}, see below)", target->max_samples)
-             : std::to_string(e.samples),
+      cap ? fmt::format("chosen per D0 (at most {}, see below)", *cap) : std::to_string(e.samples),
       e.seed, semantics_name(s.options));
   for (const auto& r : rows)
     out += fmt::format("{:>{}}  {:<{}}  {:>{}}  {:>{}}  {:>{}}\n", r.D0, w[0], r.p, w[1], r.n, w[2],
@@ -483,8 +611,10 @@ int run(const RunFlags& f) {
   std::string where, config_text, pmf_text;
   Origins origins;
   const std::optional<PrecisionSpec> target = precision_flags(f);
+  const std::optional<ThresholdSpec> threshold = threshold_flags(f);
   Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
   if (target) e.samples = target->max_samples;  // n is at most the cap
+  if (threshold) e.samples = threshold->max_samples;
   validate_with_origins(e, where, config_text, origins, pmf_text);
   if (dump) {
     std::cout << experiment_json_with_docs(e).dump(2) << '\n';
@@ -512,12 +642,18 @@ int run(const RunFlags& f) {
   control.cancel = &interrupt_flag();
   control.on_samples_done = [&progress](std::int64_t n) { progress.add(n); };
   std::vector<PrecisionPoint> points;
+  std::vector<ThresholdPoint> threshold_points;
   const std::vector<Tally> tallies =
-      target ? simulate_to_precision(e, *target, control, points) : simulate(e, control);
+      target      ? simulate_to_precision(e, *target, control, points)
+      : threshold ? simulate_to_threshold(e, *threshold, control, threshold_points)
+                  : simulate(e, control);
   progress.finish();
   finish_run(info);
 
-  std::cout << table_text(e, tallies, target) << std::flush;
+  std::cout << table_text(
+                   e, tallies,
+                   target || threshold ? std::optional<std::int64_t>(e.samples) : std::nullopt)
+            << std::flush;
   nlohmann::json precision = nullptr;
   CsvTable csv = experiment_table(e, tallies);
   if (target) {
@@ -550,10 +686,13 @@ int run(const RunFlags& f) {
     std::cout << std::flush;
     log->info("precision target: {} samples in all over {} D0 value(s)", used, points.size());
   }
+  nlohmann::json threshold_json = nullptr;
+  if (threshold) threshold_json = report_threshold(e, *threshold, threshold_points, csv);
   if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);
     if (target) doc["precision"] = precision;
+    if (threshold) doc["threshold"] = threshold_json;
     write_file_atomically(files->json, doc.dump(2) + "\n");
     write_file_atomically(files->csv, csv.to_string());
     log->info("wrote {} and {}", files->json, files->csv);

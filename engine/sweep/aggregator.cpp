@@ -16,6 +16,7 @@
 #include "sweep/precision_target.h"
 #include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
+#include "sweep/threshold_table.h"
 
 namespace platoon {
 
@@ -36,6 +37,7 @@ int sweep_link_columns(const SweepPlan& plan) {
 }
 
 ColumnDoc sweep_column_doc(const std::string& column) {
+  if (std::optional<ColumnDoc> d = threshold_column_doc(column)) return *d;
   const auto doc = [&](std::string unit, std::string text) {
     return ColumnDoc{column, std::move(unit), std::move(text)};
   };
@@ -74,10 +76,14 @@ ColumnDoc sweep_column_doc(const std::string& column) {
 
 std::vector<std::string> precision_table_cells(const PrecisionSpec& target,
                                                const PrecisionPoint& pp) {
-  return {precision_metric_name(target.metric), CsvTable::number(target.halfwidth),
-          std::to_string(pp.samples),           CsvTable::number(pp.cs.lo),
-          CsvTable::number(pp.cs.hi),           CsvTable::number(pp.cs.halfwidth()),
-          CsvTable::number(pp.fixed.lo),        CsvTable::number(pp.fixed.hi),
+  return {precision_metric_name(target.metric),
+          CsvTable::number(target.halfwidth),
+          std::to_string(pp.samples),
+          CsvTable::number(pp.cs.lo),
+          CsvTable::number(pp.cs.hi),
+          CsvTable::number(pp.cs.halfwidth()),
+          CsvTable::number(pp.fixed.lo),
+          CsvTable::number(pp.fixed.hi),
           pp.stopped_by()};
 }
 
@@ -98,6 +104,8 @@ CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& record
   std::vector<std::string> columns = sweep_table_columns(links);
   if (plan.spec.precision)
     for (auto& c : precision_table_columns()) columns.push_back(c);
+  if (plan.spec.threshold)
+    for (auto& c : threshold_table_columns()) columns.push_back(c);
   CsvTable table(columns);
   std::size_t row_of_job = 0;
   for (const auto& rec : records) {
@@ -116,6 +124,10 @@ CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& record
         const PrecisionPoint pp = precision_point(
             *target, job.experiment, job.experiment.D0_mps2.at(p), rec.block_sums.at(p));
         for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
+      }
+      if (const auto& target = plan.spec.threshold) {
+        const ThresholdPoint tp = threshold_point(*target, rec.block_sums.at(row_of_job++));
+        for (std::string& cell : threshold_table_cells(*target, tp)) row.push_back(std::move(cell));
       }
       table.add_row(std::move(row));
     }
@@ -334,6 +346,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   }
   nlohmann::json precision = nullptr;
   if (plan.spec.precision) precision = precision_summary(plan, records);
+  nlohmann::json threshold = nullptr;
+  if (plan.spec.threshold) threshold = threshold_summary(plan, records);
 
   nlohmann::json jobs = nlohmann::json::array();
   for (const auto& rec : records) {
@@ -364,24 +378,26 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   }
   nlohmann::json figures = nlohmann::json::array();
   for (const FigureSpec& f : plan.spec.figures) figures.push_back(figure_to_json(f));
-  const nlohmann::json summary = {{"schema_version", kSchemaVersion},
-                                  {"model_version", kModelVersion},
-                                  {"provenance", provenance_to_json(info)},
-                                  {"sweep_file", options.sweep_file.string()},
-                                  {"name", plan.spec.name},
-                                  {"description", plan.spec.description},
-                                  {"outputs", plan.spec.outputs},
-                                  {"varying_fields", plan.spec.varying_fields()},
-                                  {"sweep", plan.spec.source},
-                                  {"complete", records.size() == plan.jobs.size()},
-                                  {"block_samples", kBlockSamples},
-                                  {"jobs", jobs},
-                                  {"failed", failed},
-                                  {"tables", tables},
-                                  {"figures", figures},
-                                  {"figure_fields", figure_fields(plan)},
-                                  {"contrasts", contrasts},
-                                  {"precision", precision}};
+  nlohmann::json summary = {{"schema_version", kSchemaVersion},
+                            {"model_version", kModelVersion},
+                            {"provenance", provenance_to_json(info)},
+                            {"sweep_file", options.sweep_file.string()},
+                            {"name", plan.spec.name},
+                            {"description", plan.spec.description},
+                            {"outputs", plan.spec.outputs},
+                            {"varying_fields", plan.spec.varying_fields()},
+                            {"sweep", plan.spec.source},
+                            {"complete", records.size() == plan.jobs.size()},
+                            {"block_samples", kBlockSamples},
+                            {"jobs", jobs},
+                            {"failed", failed},
+                            {"tables", tables},
+                            {"figures", figures},
+                            {"figure_fields", figure_fields(plan)},
+                            {"contrasts", contrasts},
+                            {"precision", precision}};
+  if (plan.spec.threshold)
+    summary["threshold"] = threshold;  // absent otherwise: summaries unchanged
   out.summary_json = dir / "summary.json";
   write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
   return out;

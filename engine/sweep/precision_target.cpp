@@ -7,6 +7,7 @@
 #include "stats/confidence_sequence.h"
 #include "stats/metrics.h"
 #include "sweep/cache_layout.h"
+#include "sweep/threshold_target.h"
 
 namespace platoon {
 
@@ -96,6 +97,7 @@ std::int64_t precision_samples_wanted(const PrecisionSpec& target, const Experim
 
 std::unique_ptr<SamplePolicy> sample_policy_for(const SweepSpec& spec) {
   if (spec.precision) return std::make_unique<PrecisionTarget>(*spec.precision);
+  if (spec.threshold) return std::make_unique<ThresholdTarget>(*spec.threshold);
   return std::make_unique<FixedSamples>();
 }
 

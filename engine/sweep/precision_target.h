@@ -73,7 +73,8 @@ class PrecisionTarget final : public SamplePolicy {
   PrecisionSpec target_;
 };
 
-//! The sweep's policy: its precision target, or FixedSamples (the sweep's n) without one. The
+//! The sweep's policy: its precision target, its threshold target (threshold_target.h), or
+//! FixedSamples (the sweep's n) without either. The
 //! local runner, the MPI coordinator and the shard merge all take it, so they agree on every n.
 std::unique_ptr<SamplePolicy> sample_policy_for(const SweepSpec& spec);
 

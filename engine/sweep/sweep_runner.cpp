@@ -124,9 +124,11 @@ SweepRunSummary run_sweep(const SweepPlan& plan, const SweepRunOptions& options)
     const std::size_t tasks = work.plan_round();
     if (first) {
       log_work_plan(plan, selected.size(), work, options.force,
-                    plan.spec.precision ? "; a precision target: the first block of each point, "
-                                          "more follow until each is precise enough"
-                                        : "");
+                    plan.spec.precision   ? "; a precision target: the first block of each point, "
+                                            "more follow until each is precise enough"
+                    : plan.spec.threshold ? "; a threshold target: the first block of each point, "
+                                            "more follow until each is decided"
+                                          : "");
       if (options.progress) options.progress->begin(tasks, work.queued().samples);
     } else if (tasks > 0 && options.progress) {
       options.progress->more(tasks, work.queued().samples);

@@ -18,9 +18,9 @@ namespace platoon {
 
 namespace {
 
-const std::vector<std::string> kSweepKeys = {"name",    "description", "kind",      "base",
-                                             "axes",    "groups",      "outputs",   "samples",
-                                             "seed",    "figures",     "contrasts", "precision"};
+const std::vector<std::string> kSweepKeys = {
+    "name",    "description", "kind",    "base",      "axes",      "groups",   "outputs",
+    "samples", "seed",        "figures", "contrasts", "precision", "threshold"};
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 100 || s[0] == '.' || s[0] == '-') return false;
@@ -180,6 +180,18 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
                        "samples and precision are both given: with a precision target n is chosen "
                        "per (job, D0); cap it with precision.max_samples");
     base.samples = spec.precision->max_samples;
+  }
+  if (in.has("threshold")) {
+    if (spec.precision)
+      throw FieldError("threshold", where,
+                       "threshold and precision are both given: a point stops either when its "
+                       "interval is narrow enough or when it excludes p0; choose one");
+    spec.threshold = threshold_from_json(in.at("threshold"), where);
+    if (in.has("samples"))
+      throw FieldError("samples", where,
+                       "samples and threshold are both given: with a threshold target n is chosen "
+                       "per (job, D0); cap it with threshold.max_samples");
+    base.samples = spec.threshold->max_samples;
   }
   if (in.has("samples")) base.samples = read_samples(in);
   if (in.has("seed")) base.seed = read_seed(in);

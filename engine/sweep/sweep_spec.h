@@ -29,6 +29,7 @@
 #include "sweep/contrast_spec.h"
 #include "sweep/figure_spec.h"
 #include "sweep/precision_spec.h"
+#include "sweep/threshold_spec.h"
 
 namespace platoon {
 
@@ -61,6 +62,9 @@ struct SweepSpec {
   //! "precision": sample each (job, D0) until a target half-width (precision_target.h); then
   //! the sweep's n is precision.max_samples, a cap.
   std::optional<PrecisionSpec> precision;
+  //! "threshold": sample each (job, D0) until the sequence of P excludes p0 (threshold_target.h);
+  //! the sweep's n is then threshold.max_samples, a cap. Not with "precision".
+  std::optional<ThresholdSpec> threshold;
 
   //! Whether an output was asked for.
   bool wants(const std::string& output) const;
