@@ -39,6 +39,7 @@
 #include "sweep/aggregator.h"
 #include "sweep/cache_layout.h"
 #include "sweep/grid_search.h"
+#include "sweep/precision_table.h"
 #include "sweep/precision_target.h"
 #include "sweep/threshold_table.h"
 #include "sweep/threshold_target.h"
@@ -492,8 +493,8 @@ std::vector<Tally> simulate_in_blocks(const Experiment& e, const WantedSamples& 
 //! simulate_in_blocks under a precision target, with each D0's final sequence in `points`.
 std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
                                          const RunControl& control,
-                                         std::vector<PrecisionPoint>& points) {
-  std::vector<std::vector<BlockSums>> blocks;
+                                         std::vector<PrecisionPoint>& points,
+                                         std::vector<std::vector<BlockSums>>& blocks) {
   const std::vector<Tally> tallies = simulate_in_blocks(
       e,
       [&](std::size_t p, std::int64_t done, const std::vector<BlockSums>& b) {
@@ -509,8 +510,8 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
 //! simulate_in_blocks under a threshold target, with each D0's verdict in `points`.
 std::vector<Tally> simulate_to_threshold(const Experiment& e, const ThresholdSpec& target,
                                          const RunControl& control,
-                                         std::vector<ThresholdPoint>& points) {
-  std::vector<std::vector<BlockSums>> blocks;
+                                         std::vector<ThresholdPoint>& points,
+                                         std::vector<std::vector<BlockSums>>& blocks) {
   const std::vector<Tally> tallies = simulate_in_blocks(
       e,
       [&](std::size_t, std::int64_t done, const std::vector<BlockSums>& b) {
@@ -522,15 +523,11 @@ std::vector<Tally> simulate_to_threshold(const Experiment& e, const ThresholdSpe
   return tallies;
 }
 
-//! Prints each D0's threshold verdict and adds the threshold columns to `csv`; returns the
-//! result file's "threshold".
+//! Prints each D0's threshold verdict; returns the result file's "threshold".
 nlohmann::json report_threshold(const Experiment& e, const ThresholdSpec& target,
-                                const std::vector<ThresholdPoint>& points, CsvTable& csv) {
+                                const std::vector<ThresholdPoint>& points) {
   nlohmann::json out = threshold_to_json(target);
   out["points"] = nlohmann::json::array();
-  std::vector<std::string> columns = csv.columns();
-  for (std::string& c : threshold_table_columns()) columns.push_back(std::move(c));
-  CsvTable with(columns);
   std::int64_t used = 0;
   const char* claim = target.side == ThresholdSide::at_most ? "<=" : ">=";
   for (std::size_t p = 0; p < points.size(); ++p) {
@@ -551,12 +548,8 @@ nlohmann::json report_threshold(const Experiment& e, const ThresholdSpec& target
                              {"verdict", threshold_verdict_name(tp.verdict)},
                              {"met", tp.met(target)},
                              {"stopped_by", tp.stopped_by()}});
-    std::vector<std::string> row = csv.rows().at(p);
-    for (std::string& cell : threshold_table_cells(target, tp)) row.push_back(std::move(cell));
-    with.add_row(std::move(row));
   }
   out["samples_used"] = used;
-  csv = std::move(with);
   std::cout << std::flush;
   spdlog::get(kLoggerName)
       ->info(
@@ -566,20 +559,28 @@ nlohmann::json report_threshold(const Experiment& e, const ThresholdSpec& target
   return out;
 }
 
-//! The run's table as text. `cap`: n was chosen per D0 by a target (the header says so and the
-//! cap, rather than e.samples, which is only the cap; the rows' n follows).
+//! The run's table as text. `target`: n was chosen per D0 (the header says so and the cap, rather
+//! than e.samples, which is only the cap; the rows' n follows), and P's interval is its confidence
+//! sequence (blocks[j]: the block sums of D0 j), the one valid at that n.
 std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
-                       const std::optional<std::int64_t>& cap) {
+                       const std::optional<PrecisionSpec>& target,
+                       const std::vector<std::vector<BlockSums>>& blocks) {
   struct Row {
     std::string D0, p, n, s, sc;
   };
-  std::vector<Row> rows = {{"D0", "P [95% interval]", "N +- se", "S +- se", "S|collision"}};
+  std::vector<Row> rows = {{"D0",
+                            target
+                                ? fmt::format("P [{:g}% conf. sequence]", 100 * target->confidence)
+                                : "P [95% interval]",
+                            "N +- se", "S +- se", "S|collision"}};
   for (std::size_t j = 0; j < tallies.size(); ++j) {
     const Metrics m = summarize(tallies[j]);
+    const Interval p_interval =
+        target ? metric_sequences(*target, e, e.D0_mps2[j], blocks.at(j)).p_collision
+               : Interval{m.p_collision.lo, m.p_collision.hi};
     rows.push_back(
         {fmt::format("{:g}", e.D0_mps2[j]),
-         fmt::format("{:.4f} [{:.4f}, {:.4f}]", m.p_collision.mean, m.p_collision.lo,
-                     m.p_collision.hi),
+         fmt::format("{:.4f} [{:.4f}, {:.4f}]", m.p_collision.mean, p_interval.lo, p_interval.hi),
          fmt::format("{:.3f} +- {:.3f}", m.expected_collisions.mean, m.expected_collisions.se),
          fmt::format("{:.3f} +- {:.3f}", m.severity.mean, m.severity.se),
          m.colliding_samples > 0 ? fmt::format("{:.3f}", m.severity_given_collision.mean) : "-"});
@@ -597,7 +598,8 @@ std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
       coordination_name(s.coordination),
       s.coordination == Coordination::cacc ? fmt::format(" (r = {})", s.r) : "", s.followers, s.d_m,
       s.hw_s, s.v0_mps,
-      cap ? fmt::format("chosen per D0 (at most {}, see below)", *cap) : std::to_string(e.samples),
+      target ? fmt::format("chosen per D0 (at most {}, see below)", target->max_samples)
+             : std::to_string(e.samples),
       e.seed, semantics_name(s.options));
   for (const auto& r : rows)
     out += fmt::format("{:>{}}  {:<{}}  {:>{}}  {:>{}}  {:>{}}\n", r.D0, w[0], r.p, w[1], r.n, w[2],
@@ -672,7 +674,8 @@ nlohmann::json run_search(const Experiment& e, const SearchFlags& s, const Thres
       s.field->set(one, s.grid[i]);
       validate(one, fmt::format("--search {} = {:g}", s.field->key, s.grid[i]));
       std::vector<ThresholdPoint> points;
-      simulate_to_threshold(one, t, control, points);
+      std::vector<std::vector<BlockSums>> blocks;
+      simulate_to_threshold(one, t, control, points, blocks);
       return points.at(0);
     };
     const SearchResult r = bisect_grid(s.grid, s.want, target, probe);
@@ -793,25 +796,27 @@ int run(const RunFlags& f) {
   }
   std::vector<PrecisionPoint> points;
   std::vector<ThresholdPoint> threshold_points;
+  std::vector<std::vector<BlockSums>> blocks;
   const std::vector<Tally> tallies =
-      target      ? simulate_to_precision(e, *target, control, points)
-      : threshold ? simulate_to_threshold(e, *threshold, control, threshold_points)
+      target      ? simulate_to_precision(e, *target, control, points, blocks)
+      : threshold ? simulate_to_threshold(e, *threshold, control, threshold_points, blocks)
                   : simulate(e, control);
   progress.finish();
   finish_run(info);
 
-  std::cout << table_text(
-                   e, tallies,
-                   target || threshold ? std::optional<std::int64_t>(e.samples) : std::nullopt)
-            << std::flush;
+  // A threshold target's sequences are those of its view (threshold_table.h): P untuned.
+  const std::optional<PrecisionSpec> sequences =
+      target      ? target
+      : threshold ? std::optional<PrecisionSpec>(threshold_sequence_view(*threshold))
+                  : std::nullopt;
+  std::cout << table_text(e, tallies, sequences, blocks) << std::flush;
   nlohmann::json precision = nullptr;
-  CsvTable csv = experiment_table(e, tallies);
+  const CsvTable csv = target      ? precision_experiment_table(*target, e, tallies, blocks)
+                       : threshold ? threshold_experiment_table(*threshold, e, tallies, blocks)
+                                   : experiment_table(e, tallies);
   if (target) {
     precision = precision_to_json(*target);
     precision["points"] = nlohmann::json::array();
-    std::vector<std::string> columns = csv.columns();
-    for (std::string& c : precision_table_columns()) columns.push_back(std::move(c));
-    CsvTable with(columns);
     std::int64_t used = 0;
     for (std::size_t p = 0; p < points.size(); ++p) {
       const PrecisionPoint& pp = points[p];
@@ -826,18 +831,16 @@ int run(const RunFlags& f) {
                                      {"cs", {pp.cs.lo, pp.cs.hi}},
                                      {"cs_halfwidth", pp.cs.halfwidth()},
                                      {"fixed", {pp.fixed.lo, pp.fixed.hi}},
-                                     {"stopped_by", pp.stopped_by()}});
-      std::vector<std::string> row = csv.rows().at(p);
-      for (std::string& cell : precision_table_cells(*target, pp)) row.push_back(std::move(cell));
-      with.add_row(std::move(row));
+                                     {"stopped_by", pp.stopped_by()},
+                                     {"sequences", metric_sequences_json(metric_sequences(
+                                                       *target, e, e.D0_mps2[p], blocks[p]))}});
     }
     precision["samples_used"] = used;
-    csv = std::move(with);
     std::cout << std::flush;
     log->info("precision target: {} samples in all over {} D0 value(s)", used, points.size());
   }
   nlohmann::json threshold_json = nullptr;
-  if (threshold) threshold_json = report_threshold(e, *threshold, threshold_points, csv);
+  if (threshold) threshold_json = report_threshold(e, *threshold, threshold_points);
   if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);

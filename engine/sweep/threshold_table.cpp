@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -19,6 +21,46 @@ std::vector<std::string> threshold_table_cells(const ThresholdSpec& target,
           std::to_string(point.samples),        CsvTable::number(point.cs.lo),
           CsvTable::number(point.cs.hi),        threshold_verdict_name(point.verdict),
           point.met(target) ? "true" : "false", point.stopped_by()};
+}
+
+PrecisionSpec threshold_sequence_view(const ThresholdSpec& target) {
+  PrecisionSpec v;
+  v.metric = PrecisionMetric::expected_collisions;  // not P: P's sequence stays untuned
+  v.confidence = target.confidence;
+  v.max_samples = target.max_samples;
+  return v;
+}
+
+CsvTable threshold_experiment_table(const ThresholdSpec& target, const Experiment& e,
+                                    const std::vector<Tally>& tallies,
+                                    const std::vector<std::vector<BlockSums>>& blocks, int links) {
+  if (blocks.size() != tallies.size())
+    throw std::invalid_argument(
+        fmt::format("threshold_experiment_table: {} block lists for {} tallies", blocks.size(),
+                    tallies.size()));
+  const CsvTable plain = experiment_table(e, tallies, links);
+  std::vector<std::string> columns = plain.columns();
+  for (std::string& c : threshold_table_columns()) columns.push_back(std::move(c));
+  CsvTable out(columns);
+  const PrecisionSpec view = threshold_sequence_view(target);
+  const std::pair<const char*, Interval MetricSequences::*> metrics[] = {
+      {"p_collision", &MetricSequences::p_collision},
+      {"expected_collisions", &MetricSequences::expected_collisions},
+      {"severity", &MetricSequences::severity},
+      {"severity_given_collision", &MetricSequences::severity_given_collision}};
+  for (std::size_t j = 0; j < tallies.size(); ++j) {
+    std::vector<std::string> row = plain.rows().at(j);
+    row.at(plain.column_index("samples")) = std::to_string(tallies[j].samples);
+    const MetricSequences seq = metric_sequences(view, e, e.D0_mps2.at(j), blocks[j]);
+    for (const auto& [name, member] : metrics) {
+      row.at(plain.column_index(std::string(name) + "_lo")) = CsvTable::number((seq.*member).lo);
+      row.at(plain.column_index(std::string(name) + "_hi")) = CsvTable::number((seq.*member).hi);
+    }
+    for (std::string& cell : threshold_table_cells(target, threshold_point(target, blocks[j])))
+      row.push_back(std::move(cell));
+    out.add_row(std::move(row));
+  }
+  return out;
 }
 
 std::optional<ColumnDoc> threshold_column_doc(const std::string& column) {

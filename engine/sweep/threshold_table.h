@@ -9,6 +9,7 @@
 
 #include "io/csv_table.h"
 #include "sweep/job_assembly.h"
+#include "sweep/precision_target.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/threshold_target.h"
 
@@ -22,6 +23,21 @@ std::vector<std::string> threshold_table_columns();
 //! A row's cells for threshold_table_columns(): `point` under `target`.
 std::vector<std::string> threshold_table_cells(const ThresholdSpec& target,
                                                const ThresholdPoint& point);
+
+//! The sequences of a threshold target as the precision tables compute them: a PrecisionSpec
+//! whose metric_sequences (precision_target.h) are the threshold's (P untuned, the Jeffreys
+//! mixture, as threshold_point's; N and S empirical Bernstein) at the threshold's confidence,
+//! with its cap. Its metric is not P (so that P stays untuned) and its half-width is unused.
+PrecisionSpec threshold_sequence_view(const ThresholdSpec& target);
+
+//! experiment_table(e, tallies, links) under a threshold target, in the precision tables'
+//! scheme (precision_table.h): `samples` is each row's n, every metric's _lo/_hi its confidence
+//! sequence, and threshold_table_columns() follow at the end. blocks[j]: the block sums of
+//! e.D0_mps2[j].
+CsvTable threshold_experiment_table(const ThresholdSpec& target, const Experiment& e,
+                                    const std::vector<Tally>& tallies,
+                                    const std::vector<std::vector<BlockSums>>& blocks,
+                                    int links = -1);
 
 //! The dictionary entry of one of threshold_table_columns(), or nullopt for another column.
 std::optional<ColumnDoc> threshold_column_doc(const std::string& column);

@@ -125,6 +125,15 @@ TEST_CASE("a threshold sweep decides each point on its sequence, the same at any
   CHECK(table.to_string() == sweep_table(plan, two.records).to_string());
   for (const std::string& c : threshold_table_columns())
     CHECK(std::find(table.columns().begin(), table.columns().end(), c) != table.columns().end());
+  // The precision tables' scheme: samples is the n used, P's _lo/_hi the threshold's sequence.
+  const std::size_t n_at = table.column_index("samples"),
+                    lo_at = table.column_index("p_collision_lo"),
+                    hi_at = table.column_index("p_collision_hi");
+  for (const auto& row : table.rows()) {
+    CHECK(row[n_at] == row[table.column_index("threshold_n")]);
+    CHECK(row[lo_at] == row[table.column_index("threshold_cs_lo")]);
+    CHECK(row[hi_at] == row[table.column_index("threshold_cs_hi")]);
+  }
   // A second run computes nothing.
   CHECK(run(plan, dir.path() / "t1", 2).blocks.computed == 0);
 }
