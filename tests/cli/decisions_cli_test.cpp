@@ -3,6 +3,7 @@
 // the search states), on the same seed; the result files hold every probe.
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -74,6 +75,14 @@ TEST_CASE("run --search: the answer and bracket of a full grid of threshold runs
     CHECK(p.at("met") == met[i]);
   }
   CHECK(slurp(dir.path / "s.csv").rfind("D0,probe,d,verdict,met,n,cs_lo,cs_hi,answer", 0) == 0);
+  // The search's figure, where matplotlib is there to draw it.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+    const std::string plot = std::string("/usr/bin/python3 ") + PLATOON_SOURCE_DIR +
+                             "/scripts/plot_search.py " + (dir.path / "s").string() +
+                             " --formats png";
+    CHECK(std::system(plot.c_str()) == 0);
+    CHECK(fs::file_size(dir.path / "s_search.png") > 1000);
+  }
 }
 
 TEST_CASE("run's threshold and search flags are refused when they cannot go together",
