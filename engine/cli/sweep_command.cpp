@@ -16,8 +16,8 @@
 #include <optional>
 
 #include "cli/command_registry.h"
-#include "cli/flag_parse.h"
 #include "cli/contrast_figures.h"
+#include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
@@ -36,6 +36,8 @@
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
+#include "sweep/work_estimate.h"
+#include "sweep/work_list.h"
 
 namespace platoon::cli {
 
@@ -54,13 +56,16 @@ struct SweepFlags {
 };
 
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
+//! `open_total`: a precision target, whose later rounds add work, so the bar's total is a lower
+//! bound (TotalKind::at_least) and its time left says so.
 class CommandProgress : public SweepProgress {
  public:
+  explicit CommandProgress(bool open_total) : open_total_(open_total) {}
   void begin(std::size_t blocks, std::int64_t samples) override {
-    if (blocks > 0) bar_ = std::make_unique<Progress>("sweep", samples, "samples");
+    if (blocks > 0) make_bar(samples);
   }
   void more(std::size_t blocks, std::int64_t samples) override {
-    if (!bar_ && blocks > 0) bar_ = std::make_unique<Progress>("sweep", 0, "samples");
+    if (!bar_ && blocks > 0) make_bar(0);
     if (bar_) bar_->add_total(samples);
   }
   void samples_done(std::int64_t samples) override {
@@ -75,6 +80,12 @@ class CommandProgress : public SweepProgress {
   }
 
  private:
+  void make_bar(std::int64_t samples) {
+    bar_ = std::make_unique<Progress>("sweep", samples, "samples");
+    if (open_total_) bar_->set_total_kind(TotalKind::at_least);
+  }
+
+  bool open_total_;
   std::unique_ptr<Progress> bar_;
 };
 
@@ -157,10 +168,16 @@ int run(const SweepFlags& f) {
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     std::cout << describe_plan(plan) << std::flush;
+    // What is left after the cache, and the time it takes at the kernel's rate for each job.
+    const std::vector<std::size_t> selected =
+        shard ? shard_jobs(plan, shard->first, shard->second) : selected_jobs(plan, {});
+    std::cout << describe_work(
+                     estimate_work(plan, selected, f.results, f.force, threads, &interrupt_flag()))
+              << std::flush;
     return 0;
   }
 
-  CommandProgress progress;
+  CommandProgress progress(spec.precision.has_value());
   SweepRunOptions options;
   options.results_dir = f.results;
   options.force = f.force;
