@@ -137,6 +137,8 @@ nlohmann::json table_provenance_json(const SweepPlan& plan, const AggregateOptio
   p["sweep_file"] = options.sweep_file.string();
   if (plan.spec.precision) {  // n is chosen per row (the table's samples); this is only the cap
     p["precision"] = precision_to_json(*plan.spec.precision);
+  } else if (plan.spec.threshold) {  // likewise: the table's samples are the n each row used
+    p["threshold"] = threshold_to_json(*plan.spec.threshold);
   } else {
     p["samples"] = plan.spec.base.value("samples", std::int64_t{0});
   }
