@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <climits>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -38,8 +39,11 @@
 #include "stats/metrics.h"
 #include "sweep/aggregator.h"
 #include "sweep/cache_layout.h"
+#include "sweep/grid_search.h"
 #include "sweep/precision_table.h"
 #include "sweep/precision_target.h"
+#include "sweep/threshold_table.h"
+#include "sweep/threshold_target.h"
 
 namespace platoon::cli {
 
@@ -130,10 +134,25 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
   o["precision-metric"] = add_value(
       cmd, "--precision-metric",
       "the metric --halfwidth narrows: p_collision | expected_collisions | severity (p_collision)");
-  o["max-samples"] = add_value(cmd, "--max-samples",
-                               "cap on n per D0 under --halfwidth; integer 1..2^40 (100000)");
-  o["target-confidence"] = add_value(cmd, "--target-confidence",
-                                     "confidence of --halfwidth's confidence sequence (0.95)");
+  o["at-most"] = add_value(
+      cmd, "--at-most",
+      "threshold target: is P <= P0? sample each D0 in blocks of 500 until the anytime-valid "
+      "confidence sequence of P excludes P0 (or --max-samples), and say below / above / "
+      "undecided; replaces --samples");
+  o["at-least"] = add_value(cmd, "--at-least", "threshold target: is P >= P0? (as --at-most)");
+  o["search"] = add_value(
+      cmd, "--search",
+      "design search: the field (a JSON key, e.g. d or hw) whose --search-values are bisected, "
+      "per D0, for the smallest (--search-want) value meeting --at-most / --at-least");
+  o["search-values"] =
+      add_value(cmd, "--search-values", "the search grid: increasing comma-separated values");
+  o["search-want"] = add_value(cmd, "--search-want", "smallest | largest (smallest)");
+  o["max-samples"] = add_value(
+      cmd, "--max-samples",
+      "cap on n per D0 under --halfwidth, --at-most or --at-least; integer 1..2^40 (100000)");
+  o["target-confidence"] = add_value(
+      cmd, "--target-confidence",
+      "confidence of the confidence sequence of --halfwidth, --at-most or --at-least (0.95)");
   for (const auto& field : experiment_fields()) {
     if (field.flag.empty()) continue;
     const std::string name = "--" + field.flag;
@@ -145,8 +164,9 @@ void add_flags(CLI::App* cmd, RunFlags& f) {
       o[field.flag] = add_value(cmd, name, flag_help(field));
     o[field.flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
-  for (const char* name : {"config", "out", "threads", "pmf", "halfwidth", "precision-metric",
-                           "max-samples", "target-confidence"})
+  for (const char* name :
+       {"config", "out", "threads", "pmf", "halfwidth", "precision-metric", "max-samples",
+        "target-confidence", "at-most", "at-least", "search", "search-values", "search-want"})
     o[name]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->allow_extras();  // reject_extras names what is left over
 }
@@ -362,9 +382,15 @@ void validate_with_origins(Experiment& e, const std::string& where, const std::s
 std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
   const std::string* h = f.value("halfwidth");
   if (!h) {
-    for (const char* name : {"precision-metric", "max-samples", "target-confidence"})
+    if (const std::string* v = f.value("precision-metric"))
+      flag_error("precision-metric", *v,
+                 "it goes with --halfwidth H (a precision target); give --halfwidth");
+    if (f.given("at-most") || f.given("at-least")) return std::nullopt;  // threshold_flags
+    for (const char* name : {"max-samples", "target-confidence"})
       if (const std::string* v = f.value(name))
-        flag_error(name, *v, "it goes with --halfwidth H (a precision target); give --halfwidth");
+        flag_error(name, *v,
+                   "it goes with --halfwidth H, --at-most P0 or --at-least P0 (a target); give "
+                   "one of them");
     return std::nullopt;
   }
   PrecisionSpec p;
@@ -390,13 +416,50 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
   return p;
 }
 
-//! Samples each D0 block by block, in index order, until its precision target is met
-//! (precision_target.h): every open D0 takes the same block in a round, so the n each stops at
-//! depends only on the seed and the experiment, never on --threads.
-std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
-                                         const RunControl& control,
-                                         std::vector<PrecisionPoint>& points,
-                                         std::vector<std::vector<BlockSums>>& blocks) {
+//! The threshold target of --at-most / --at-least and its companions, or nullopt without either.
+std::optional<ThresholdSpec> threshold_flags(const RunFlags& f) {
+  const std::string* most = f.value("at-most");
+  const std::string* least = f.value("at-least");
+  if (!most && !least) return std::nullopt;
+  const char* name = most ? "at-most" : "at-least";
+  const std::string& text = most ? *most : *least;
+  if (most && least)
+    flag_error("at-least", *least,
+               "--at-most and --at-least both given: a threshold target tests one claim");
+  if (const std::string* h = f.value("halfwidth"))
+    flag_error("halfwidth", *h,
+               fmt::format("--halfwidth and --{} both given: a D0 stops either when its interval "
+                           "is narrow enough or when it excludes P0; choose one",
+                           name));
+  if (f.given("samples"))
+    flag_error("samples", *f.value("samples"),
+               fmt::format("--samples and --{} both set n: with a threshold target n is chosen "
+                           "per D0; cap it with --max-samples",
+                           name));
+  ThresholdSpec t;
+  t.side = most ? ThresholdSide::at_most : ThresholdSide::at_least;
+  t.p0 = parse_number_flag(name, text);
+  if (const std::string* c = f.value("target-confidence"))
+    t.confidence = parse_number_flag("target-confidence", *c);
+  if (const std::string* n = f.value("max-samples"))
+    t.max_samples = parse_integer_flag("max-samples", *n, 1, kMaxSamples);
+  if (!(t.p0 > 0 && t.p0 < 1)) flag_error(name, text, "a threshold of P in (0, 1)");
+  if (!(t.confidence > 0 && t.confidence < 1))
+    flag_error("target-confidence", *f.value("target-confidence"), "a confidence in (0, 1)");
+  return t;
+}
+
+//! How many samples point p wants after `done`, given its blocks so far (a sample policy).
+using WantedSamples =
+    std::function<std::int64_t(std::size_t, std::int64_t, const std::vector<BlockSums>&)>;
+
+//! Samples each D0 block by block, in index order, until `wanted` closes it (a precision or a
+//! threshold target): every open D0 takes the same block in a round, so the n each stops at
+//! depends only on the seed and the experiment, never on --threads. `blocks` gets each D0's
+//! block sums.
+std::vector<Tally> simulate_in_blocks(const Experiment& e, const WantedSamples& wanted,
+                                      const RunControl& control,
+                                      std::vector<std::vector<BlockSums>>& blocks) {
   const std::size_t m = e.D0_mps2.size();
   std::vector<Tally> tallies(m, Tally(e.scenario.followers));
   blocks.assign(m, {});
@@ -408,7 +471,7 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
     std::int64_t want = done;
     for (std::size_t p = 0; p < m; ++p) {
       if (!open[p]) continue;
-      const std::int64_t w = precision_samples_wanted(target, e, e.D0_mps2[p], done, blocks[p]);
+      const std::int64_t w = wanted(p, done, blocks[p]);
       if (w <= done) {
         open[p] = false;
         continue;
@@ -426,10 +489,76 @@ std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpe
     }
     done = want;
   }
+  return tallies;
+}
+
+//! simulate_in_blocks under a precision target, with each D0's final sequence in `points`.
+std::vector<Tally> simulate_to_precision(const Experiment& e, const PrecisionSpec& target,
+                                         const RunControl& control,
+                                         std::vector<PrecisionPoint>& points,
+                                         std::vector<std::vector<BlockSums>>& blocks) {
+  const std::vector<Tally> tallies = simulate_in_blocks(
+      e,
+      [&](std::size_t p, std::int64_t done, const std::vector<BlockSums>& b) {
+        return precision_samples_wanted(target, e, e.D0_mps2[p], done, b);
+      },
+      control, blocks);
   points.clear();
-  for (std::size_t p = 0; p < m; ++p)
+  for (std::size_t p = 0; p < e.D0_mps2.size(); ++p)
     points.push_back(precision_point(target, e, e.D0_mps2[p], blocks[p]));
   return tallies;
+}
+
+//! simulate_in_blocks under a threshold target, with each D0's verdict in `points`.
+std::vector<Tally> simulate_to_threshold(const Experiment& e, const ThresholdSpec& target,
+                                         const RunControl& control,
+                                         std::vector<ThresholdPoint>& points,
+                                         std::vector<std::vector<BlockSums>>& blocks) {
+  const std::vector<Tally> tallies = simulate_in_blocks(
+      e,
+      [&](std::size_t, std::int64_t done, const std::vector<BlockSums>& b) {
+        return threshold_samples_wanted(target, done, b);
+      },
+      control, blocks);
+  points.clear();
+  for (const std::vector<BlockSums>& b : blocks) points.push_back(threshold_point(target, b));
+  return tallies;
+}
+
+//! Prints each D0's threshold verdict; returns the result file's "threshold".
+nlohmann::json report_threshold(const Experiment& e, const ThresholdSpec& target,
+                                const std::vector<ThresholdPoint>& points) {
+  nlohmann::json out = threshold_to_json(target);
+  out["points"] = nlohmann::json::array();
+  std::int64_t used = 0;
+  const char* claim = target.side == ThresholdSide::at_most ? "<=" : ">=";
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const ThresholdPoint& tp = points[p];
+    used += tp.samples;
+    std::cout << fmt::format(
+        "# D0 = {:g}: n = {} ({}), P confidence sequence [{:.6g}, {:.6g}]: {} {:g}, so P {} {:g} "
+        "is {}\n",
+        e.D0_mps2[p], tp.samples, tp.stopped_by(), tp.cs.lo, tp.cs.hi,
+        threshold_verdict_name(tp.verdict), target.p0, claim, target.p0,
+        tp.met(target)                              ? "met"
+        : tp.verdict == ThresholdVerdict::undecided ? "undecided"
+                                                    : "not met");
+    out["points"].push_back({{"D0", e.D0_mps2[p]},
+                             {"n", tp.samples},
+                             {"collided", tp.collided},
+                             {"cs", {tp.cs.lo, tp.cs.hi}},
+                             {"verdict", threshold_verdict_name(tp.verdict)},
+                             {"met", tp.met(target)},
+                             {"stopped_by", tp.stopped_by()}});
+  }
+  out["samples_used"] = used;
+  std::cout << std::flush;
+  spdlog::get(kLoggerName)
+      ->info(
+          "threshold target: {} samples in all over {} D0 value(s); each verdict is wrong with "
+          "probability at most {:g}",
+          used, points.size(), 1 - target.confidence);
+  return out;
 }
 
 //! The run's table as text. `target`: n was chosen per D0 (the header says so and the cap, rather
@@ -480,6 +609,132 @@ std::string table_text(const Experiment& e, const std::vector<Tally>& tallies,
   return out;
 }
 
+//! A design search's flags: the field, the grid and which end, or nullopt without --search.
+struct SearchFlags {
+  const FieldSpec* field = nullptr;
+  std::vector<double> grid;
+  SearchWant want = SearchWant::smallest;
+};
+
+std::optional<SearchFlags> search_flags(const RunFlags& f, bool have_threshold) {
+  const std::string* name = f.value("search");
+  if (!name) {
+    for (const char* k : {"search-values", "search-want"})
+      if (const std::string* v = f.value(k))
+        flag_error(k, *v, "it goes with --search FIELD (a design search); give --search");
+    return std::nullopt;
+  }
+  SearchFlags s;
+  s.field = find_field(*name);
+  if (!s.field || s.field->kind != FieldKind::number)
+    flag_error("search", *name, "a numeric field of the experiment (e.g. d, hw, ka, beacon_hz)");
+  if (!have_threshold)
+    flag_error("search", *name, "a search needs a threshold target: give --at-most or --at-least");
+  const std::string* values = f.value("search-values");
+  if (!values) flag_error("search", *name, "a search needs its grid: give --search-values");
+  std::string item;
+  for (std::size_t i = 0; i <= values->size(); ++i) {
+    if (i == values->size() || (*values)[i] == ',') {
+      s.grid.push_back(parse_number_flag("search-values", item));
+      item.clear();
+    } else {
+      item += (*values)[i];
+    }
+  }
+  for (std::size_t i = 1; i < s.grid.size(); ++i)
+    if (!(s.grid[i - 1] < s.grid[i]))
+      flag_error("search-values", *values, "strictly increasing values");
+  if (const std::string* w = f.value("search-want"))
+    s.want = static_cast<SearchWant>(parse_choice_flag("search-want", *w, {"smallest", "largest"}));
+  return s;
+}
+
+//! Runs the search at every D0 of `e` (one D0 at a time, the same seed: common random numbers),
+//! prints each answer with its bracket and probes, and returns the result file's "search" and
+//! the probes' table.
+nlohmann::json run_search(const Experiment& e, const SearchFlags& s, const ThresholdSpec& target,
+                          const RunControl& control, CsvTable& probes_csv) {
+  nlohmann::json out = {{"field", s.field->key},
+                        {"grid", s.grid},
+                        {"want", search_want_name(s.want)},
+                        {"threshold", threshold_to_json(target)},
+                        {"max_probes", search_max_probes(s.grid.size())},
+                        {"probe_confidence", probe_target(target, s.grid.size()).confidence},
+                        {"points", nlohmann::json::array()}};
+  const char* claim = target.side == ThresholdSide::at_most ? "<=" : ">=";
+  std::cout << fmt::format(
+      "# search: the {} {} on [{}] with P {} {:g} at {:g}; at most {} probes per D0, each at "
+      "confidence {:.6g} (alpha split evenly), on the same samples (seed {})\n",
+      search_want_name(s.want), s.field->key, fmt::join(s.grid, ", "), claim, target.p0,
+      target.confidence, search_max_probes(s.grid.size()),
+      probe_target(target, s.grid.size()).confidence, e.seed);
+  std::int64_t used = 0;
+  for (const double D0 : e.D0_mps2) {
+    const auto probe = [&](std::size_t i, const ThresholdSpec& t) {
+      Experiment one = e;
+      one.D0_mps2 = {D0};
+      s.field->set(one, s.grid[i]);
+      validate(one, fmt::format("--search {} = {:g}", s.field->key, s.grid[i]));
+      std::vector<ThresholdPoint> points;
+      std::vector<std::vector<BlockSums>> blocks;
+      simulate_to_threshold(one, t, control, points, blocks);
+      return points.at(0);
+    };
+    const SearchResult r = bisect_grid(s.grid, s.want, target, probe);
+    const auto value = [&](const std::optional<std::size_t>& i) {
+      return i ? nlohmann::json(s.grid[*i]) : nlohmann::json(nullptr);
+    };
+    const auto text = [&](const std::optional<std::size_t>& i) {
+      return i ? fmt::format("{:g}", s.grid[*i]) : std::string("none");
+    };
+    std::cout << fmt::format("# D0 = {:g}: {} = {} (bracket: last failing {}, first passing {})\n",
+                             D0, s.field->key, r.answer ? text(r.answer) : "none in the grid",
+                             text(r.last_failing), text(r.first_passing));
+    nlohmann::json probes = nlohmann::json::array();
+    for (std::size_t k = 0; k < r.probes.size(); ++k) {
+      const SearchProbe& p = r.probes[k];
+      used += p.point.samples;
+      std::cout << fmt::format("#   probe {}: {} = {:g}: {} at n = {}, sequence [{:.6g}, {:.6g}]\n",
+                               k + 1, s.field->key, p.value,
+                               threshold_verdict_name(p.point.verdict), p.point.samples,
+                               p.point.cs.lo, p.point.cs.hi);
+      probes.push_back({{"value", p.value},
+                        {"verdict", threshold_verdict_name(p.point.verdict)},
+                        {"met", p.met},
+                        {"n", p.point.samples},
+                        {"cs", {p.point.cs.lo, p.point.cs.hi}}});
+      probes_csv.add_row({CsvTable::number(D0), std::to_string(k + 1), CsvTable::number(p.value),
+                          threshold_verdict_name(p.point.verdict), p.met ? "true" : "false",
+                          std::to_string(p.point.samples), CsvTable::number(p.point.cs.lo),
+                          CsvTable::number(p.point.cs.hi),
+                          r.answer ? CsvTable::number(s.grid[*r.answer]) : ""});
+    }
+    nlohmann::json contradictions = nlohmann::json::array();
+    for (const auto& [i, j] : r.contradictions) {
+      contradictions.push_back({r.probes[i].value, r.probes[j].value});
+      spdlog::get(kLoggerName)
+          ->warn(
+              "search at D0 = {:g}: probes at {} = {:g} and {:g} contradict the monotone claim "
+              "(sequences [{:.6g}, {:.6g}] and [{:.6g}, {:.6g}]): the answer assumes it",
+              D0, s.field->key, r.probes[i].value, r.probes[j].value, r.probes[i].point.cs.lo,
+              r.probes[i].point.cs.hi, r.probes[j].point.cs.lo, r.probes[j].point.cs.hi);
+    }
+    out["points"].push_back({{"D0", D0},
+                             {"answer", value(r.answer)},
+                             {"last_failing", value(r.last_failing)},
+                             {"first_passing", value(r.first_passing)},
+                             {"probes", probes},
+                             {"contradictions", contradictions}});
+  }
+  out["samples_used"] = used;
+  spdlog::get(kLoggerName)
+      ->info(
+          "search: {} samples in all over {} D0 value(s); with probability at least {:g} no "
+          "probe's verdict is wrong",
+          used, e.D0_mps2.size(), target.confidence);
+  return out;
+}
+
 int run(const RunFlags& f) {
   reject_extras(*f.cmd);
   auto log = spdlog::get(kLoggerName);
@@ -495,8 +750,11 @@ int run(const RunFlags& f) {
   std::string where, config_text, pmf_text;
   Origins origins;
   const std::optional<PrecisionSpec> target = precision_flags(f);
+  const std::optional<ThresholdSpec> threshold = threshold_flags(f);
   Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
   if (target) e.samples = target->max_samples;  // n is at most the cap
+  if (threshold) e.samples = threshold->max_samples;
+  const std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
   validate_with_origins(e, where, config_text, origins, pmf_text);
   if (dump) {
     std::cout << experiment_json_with_docs(e).dump(2) << '\n';
@@ -524,17 +782,41 @@ int run(const RunFlags& f) {
   control.threads = threads;
   control.cancel = &interrupt_flag();
   control.on_samples_done = [&progress](std::int64_t n) { progress.add(n); };
+  if (search) {
+    CsvTable probes(
+        {"D0", "probe", search->field->key, "verdict", "met", "n", "cs_lo", "cs_hi", "answer"});
+    nlohmann::json doc = {{"search", run_search(e, *search, *threshold, control, probes)}};
+    progress.finish();
+    finish_run(info);
+    doc["experiment"] = experiment_to_json(e);
+    doc["provenance"] = provenance_to_json(info);
+    if (files) {
+      write_file_atomically(files->json, doc.dump(2) + "\n");
+      write_file_atomically(files->csv, probes.to_string());
+      log->info("wrote {} and {}", files->json, files->csv);
+    }
+    return 0;
+  }
   std::vector<PrecisionPoint> points;
+  std::vector<ThresholdPoint> threshold_points;
   std::vector<std::vector<BlockSums>> blocks;
   const std::vector<Tally> tallies =
-      target ? simulate_to_precision(e, *target, control, points, blocks) : simulate(e, control);
+      target      ? simulate_to_precision(e, *target, control, points, blocks)
+      : threshold ? simulate_to_threshold(e, *threshold, control, threshold_points, blocks)
+                  : simulate(e, control);
   progress.finish();
   finish_run(info);
 
-  std::cout << table_text(e, tallies, target, blocks) << std::flush;
+  // A threshold target's sequences are those of its view (threshold_table.h): P untuned.
+  const std::optional<PrecisionSpec> sequences =
+      target      ? target
+      : threshold ? std::optional<PrecisionSpec>(threshold_sequence_view(*threshold))
+                  : std::nullopt;
+  std::cout << table_text(e, tallies, sequences, blocks) << std::flush;
   nlohmann::json precision = nullptr;
-  const CsvTable csv = target ? precision_experiment_table(*target, e, tallies, blocks)
-                              : experiment_table(e, tallies);
+  const CsvTable csv = target      ? precision_experiment_table(*target, e, tallies, blocks)
+                       : threshold ? threshold_experiment_table(*threshold, e, tallies, blocks)
+                                   : experiment_table(e, tallies);
   if (target) {
     precision = precision_to_json(*target);
     precision["points"] = nlohmann::json::array();
@@ -560,10 +842,13 @@ int run(const RunFlags& f) {
     std::cout << std::flush;
     log->info("precision target: {} samples in all over {} D0 value(s)", used, points.size());
   }
+  nlohmann::json threshold_json = nullptr;
+  if (threshold) threshold_json = report_threshold(e, *threshold, threshold_points);
   if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);
     if (target) doc["precision"] = precision;
+    if (threshold) doc["threshold"] = threshold_json;
     write_file_atomically(files->json, doc.dump(2) + "\n");
     write_file_atomically(files->csv, csv.to_string());
     log->info("wrote {} and {}", files->json, files->csv);

@@ -16,6 +16,7 @@
 #include "sweep/precision_target.h"
 #include "sweep/regular_file.h"
 #include "sweep/sweep_log.h"
+#include "sweep/threshold_table.h"
 
 namespace platoon {
 
@@ -36,6 +37,7 @@ int sweep_link_columns(const SweepPlan& plan) {
 }
 
 ColumnDoc sweep_column_doc(const std::string& column, bool precision_target) {
+  if (std::optional<ColumnDoc> d = threshold_column_doc(column)) return *d;
   const auto doc = [&](std::string unit, std::string text) {
     return ColumnDoc{column, std::move(unit), std::move(text)};
   };
@@ -64,14 +66,20 @@ CsvTable sweep_table(const SweepPlan& plan, const std::vector<JobRecord>& record
   std::vector<std::string> columns = sweep_table_columns(links);
   if (plan.spec.precision)
     for (auto& c : precision_table_columns()) columns.push_back(c);
+  if (plan.spec.threshold)
+    for (auto& c : threshold_table_columns()) columns.push_back(c);
   CsvTable table(columns);
   const std::size_t experiment_columns = experiment_table_columns(links).size();
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
     const auto& target = plan.spec.precision;
+    const auto& threshold = plan.spec.threshold;
     const CsvTable part = target ? precision_experiment_table(*target, job.experiment, rec.tallies,
                                                               rec.block_sums, links)
-                                 : experiment_table(job.experiment, rec.tallies, links);
+                          : threshold
+                              ? threshold_experiment_table(*threshold, job.experiment, rec.tallies,
+                                                           rec.block_sums, links)
+                              : experiment_table(job.experiment, rec.tallies, links);
     const JobStability& st = rec.stability;
     for (const auto& cells : part.rows()) {
       // The experiment's columns, the stability columns, then a target's columns.
@@ -129,6 +137,8 @@ nlohmann::json table_provenance_json(const SweepPlan& plan, const AggregateOptio
   p["sweep_file"] = options.sweep_file.string();
   if (plan.spec.precision) {  // n is chosen per row (the table's samples); this is only the cap
     p["precision"] = precision_to_json(*plan.spec.precision);
+  } else if (plan.spec.threshold) {  // likewise: the table's samples are the n each row used
+    p["threshold"] = threshold_to_json(*plan.spec.threshold);
   } else {
     p["samples"] = plan.spec.base.value("samples", std::int64_t{0});
   }
@@ -257,7 +267,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   write_file_atomically(out.table_csv.string(), table.to_string());
   std::vector<ColumnDoc> docs;
   for (const auto& c : table.columns())
-    docs.push_back(sweep_column_doc(c, plan.spec.precision.has_value()));
+    docs.push_back(
+        sweep_column_doc(c, plan.spec.precision.has_value() || plan.spec.threshold.has_value()));
   write_file_atomically(
       out.table_dictionary.string(),
       column_dictionary_json("table.csv", kTableProvenanceFile, docs, dropped).dump(1) + "\n");
@@ -305,6 +316,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   }
   nlohmann::json precision = nullptr;
   if (plan.spec.precision) precision = precision_summary(plan, records);
+  nlohmann::json threshold = nullptr;
+  if (plan.spec.threshold) threshold = threshold_summary(plan, records);
 
   nlohmann::json jobs = nlohmann::json::array();
   for (const auto& rec : records) {
@@ -335,24 +348,26 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   }
   nlohmann::json figures = nlohmann::json::array();
   for (const FigureSpec& f : plan.spec.figures) figures.push_back(figure_to_json(f));
-  const nlohmann::json summary = {{"schema_version", kSchemaVersion},
-                                  {"model_version", kModelVersion},
-                                  {"provenance", provenance_to_json(info)},
-                                  {"sweep_file", options.sweep_file.string()},
-                                  {"name", plan.spec.name},
-                                  {"description", plan.spec.description},
-                                  {"outputs", plan.spec.outputs},
-                                  {"varying_fields", plan.spec.varying_fields()},
-                                  {"sweep", plan.spec.source},
-                                  {"complete", records.size() == plan.jobs.size()},
-                                  {"block_samples", kBlockSamples},
-                                  {"jobs", jobs},
-                                  {"failed", failed},
-                                  {"tables", tables},
-                                  {"figures", figures},
-                                  {"figure_fields", figure_fields(plan)},
-                                  {"contrasts", contrasts},
-                                  {"precision", precision}};
+  nlohmann::json summary = {{"schema_version", kSchemaVersion},
+                            {"model_version", kModelVersion},
+                            {"provenance", provenance_to_json(info)},
+                            {"sweep_file", options.sweep_file.string()},
+                            {"name", plan.spec.name},
+                            {"description", plan.spec.description},
+                            {"outputs", plan.spec.outputs},
+                            {"varying_fields", plan.spec.varying_fields()},
+                            {"sweep", plan.spec.source},
+                            {"complete", records.size() == plan.jobs.size()},
+                            {"block_samples", kBlockSamples},
+                            {"jobs", jobs},
+                            {"failed", failed},
+                            {"tables", tables},
+                            {"figures", figures},
+                            {"figure_fields", figure_fields(plan)},
+                            {"contrasts", contrasts},
+                            {"precision", precision}};
+  if (plan.spec.threshold)
+    summary["threshold"] = threshold;  // absent otherwise: summaries unchanged
   out.summary_json = dir / "summary.json";
   write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
   return out;
