@@ -28,7 +28,6 @@ void install_interrupt_handlers() {
 }
 
 const std::atomic<bool>& interrupt_flag() { return g_flag; }
-int interrupt_signal() { return static_cast<int>(g_signal); }
 int interrupted_exit_status() { return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT); }
 
 }  // namespace platoon::cli

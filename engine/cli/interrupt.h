@@ -9,8 +9,6 @@ namespace platoon::cli {
 void install_interrupt_handlers();
 //! The flag to hand to RunControl::cancel.
 const std::atomic<bool>& interrupt_flag();
-//! The signal that set the flag, or 0.
-int interrupt_signal();
 //! Exit status for an interrupted run: 128 + signal (130 for SIGINT, 143 for SIGTERM).
 int interrupted_exit_status();
 

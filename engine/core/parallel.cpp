@@ -18,14 +18,6 @@ int hardware_threads() {
 #endif
 }
 
-int thread_index() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-
 void parallel_for(std::int64_t n, int threads, const std::function<void(std::int64_t)>& body,
                   const std::atomic<bool>* cancel) {
   if (n <= 0) return;

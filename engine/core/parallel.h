@@ -16,7 +16,4 @@ int hardware_threads();
 void parallel_for(std::int64_t n, int threads, const std::function<void(std::int64_t)>& body,
                   const std::atomic<bool>* cancel = nullptr);
 
-//! The calling thread's index inside parallel_for (0 outside it).
-int thread_index();
-
 }  // namespace platoon

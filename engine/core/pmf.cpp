@@ -7,15 +7,6 @@
 
 namespace platoon {
 
-const char* shape_name(PmfSpec::Shape shape) {
-  switch (shape) {
-    case PmfSpec::Shape::table: return "table";
-    case PmfSpec::Shape::normal: return "normal";
-    case PmfSpec::Shape::uniform: return "uniform";
-  }
-  return "?";
-}
-
 namespace {
 
 std::vector<double> even_grid(const PmfSpec& spec) {

@@ -23,8 +23,6 @@ struct PmfSpec {
   double sigma_mps2 = 1.2;
 };
 
-//! Name of a shape as written in inputs and results ("table", "normal", "uniform").
-const char* shape_name(PmfSpec::Shape shape);
 
 //! A validated pmf ready for sampling: values ascending is not required, order is the table's.
 class Pmf {

@@ -427,6 +427,9 @@ void mark_unused_fields(std::vector<FieldSpec>& fields) {
     if (!rule) continue;
     if (!value) {
       const json def = f.get(defaults);
+      // A field with no default value (the channel in seconds, comms.mean_loss and comms.burst)
+      // is resolved into the per-message fields before any job id: it has no canonical value.
+      if (def.is_null()) continue;
       value = [def](const Experiment&) { return def; };
     }
     f.unused_as = [rule, value](const Experiment& e) -> std::optional<json> {

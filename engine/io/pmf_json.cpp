@@ -13,10 +13,4 @@ PmfSpec pmf_from_json(const nlohmann::json& j, const std::string& where, const s
   return e.scenario.decel;
 }
 
-nlohmann::json pmf_to_json(const PmfSpec& p) {
-  Experiment e;
-  e.scenario.decel = p;
-  return experiment_to_json(e).at("pmf");
-}
-
 }  // namespace platoon

@@ -17,7 +17,5 @@ namespace platoon {
 //! "table") is an error.
 PmfSpec pmf_from_json(const nlohmann::json& j, const std::string& where,
                       const std::string& path = "pmf", const PmfSpec& base = {});
-//! The canonical JSON of a pmf: its shape and exactly the fields that shape uses.
-nlohmann::json pmf_to_json(const PmfSpec& p);
 
 }  // namespace platoon

@@ -50,6 +50,5 @@ struct CommsSpec {
 
 const char* loss_model_name(LossModel m);
 const char* on_loss_name(OnLoss o);
-const char* compensation_name(Compensation c);
 
 }  // namespace platoon

@@ -55,8 +55,6 @@ const char* loss_model_name(LossModel m) {
   return "?";
 }
 const char* on_loss_name(OnLoss o) { return o == OnLoss::hold ? "hold" : "degrade"; }
-const char* compensation_name(Compensation c) { return c == Compensation::none ? "none" : "kinematic"; }
-const char* lag_model_name(LagModel m) { return m == LagModel::fixed ? "fixed" : "uniform"; }
 const char* connectivity_name(Connectivity c) {
   switch (c) {
     case Connectivity::all: return "all";
@@ -64,9 +62,6 @@ const char* connectivity_name(Connectivity c) {
     case Connectivity::penetration: return "penetration";
   }
   return "?";
-}
-const char* precision_name(Precision p) {
-  return p == Precision::double_precision ? "double" : "single";
 }
 
 std::vector<double> paper_D0_values() {

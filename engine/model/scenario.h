@@ -82,7 +82,6 @@ struct Experiment {
 
 const char* coordination_name(Coordination c);
 const char* integrator_name(Integrator i);
-const char* precision_name(Precision p);
 //! One line naming the semantics, e.g. "paper" or "exact+followers_stop_at_rest+leader_lag".
 std::string semantics_name(const ModelOptions& o);
 

@@ -33,7 +33,6 @@ struct VehicleSpec {
   bool operator==(const VehicleSpec&) const = default;
 };
 
-const char* lag_model_name(LagModel m);
 const char* connectivity_name(Connectivity c);
 
 }  // namespace platoon

@@ -24,12 +24,6 @@ std::string kind_of(mode_t m) {
 
 }  // namespace
 
-std::string file_kind(const std::filesystem::path& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return errno == ENOENT ? "missing" : std::strerror(errno);
-  return kind_of(st.st_mode);
-}
-
 std::optional<std::string> read_regular_file(const std::filesystem::path& path,
                                              std::size_t max_bytes, std::string* why) {
   const auto fail = [&](std::string reason) -> std::optional<std::string> {

@@ -10,10 +10,6 @@
 
 namespace platoon {
 
-//! What a path is, for messages: "a regular file", "a folder", "a FIFO", "a character device",
-//! "a block device", "a socket", "missing" (links followed).
-std::string file_kind(const std::filesystem::path& path);
-
 //! The content of `path` when it is a regular file (after links) of at most `max_bytes`; nullopt
 //! otherwise, with the reason in `why` ("missing" when it does not exist, so callers can tell an
 //! absent file from a bad one).

@@ -9,11 +9,12 @@ another one are output, JSON or layout, and are not read; inline `code` is not r
 line ending in a backslash continues on the next. Comments (# ...) are dropped. Each block's
 lines run in order, in one temporary folder per block (so `platoon run --dump-default > my.json`
 feeds the next line), through bash, the folder laid out as a checkout: `platoon` (on PATH) and
-`build/platoon` the build's binary, sweeps/ the checkout's sweep files, an empty results/. What happens to a line, by its first word:
+`build/platoon` the build's binary, sweeps/ and scripts/ the checkout's, an empty results/. What happens to a line, by its first word:
 
   run      platoon, build/platoon, mkdir, for ... platoon ...: run, and must exit 0. A small n
            where the line allows it: --samples N becomes --samples 200; `platoon run` without
-           --samples gets --samples 200; --halfwidth gets --max-samples 1000 (a cap)
+           --samples gets --samples 200; a line with a target (--halfwidth, --at-most,
+           --at-least) gets --max-samples 1000 (a cap) instead
   checked  lines that cannot run in a test (they build the project, run the paper's full sweeps,
            need MPI, Slurm, a container engine or a network): what they name must exist:
              make TARGET [SWEEP=name]   the Makefile has TARGET; sweeps/<name>.json exists
@@ -96,8 +97,10 @@ def small_n(cmd):
             words[i + 1] = SMALL_N
     cmd = " ".join(words)
     m = re.search(r"\b(build/)?platoon run\b", cmd)
-    if m and "--halfwidth" in cmd and "--max-samples" not in cmd:
-        cmd += " --max-samples " + CAP_N
+    target = re.search(r"--(halfwidth|at-most|at-least)\b", cmd)  # n is chosen per D0
+    if m and target:
+        if "--max-samples" not in cmd:
+            cmd += " --max-samples " + CAP_N
     elif m and "--samples" not in cmd and not re.search(r"--dump-default|--list-fields", cmd):
         cmd = cmd.replace(m.group(0), m.group(0) + " --samples " + SMALL_N, 1)
     return cmd
@@ -172,6 +175,7 @@ class Checker:
         os.symlink(self.binary, os.path.join(work, "build", "platoon"))
         os.symlink(self.binary, os.path.join(work, "bin", "platoon"))
         os.symlink(os.path.join(self.source, "sweeps"), os.path.join(work, "sweeps"))
+        os.symlink(os.path.join(self.source, "scripts"), os.path.join(work, "scripts"))
         os.makedirs(os.path.join(work, "results"))  # a clone has results/ (published/ in it)
         env = {"PATH": os.path.join(work, "bin") + ":/usr/bin:/bin", "HOME": work,
                "MPLCONFIGDIR": os.path.join(work, "mpl"), "OMP_NUM_THREADS": "2"}
