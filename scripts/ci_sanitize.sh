@@ -13,13 +13,16 @@ BUILD=${BUILD:-build-asan}
 JOBS=${JOBS:-2}
 # Left out under the sanitizers (both run in the normal build of `make test`):
 #  - the flat-memory case: ASan's quarantine and shadow memory make RSS meaningless;
+#  - the out-of-memory case: it limits the address space (ulimit -v 150000), and ASan reserves
+#    terabytes of it for its shadow at start, so the binary cannot even start (the case runs in
+#    CI's Release test stage);
 #  - the kernel-vs-reference comparison in every mode and ISA: ~180 s under ASan on 2 cores, the
 #    long pole of the run; the kernels still run under ASan in the invariance, regression, sweep
 #    and fault tests. The informed path's twin of it (every loss, latency, noise and lag mode,
 #    r = 1..4 against the scalar reference, 21 s in Release) is left out for the same reason;
 #    the informed kernel still runs under ASan in its hand cases and the simulate tests.
 #    Run them with SANITIZE_EXCLUDE=faults/many_jobs_flat_memory.
-SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|kernel/kernel matches the reference sample by sample|kernel/informed kernel matches the reference sample by sample}
+SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|faults/out_of_memory|kernel/kernel matches the reference sample by sample|kernel/informed kernel matches the reference sample by sample}
 
 start=$(date +%s)
 reports="$root/$BUILD/sanitizer-reports"

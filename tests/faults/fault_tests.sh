@@ -655,7 +655,9 @@ huge_platoon)
 
 out_of_memory)
   # Memory that runs out is named, not a bare std::bad_alloc: an address-space limit far below
-  # what a platoon of 100000 followers needs.
+  # what a platoon of 100000 followers needs. Under AddressSanitizer (its shadow reserves far
+  # more address space than any such limit) the binary could not start: skipped there.
+  if ldd "$BIN" 2>/dev/null | grep -q libasan; then skip "an ASan build cannot run under ulimit -v"; fi
   ( ulimit -v 150000; "$BIN" run --followers 100000 --T 5 --samples 100000 --D0 6.25 --threads 1 \
       >oom.log 2>&1 )
   rc=$?
