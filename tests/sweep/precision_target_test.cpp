@@ -14,6 +14,7 @@
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
+#include "sweep_run_util.h"
 #include "sweep_test_util.h"
 
 using namespace platoon;
@@ -34,10 +35,7 @@ json precision_sweep(double halfwidth, const std::string& metric = "p_collision"
 }
 
 SweepRunSummary run(const SweepPlan& plan, const fs::path& results, int threads) {
-  SweepRunOptions o;
-  o.results_dir = results;
-  o.threads = threads;
-  return run_sweep(plan, o);
+  return sweep_test::run_on_threads(plan, results, threads);
 }
 
 }  // namespace

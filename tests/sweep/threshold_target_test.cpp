@@ -16,6 +16,7 @@
 #include "sweep/sweep_runner.h"
 #include "sweep/sweep_spec.h"
 #include "sweep/threshold_table.h"
+#include "sweep_run_util.h"
 #include "sweep_test_util.h"
 
 using namespace platoon;
@@ -35,10 +36,7 @@ json threshold_sweep(const char* side, double p0) {
 }
 
 SweepRunSummary run(const SweepPlan& plan, const fs::path& results, int threads) {
-  SweepRunOptions o;
-  o.results_dir = results;
-  o.threads = threads;
-  return run_sweep(plan, o);
+  return sweep_test::run_on_threads(plan, results, threads);
 }
 
 BlockSums block(std::int64_t samples, std::int64_t collided) {
