@@ -21,6 +21,7 @@
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
+#include "cli/search_sweep_run.h"
 #include "cli/sweep_figures.h"
 #include "cli/sweep_page.h"
 #include "io/atomic_file.h"
@@ -169,7 +170,14 @@ int run(const SweepFlags& f) {
 
   const SweepSpec spec = sweep_from_text(text, where);
   const SweepPlan plan = plan_sweep(spec, &interrupt_flag());
-  resolve_contrasts(plan);  // a contrast that selects no job, or two, fails before any work
+  resolve_contrasts(plan);       // a contrast that selects no job, or two, fails before any work
+  if (!spec.searches.empty()) {  // design searches: rounds of probes in this process
+    if (is_secondary_mpi_rank()) return 0;
+    CommandProgress progress(true);
+    return run_search_sweep_command({f.file, f.results, f.dry_run, f.force, f.no_figures,
+                                     shard.has_value(), threads, &progress},
+                                    plan);
+  }
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
     // A shard's dry run lists that shard's jobs (the ones it would compute), not the sweep's.

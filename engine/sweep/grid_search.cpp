@@ -2,12 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace platoon {
-
-const char* search_want_name(SearchWant w) {
-  return w == SearchWant::smallest ? "smallest" : "largest";
-}
 
 int search_max_probes(std::size_t grid_size) {
   int k = 0;
@@ -34,47 +31,69 @@ bool contradict(const SearchProbe& a, const SearchProbe& b, SearchWant want, Thr
 
 }  // namespace
 
+GridBisection::GridBisection(std::vector<double> grid, SearchWant want, const ThresholdSpec& target)
+    : grid_(std::move(grid)), want_(want), target_(target) {
+  if (grid_.empty()) throw std::invalid_argument("a search needs at least one grid value");
+  for (std::size_t i = 1; i < grid_.size(); ++i)
+    if (!(grid_[i - 1] < grid_[i]))
+      throw std::invalid_argument("a search grid must be strictly increasing");
+  r_.max_probes = search_max_probes(grid_.size());
+  probe_ = probe_target(target_, grid_.size());
+  r_.probe_confidence = probe_.confidence;
+  hi_ = next_ = static_cast<std::ptrdiff_t>(grid_.size() - 1);  // the favourable end first
+}
+
+std::size_t GridBisection::index_of(std::size_t rank) const {
+  return want_ == SearchWant::smallest ? rank : grid_.size() - 1 - rank;
+}
+
+std::size_t GridBisection::next() const {
+  if (done_) throw std::logic_error("GridBisection::next after the search is done");
+  return index_of(static_cast<std::size_t>(next_));
+}
+
+void GridBisection::record(const ThresholdPoint& point) {
+  SearchProbe p;
+  p.index = next();
+  p.value = grid_[p.index];
+  p.point = point;
+  p.met = point.met(probe_);
+  r_.probes.push_back(p);
+  const std::ptrdiff_t g = static_cast<std::ptrdiff_t>(grid_.size());
+  if (r_.probes.size() == 1 && !p.met) {
+    // Even the favourable end fails: no grid value is shown to meet the target.
+    r_.last_failing = index_of(static_cast<std::size_t>(g - 1));
+    done_ = true;
+  } else if (r_.probes.size() > 1) {
+    (p.met ? hi_ : lo_) = next_;
+  }
+  if (!done_ && hi_ - lo_ <= 1) {
+    r_.answer = r_.first_passing = index_of(static_cast<std::size_t>(hi_));
+    if (lo_ >= 0) r_.last_failing = index_of(static_cast<std::size_t>(lo_));
+    done_ = true;
+  }
+  if (!done_) {
+    next_ = lo_ + (hi_ - lo_) / 2;
+    return;
+  }
+  for (std::size_t i = 0; i < r_.probes.size(); ++i)
+    for (std::size_t j = 0; j < r_.probes.size(); ++j)
+      if (r_.probes[i].index < r_.probes[j].index &&
+          contradict(r_.probes[i], r_.probes[j], want_, target_.side))
+        r_.contradictions.emplace_back(i, j);
+}
+
+SearchResult GridBisection::result() const {
+  if (!done_) throw std::logic_error("GridBisection::result before the search is done");
+  return r_;
+}
+
 SearchResult bisect_grid(
     const std::vector<double>& grid, SearchWant want, const ThresholdSpec& target,
     const std::function<ThresholdPoint(std::size_t, const ThresholdSpec&)>& probe) {
-  if (grid.empty()) throw std::invalid_argument("a search needs at least one grid value");
-  for (std::size_t i = 1; i < grid.size(); ++i)
-    if (!(grid[i - 1] < grid[i]))
-      throw std::invalid_argument("a search grid must be strictly increasing");
-  SearchResult r;
-  const std::size_t g = grid.size();
-  r.max_probes = search_max_probes(g);
-  const ThresholdSpec t = probe_target(target, g);
-  r.probe_confidence = t.confidence;
-  // Work in "rank" k = 0 .. g - 1 from the unfavourable end: the claim holds for k >= answer.
-  const auto index_of = [&](std::size_t k) { return want == SearchWant::smallest ? k : g - 1 - k; };
-  const auto run = [&](std::size_t k) {
-    SearchProbe p;
-    p.index = index_of(k);
-    p.value = grid[p.index];
-    p.point = probe(p.index, t);
-    p.met = p.point.met(t);
-    r.probes.push_back(p);
-    return p.met;
-  };
-  // The favourable end first: if even it fails, no grid value is shown to meet the target.
-  if (!run(g - 1)) {
-    r.last_failing = index_of(g - 1);
-  } else {
-    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(g - 1);  // lo fails, hi passes
-    while (hi - lo > 1) {
-      const std::ptrdiff_t mid = lo + (hi - lo) / 2;
-      (run(static_cast<std::size_t>(mid)) ? hi : lo) = mid;
-    }
-    r.answer = r.first_passing = index_of(static_cast<std::size_t>(hi));
-    if (lo >= 0) r.last_failing = index_of(static_cast<std::size_t>(lo));
-  }
-  for (std::size_t i = 0; i < r.probes.size(); ++i)
-    for (std::size_t j = 0; j < r.probes.size(); ++j)
-      if (r.probes[i].index < r.probes[j].index &&
-          contradict(r.probes[i], r.probes[j], want, target.side))
-        r.contradictions.emplace_back(i, j);
-  return r;
+  GridBisection b(grid, want, target);
+  while (!b.done()) b.record(probe(b.next(), b.probe()));
+  return b.result();
 }
 
 }  // namespace platoon

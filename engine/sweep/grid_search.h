@@ -21,16 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "sweep/search_spec.h"
 #include "sweep/threshold_spec.h"
 #include "sweep/threshold_target.h"
 
 namespace platoon {
-
-//! Which end of the grid the search wants.
-enum class SearchWant { smallest, largest };
-
-//! "smallest" or "largest".
-const char* search_want_name(SearchWant w);
 
 //! One threshold test of the search.
 struct SearchProbe {
@@ -56,6 +51,36 @@ int search_max_probes(std::size_t grid_size);
 
 //! The threshold target each probe runs: `target` at confidence 1 - (1 - confidence) / K.
 ThresholdSpec probe_target(const ThresholdSpec& target, std::size_t grid_size);
+
+//! The bisection one probe at a time, for callers that run many searches side by side (a sweep's
+//! `search`, search_sweep.h, runs every combination's next probe in one round): next() names the
+//! grid index to probe, record() takes its point, until done(); then result() is what
+//! bisect_grid returns. The order of probes depends only on the verdicts recorded.
+class GridBisection {
+ public:
+  //! Throws std::invalid_argument for an empty or unsorted grid.
+  GridBisection(std::vector<double> grid, SearchWant want, const ThresholdSpec& target);
+  //! Whether the answer is known (no probe left).
+  bool done() const { return done_; }
+  //! The grid index of the next probe; only while !done().
+  std::size_t next() const;
+  //! The threshold test every probe runs (probe_target).
+  const ThresholdSpec& probe() const { return probe_; }
+  //! Records the point of the probe next() named.
+  void record(const ThresholdPoint& point);
+  //! The answer, bracket, probes and contradictions; only once done().
+  SearchResult result() const;
+
+ private:
+  std::size_t index_of(std::size_t rank) const;
+  std::vector<double> grid_;
+  SearchWant want_;
+  ThresholdSpec target_, probe_;
+  SearchResult r_;
+  bool done_ = false;
+  // Ranks from the unfavourable end: the claim holds for rank >= answer. lo_ fails, hi_ passes.
+  std::ptrdiff_t lo_ = -1, hi_ = 0, next_ = 0;
+};
 
 //! Bisection over `grid` (sorted increasing, at least one value): `probe(index, t)` runs the
 //! threshold test t at grid[index] and returns its point. For `smallest`, the claim is assumed

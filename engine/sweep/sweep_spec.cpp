@@ -20,8 +20,8 @@ namespace platoon {
 namespace {
 
 const std::vector<std::string> kSweepKeys = {
-    "name",    "description", "kind",    "base",      "axes",      "groups",   "outputs",
-    "samples", "seed",        "figures", "contrasts", "precision", "threshold"};
+    "name",    "description", "kind",    "base",      "axes",      "groups",    "outputs",
+    "samples", "seed",        "figures", "contrasts", "precision", "threshold", "search"};
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 100 || s[0] == '.' || s[0] == '-') return false;
@@ -118,6 +118,31 @@ std::string read_field_name(const JsonObjectReader& in, const std::string& key) 
   if (!v.is_string())
     in.type_error(key, v, "a field name (a string such as \"d\" or \"pmf.sigma\")");
   return v.get<std::string>();
+}
+
+//! The sweep's "search" (search_spec.h): each field a number of the base that no axis or group
+//! varies (`used`: (field, origin) of the axes and groups); what a search sweep cannot also do
+//! (a precision target, contrasts, derived outputs, figures of table.csv) is refused.
+void read_searches(const JsonObjectReader& in, SweepSpec& spec,
+                   const std::vector<std::pair<std::string, std::string>>& used) {
+  const std::string& where = spec.where;
+  for (const char* key : {"precision", "contrasts", "outputs", "figures"})
+    if (in.has(key))
+      throw FieldError(key, where,
+                       fmt::format("search and {} are both given: a search sweep writes its "
+                                   "answers (table.csv), its probes and its own figure; run {} "
+                                   "in a sweep of its own",
+                                   key, key));
+  spec.searches = searches_from_json(in.at("search"), where, spec.threshold);
+  for (const SearchSpec& s : spec.searches) {
+    check_search_field(s, spec.base, where);
+    for (const auto& [f, o] : used)
+      if (overlaps(f, s.field))
+        throw FieldError(s.origin + ".field", where,
+                         fmt::format("{}.field = \"{}\" is also varied by {} (\"{}\"): a search "
+                                     "chooses its field's value itself; drop it from the axes",
+                                     s.origin, text_excerpt(s.field), o, text_excerpt(f)));
+  }
 }
 
 }  // namespace
@@ -321,6 +346,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
     }
   }
   if (in.has("figures")) spec.figures = figures_from_json(in.at("figures"), spec);
+  if (in.has("search")) read_searches(in, spec, used);
   return spec;
 }
 

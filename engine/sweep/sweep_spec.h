@@ -30,6 +30,7 @@
 #include "sweep/contrast_spec.h"
 #include "sweep/figure_spec.h"
 #include "sweep/precision_spec.h"
+#include "sweep/search_spec.h"
 #include "sweep/threshold_spec.h"
 
 namespace platoon {
@@ -68,6 +69,9 @@ struct SweepSpec {
   //! "threshold": sample each (job, D0) until the sequence of P excludes p0 (threshold_target.h);
   //! the sweep's n is then threshold.max_samples, a cap. Not with "precision".
   std::optional<ThresholdSpec> threshold;
+  //! "search": design searches (search_spec.h), one answer per combination of the axes and D0
+  //! each (search_sweep.h); the jobs of the plan are then the combinations, not run themselves.
+  std::vector<SearchSpec> searches;
 
   //! Whether an output was asked for.
   bool wants(const std::string& output) const;

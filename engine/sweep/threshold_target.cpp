@@ -38,6 +38,18 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<Bl
   return threshold_point(target, collided, n);
 }
 
+ThresholdPoint threshold_stop(const ThresholdSpec& target, const std::vector<BlockSums>& blocks) {
+  std::int64_t n = 0, collided = 0;
+  std::vector<BlockSums> prefix;
+  for (const BlockSums& b : blocks) {
+    if (threshold_samples_wanted(target, n, prefix) <= n) break;
+    prefix.push_back(b);
+    n += b.samples;
+    collided += b.collided;
+  }
+  return threshold_point(target, collided, n);
+}
+
 std::int64_t threshold_samples_wanted(const ThresholdSpec& target, std::int64_t done,
                                       const std::vector<BlockSums>& blocks) {
   if (done >= target.max_samples) return done;

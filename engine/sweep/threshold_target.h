@@ -44,6 +44,12 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<Bl
 //! The test after `successes` in `n` samples (the same sequence, for callers without blocks).
 ThresholdPoint threshold_point(const ThresholdSpec& target, std::int64_t successes, std::int64_t n);
 
+//! The test of `target` where it stops on `blocks` (in sample order): at the first block boundary
+//! at which threshold_samples_wanted closes the point, or after every block when none does. Blocks
+//! beyond that point (taken for another target on the same samples, say) do not change it, so a
+//! point tested for two targets at once gives each the verdict it would get alone.
+ThresholdPoint threshold_stop(const ThresholdSpec& target, const std::vector<BlockSums>& blocks);
+
 //! The next n a target asks for after `done` samples of a point: `done` (close) once decided or
 //! capped, else the end of the next block, capped.
 std::int64_t threshold_samples_wanted(const ThresholdSpec& target, std::int64_t done,
