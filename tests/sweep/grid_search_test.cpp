@@ -10,6 +10,7 @@
 
 #include "stats/confidence_sequence.h"
 #include "stats/seeded_uniform.h"
+#include "sweep/cache_layout.h"
 
 using namespace platoon;
 
@@ -141,4 +142,81 @@ TEST_CASE("probes that contradict the monotone claim are reported", "[sweep][sea
   const SearchResult up = bisect_grid({1, 2, 3}, SearchWant::largest, t,
                                       [&](std::size_t i, auto&) { return i == 0 ? some : none; });
   CHECK(up.contradictions.size() == 1u);
+}
+
+TEST_CASE("the stepwise bisection runs the probes bisect_grid runs", "[sweep][search]") {
+  ThresholdSpec t;
+  t.p0 = 0.05;
+  t.max_samples = 5000;
+  const std::vector<double> grid = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  const auto P = [](double x) { return 0.3 / x; };  // P <= 0.05 from x = 6
+  const auto probe = [&](std::size_t i, const ThresholdSpec& pt) {
+    return bernoulli_probe(P(grid[i]), i, pt);
+  };
+  const SearchResult direct = bisect_grid(grid, SearchWant::smallest, t, probe);
+  GridBisection b(grid, SearchWant::smallest, t);
+  CHECK(b.probe().confidence == Approx(1 - 0.05 / 5));
+  std::vector<std::size_t> order;
+  while (!b.done()) {
+    order.push_back(b.next());
+    b.record(probe(b.next(), b.probe()));
+  }
+  const SearchResult r = b.result();
+  REQUIRE(order.size() == direct.probes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) CHECK(direct.probes[k].index == order[k]);
+  CHECK(r.answer == direct.answer);
+  CHECK(r.last_failing == direct.last_failing);
+  CHECK_THROWS_AS(b.next(), std::logic_error);
+  CHECK_THROWS_AS(GridBisection(grid, SearchWant::smallest, t).result(), std::logic_error);
+}
+
+TEST_CASE("a search's wrong verdicts stay below alpha over many seeds", "[sweep][search]") {
+  // The sweep path's probe rule exactly: blocks of 500 while threshold_samples_wanted asks for
+  // more, each probe read by threshold_stop, common random numbers within a seed (one stream per
+  // grid value). P falls along the grid through p0, several values close to it, so that probes
+  // are hard to decide. A run errs when any probe's verdict is wrong: met (below) where P > p0,
+  // above where P <= p0. The union bound says at most alpha of the runs err.
+  const std::vector<double> P = {0.09, 0.075, 0.065, 0.058, 0.05, 0.044, 0.038, 0.03, 0.02};
+  std::vector<double> grid;
+  for (std::size_t i = 0; i < P.size(); ++i) grid.push_back(static_cast<double>(i));
+  ThresholdSpec t;
+  t.p0 = 0.05;
+  t.confidence = 0.9;  // alpha = 0.1: errors, if the control failed, would show
+  t.max_samples = 5000;
+  const int runs = 1500;
+  int erred = 0, wrong_answer = 0, answered = 0;
+  for (int seed = 0; seed < runs; ++seed) {
+    GridBisection b(grid, SearchWant::smallest, t);
+    bool err = false;
+    while (!b.done()) {
+      const std::size_t i = b.next();
+      test::SeededUniform u(1'000'003ULL * static_cast<std::uint64_t>(seed) + i);
+      std::vector<BlockSums> blocks;
+      std::int64_t done = 0;
+      while (threshold_samples_wanted(b.probe(), done, blocks) > done) {
+        BlockSums s;
+        s.samples = 500;
+        s.collided = u.binomial(500, P[i]);
+        blocks.push_back(s);
+        done += 500;
+      }
+      const ThresholdPoint point = threshold_stop(b.probe(), blocks);
+      err |= (point.verdict == ThresholdVerdict::below && P[i] > t.p0) ||
+             (point.verdict == ThresholdVerdict::above && P[i] <= t.p0);
+      b.record(point);
+    }
+    const SearchResult r = b.result();
+    erred += err ? 1 : 0;
+    if (r.answer) {
+      ++answered;
+      wrong_answer += P[*r.answer] > t.p0 ? 1 : 0;
+    }
+  }
+  const double alpha = 1 - t.confidence;
+  const double se = std::sqrt(alpha * (1 - alpha) / runs);
+  INFO("runs with a wrong verdict: " << erred << " of " << runs << ", answers " << answered
+                                     << ", wrong answers " << wrong_answer);
+  CHECK(erred <= (alpha + 3 * se) * runs);
+  CHECK(wrong_answer <= (alpha + 3 * se) * runs);
+  CHECK(answered > runs / 2);  // the searches do find answers: the check is not vacuous
 }

@@ -200,3 +200,26 @@ TEST_CASE("threshold targets that cannot be read are refused naming the key",
   unknown["threshold"]["p0"] = 0.1;
   refused(unknown, "threshold.p0");
 }
+
+TEST_CASE("a threshold test is read where it stops, whatever blocks follow", "[sweep][threshold]") {
+  ThresholdSpec t;
+  t.p0 = 0.05;
+  t.max_samples = 2000;
+  // Decided below after the first block (0 of 500): later blocks (another target's) are ignored.
+  const ThresholdPoint early = threshold_stop(t, {block(500, 0), block(500, 100), block(500, 100)});
+  CHECK(early.samples == 500);
+  CHECK(early.verdict == ThresholdVerdict::below);
+  // Undecided blocks run to the cap, and no further.
+  const std::vector<BlockSums> near = {block(500, 25), block(500, 25), block(500, 25),
+                                       block(500, 25), block(500, 25)};
+  const ThresholdPoint capped = threshold_stop(t, near);
+  CHECK(capped.samples == 2000);
+  CHECK(capped.collided == 100);
+  CHECK(capped.verdict == ThresholdVerdict::undecided);
+  // With the blocks of exactly its own run, it is threshold_point.
+  const std::vector<BlockSums> own(near.begin(), near.begin() + 4);
+  CHECK(capped.cs.hi == threshold_point(t, own).cs.hi);
+  // Fewer blocks than it would take: all of them.
+  CHECK(threshold_stop(t, {block(500, 25)}).samples == 500);
+  CHECK(threshold_stop(t, {}).samples == 0);
+}
