@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Copies the small outputs of finished sweeps (table with its dictionary and provenance,
-# comparison, contrasts, PNG figures; region.csv and checks.csv of a stability sweep) from
+# comparison, contrasts, PNG figures; region.csv and checks.csv of a stability sweep; probes and
+# search.json of a search sweep) from
 # results/<sweep>/ to results/published/<sweep>/, the committed reproduction the README points to,
 # and writes its index.html there (scripts/write_page.py: the page of what was copied, with
 # relative links only, so it works wherever the folder is).
@@ -31,7 +32,7 @@ for s in "${sweeps[@]}"; do
     rm -rf "$dst"
     mkdir -p "$dst"
     for f in table.csv table.columns.json table.provenance.json comparison.md comparison.csv \
-             contrasts.csv region.csv checks.csv; do
+             contrasts.csv region.csv checks.csv probes.csv probes.columns.json search.json; do
       if [ -f "$src/$f" ]; then cp "$src/$f" "$dst/"; fi
     done
   fi

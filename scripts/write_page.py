@@ -48,7 +48,8 @@ dl.fixed dd { margin: 0 0 0.4em 1em; }
 """
 
 DATA_FILES = ["table.csv", "table.columns.json", "table.provenance.json", "summary.json",
-              "contrasts.csv", "comparison.csv", "comparison.md", "region.csv", "checks.csv"]
+              "contrasts.csv", "comparison.csv", "comparison.md", "region.csv", "checks.csv",
+              "probes.csv", "probes.columns.json", "search.json"]
 
 
 def esc(text):

@@ -43,12 +43,13 @@ const char* claim_text(const ThresholdSpec& t) {
   return t.side == ThresholdSide::at_most ? "<=" : ">=";
 }
 
-//! The error control as one sentence (the same in the tables and search.json).
+//! The error control as one sentence (the same in the tables and search.json; no commas, so
+//! that the CSV cell needs no quotes).
 std::string error_control(const SearchSpec& s, const SearchResult& r) {
   return fmt::format(
-      "alpha = {:g} split over at most K = {} probes (1 + ceil(log2 {})): each probe's sequence at "
-      "confidence {:.6g}; by the union bound no probe of this (combination, D0) is wrong with "
-      "probability >= {:g}; not adjusted across combinations and D0",
+      "alpha = {:g} split over at most K = {} probes (1 + ceil(log2 {})) each at confidence "
+      "{:.6g}: by the union bound every probe of this row is right with probability at least {:g} "
+      "(not adjusted across rows)",
       1 - s.threshold.confidence, r.max_probes, s.grid.size(), r.probe_confidence,
       s.threshold.confidence);
 }

@@ -39,15 +39,16 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<Bl
 }
 
 ThresholdPoint threshold_stop(const ThresholdSpec& target, const std::vector<BlockSums>& blocks) {
-  std::int64_t n = 0, collided = 0;
+  // Read through threshold_samples_wanted and threshold_point(target, blocks) only: what decides
+  // a point of a threshold sweep decides a probe (a weighted estimate, say, once blocks carry one).
+  std::int64_t n = 0;
   std::vector<BlockSums> prefix;
   for (const BlockSums& b : blocks) {
     if (threshold_samples_wanted(target, n, prefix) <= n) break;
     prefix.push_back(b);
     n += b.samples;
-    collided += b.collided;
   }
-  return threshold_point(target, collided, n);
+  return threshold_point(target, prefix);
 }
 
 std::int64_t threshold_samples_wanted(const ThresholdSpec& target, std::int64_t done,

@@ -182,3 +182,68 @@ TEST_CASE("a probe is the combination's experiment with the field set", "[sweep]
   fixed["axes"] = json::array({json{{"field", "D0"}, {"values", {5.75}}}});
   CHECK(plan_sweep(sweep_from_json(fixed, "f.json")).jobs.at(0).id == job.id);
 }
+
+namespace {
+
+//! The rows of a CSV file (no quoted cells: the search tables write none) as column -> text.
+std::vector<std::map<std::string, std::string>> read_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> lines;
+  std::string cell;
+  lines.emplace_back();
+  for (const char c : text) {
+    if (c == ',' || c == '\n') {
+      lines.back().push_back(cell);
+      cell.clear();
+      if (c == '\n') lines.emplace_back();
+    } else {
+      cell += c;
+    }
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    REQUIRE(lines[i].size() == lines[0].size());
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < lines[0].size(); ++k) row[lines[0][k]] = lines[i][k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the published design_spacing answers are reproduced (one combination, one D0)",
+          "[sweep][search][published]") {
+  const std::string source = PLATOON_SOURCE_DIR;
+  SweepPlan plan = plan_sweep(load_sweep_file(source + "/sweeps/design_spacing.json"));
+  // The combination and D0 re-run: r = 1 on the paper's setup at D0 = 8.75, whose probes decide
+  // in few blocks (about 42,000 samples in all); its d searches find none in the grid, its hw
+  // searches an answer. Every column of its four published rows is compared as text.
+  constexpr double kD0 = 8.75;
+  std::size_t k = 0;
+  while (!(plan.jobs.at(k).varying["r"] == 1 && plan.jobs.at(k).varying["comms.beacon"] == 0)) ++k;
+  SweepJob combo = plan.jobs[k];
+  combo.index = 0;
+  combo.experiment.D0_mps2 = {kD0};
+  plan.jobs = {combo};
+  sweep_test::TempDir dir("search-published");
+  const SearchSweepRun run = run_search(plan, dir.path(), 2);
+  const auto mine = read_rows(search_answer_table(plan, run).to_string());
+  const auto published =
+      read_rows(sweep_test::read_file(source + "/results/published/design_spacing/table.csv"));
+  REQUIRE(mine.size() == plan.spec.searches.size());
+  for (const auto& row : mine) {
+    std::size_t matched = 0;
+    for (const auto& p : published) {
+      if (p.at("search") != row.at("search") || p.at("D0") != row.at("D0") ||
+          p.at("combination_id") != row.at("combination_id"))
+        continue;
+      ++matched;
+      for (const auto& [column, text] : p) {
+        INFO(row.at("search") << ": " << column);
+        CHECK(row.at(column) == text);
+      }
+    }
+    CHECK(matched == 1);
+  }
+}
