@@ -107,7 +107,6 @@ SearchSweepRun run_search_sweep(const SweepPlan& plan, std::vector<SearchCase> c
     round.spec = spec;
     std::map<std::string, std::size_t> job_of;                // id -> index in round
     std::vector<std::vector<std::vector<Request>>> requests;  // [job][point]
-    std::vector<std::pair<std::size_t, std::size_t>> where(cases.size(), {0, 0});  // job, point
     for (std::size_t k = 0; k < cases.size(); ++k) {
       if (bisections[k].done()) continue;
       const SearchCase& c = cases[k];
@@ -131,7 +130,6 @@ SearchSweepRun run_search_sweep(const SweepPlan& plan, std::vector<SearchCase> c
       }
       j.experiment.samples = std::max(j.experiment.samples, s.threshold.max_samples);
       requests[it->second][p].push_back({k, bisections[k].probe()});
-      where[k] = {it->second, p};
     }
     if (round.jobs.empty()) break;
     std::vector<std::vector<std::vector<ThresholdSpec>>> targets(round.jobs.size());
