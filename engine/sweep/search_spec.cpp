@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "io/field_registry.h"
 #include "io/json_fields.h"
 #include "model/validate.h"
 #include "sweep/cache_layout.h"
@@ -108,6 +109,12 @@ void check_search_field(const SearchSpec& s, const nlohmann::json& base, const s
                                  "the sweep, with the sweep's seed, n chosen by its threshold",
                                  key, s.field));
   const nlohmann::json* v = find_path(base, s.field);
+  if (!v && find_field(s.field))
+    throw FieldError(key, where,
+                     fmt::format("{} = \"{}\" is not part of the base experiment as it stands "
+                                 "(a field of another mode: pmf.sigma, say, needs pmf.shape = "
+                                 "\"normal\"); set that mode in base",
+                                 key, text_excerpt(s.field)));
   if (!v)
     throw FieldError(key, where,
                      fmt::format("{} = \"{}\" is not a field of the experiment; fields are "

@@ -75,8 +75,20 @@ std::vector<SearchCase> plan_search_cases(const SweepPlan& plan) {
     const SearchSpec& search = plan.spec.searches[s];
     for (const SweepJob& combo : plan.jobs) {
       const std::vector<double>& D0 = combo.experiment.D0_mps2;
-      for (const double v : search.grid)
-        search_probe_job(plan.spec, search, combo, v, D0, search.threshold.max_samples);
+      std::map<std::string, double> seen;  // probe id -> grid value
+      for (const double v : search.grid) {
+        const SweepJob probe =
+            search_probe_job(plan.spec, search, combo, v, D0, search.threshold.max_samples);
+        const auto [it, fresh] = seen.emplace(probe.id, v);
+        if (!fresh)
+          throw FieldError(
+              search.origin + ".values", plan.spec.where,
+              fmt::format("{}: {} = {:g} and {:g} are the same experiment in job {} ({}): the "
+                          "field is not used there (vehicles.penetration, say, needs "
+                          "vehicles.connected = \"penetration\"), so the search has nothing "
+                          "to find",
+                          search.origin, search.field, it->second, v, combo.index, combo.label()));
+      }
       for (std::size_t d = 0; d < D0.size(); ++d) {
         SearchCase c;
         c.search = s;

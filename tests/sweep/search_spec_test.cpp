@@ -73,6 +73,7 @@ TEST_CASE("searches that cannot be run are refused naming the key", "[sweep][sea
   CHECK(refused_field(sweep_with(s("dd", {1, 2}))) == "search.field");
   CHECK(refused_field(sweep_with(s("pmf.shape", {1, 2}))) == "search.field");
   CHECK(refused_field(sweep_with(s("D0", {1, 2}))) == "search.field");
+  CHECK(refused_field(sweep_with(s("pmf.values", {1, 2}))) == "search.field");  // not this shape
   CHECK(refused_field(sweep_with(s("samples", {1, 2}))) == "search.field");
   CHECK(refused_field(sweep_with(s("r", {1, 2}))) == "search.field");         // an axis
   CHECK(refused_field(sweep_with(s("kp", {0.01, 0.02}))) == "search.field");  // a group

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "model/validate.h"
 #include "sweep/search_table.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_runner.h"
@@ -246,4 +247,34 @@ TEST_CASE("the published design_spacing answers are reproduced (one combination,
     }
     CHECK(matched == 1);
   }
+}
+
+TEST_CASE("a search over a field the experiment does not use is refused before any work",
+          "[sweep][search]") {
+  const auto error_of = [](const json& j) {
+    try {
+      plan_search_cases(plan_sweep(sweep_from_json(j, "find.json")));
+    } catch (const FieldError& e) {
+      CHECK(e.field() == "search[0].values");
+      return e.detail();
+    }
+    return std::string();
+  };
+  // Every follower connected: validation refuses a penetration, naming the value searched.
+  json j = search_sweep(json::array({one_search(0.05)}));
+  j["search"][0]["field"] = "vehicles.penetration";
+  j["search"][0]["values"] = {0.5, 0.8, 1};
+  CHECK_THAT(error_of(j), Catch::Contains("vehicles.penetration = 0.5") &&
+                              Catch::Contains("vehicles.connected"));
+  // Without coordination the gains are unused and written as one value: every grid value is the
+  // same experiment, and the search would have nothing to find.
+  json none = j;
+  none["base"]["coordination"] = "none";
+  none["axes"] = json::array({json{{"field", "D0"}, {"values", {5.75}}}});
+  none["search"][0]["field"] = "ka";
+  none["search"][0]["values"] = {0.1, 0.2, 0.4};
+  CHECK_THAT(error_of(none), Catch::Contains("same experiment"));
+  // With penetration in use, the cases are planned: 2 combinations x 3 D0.
+  j["base"]["vehicles"] = {{"connected", "penetration"}, {"penetration", 0.8}};
+  CHECK(plan_search_cases(plan_sweep(sweep_from_json(j, "find.json"))).size() == 6u);
 }
