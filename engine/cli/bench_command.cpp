@@ -203,6 +203,12 @@ const InformedMode kInformedModes[] = {
        s.sensors.gap_noise_m = 0.2;
        s.sensors.rel_speed_noise_mps = 0.1;
      }},
+    {"noise, radar 0.05 s",
+     [](Scenario& s) {
+       s.sensors.gap_noise_m = 0.2;
+       s.sensors.rel_speed_noise_mps = 0.1;
+       s.sensors.period_s = 0.05;
+     }},
     {"tau uniform [0.2, 0.5]",
      [](Scenario& s) {
        s.vehicles.lag = LagModel::uniform;

@@ -8,6 +8,7 @@
 
 #include "io/csv_table.h"
 #include "io/json_fields.h"
+#include "model/channel/stages.h"
 #include "model/validate.h"
 
 namespace platoon {
@@ -137,6 +138,62 @@ bool pmf_normal(const Experiment& e) {
   return e.scenario.decel.shape == PmfSpec::Shape::normal;
 }
 
+//! A stage's field (model/channel/stage_field.h) as a registry entry: its mode becomes `implies`,
+//! its `moot` and `blank_at_default` carry over (mark_unused_fields, field_csv_cell).
+FieldSpec from_stage(const StageField& sf) {
+  using E = Experiment;
+  FieldSpec f;
+  f.key = sf.key, f.flag = sf.flag, f.column = sf.column;
+  f.unit = sf.unit, f.help = sf.help;
+  switch (sf.kind) {
+    case StageFieldKind::number: {
+      const auto acc = sf.number;
+      f.kind = FieldKind::number;
+      f.get = [acc](const E& e) { return json(acc(const_cast<E&>(e).scenario)); };
+      f.set = [acc](E& e, const json& x) { acc(e.scenario) = x.get<double>(); };
+      break;
+    }
+    case StageFieldKind::choice: {
+      const auto get = sf.get_choice;
+      const auto set = sf.set_choice;
+      const std::vector<std::string> names = sf.choices;
+      f.kind = FieldKind::choice, f.choices = names;
+      f.get = [get, names](const E& e) {
+        return json(names.at(static_cast<std::size_t>(get(e.scenario))));
+      };
+      f.set = [set, names](E& e, const json& x) {
+        const auto it = std::find(names.begin(), names.end(), x.get<std::string>());
+        set(e.scenario, static_cast<int>(it - names.begin()));
+      };
+      break;
+    }
+    case StageFieldKind::integer_list: {
+      const auto acc = sf.list;
+      f.kind = FieldKind::integer_list;
+      f.min_integer = sf.list_min, f.max_integer = static_cast<std::uint64_t>(sf.list_max);
+      f.get = [acc](const E& e) { return json(acc(const_cast<E&>(e).scenario)); };
+      f.set = [acc](E& e, const json& x) { acc(e.scenario) = x.get<std::vector<int>>(); };
+      break;
+    }
+    case StageFieldKind::given_number: {
+      const auto acc = sf.given;
+      f = given_number(sf.key, sf.flag, sf.unit, sf.help,
+                       [acc](E& e) -> std::optional<double>& { return acc(e.scenario); });
+      break;
+    }
+    case StageFieldKind::derived: {
+      const auto derive = sf.derive;
+      f = derived(sf.column, FieldKind::number, sf.unit, sf.help,
+                  [derive](const E& e) { return json(derive(e.scenario)); });
+      break;
+    }
+  }
+  if (!sf.mode_key.empty()) f = with_implies(std::move(f), sf.mode_key, sf.mode_value);
+  if (sf.moot) f.moot = sf.moot;
+  f.blank_at_default = sf.blank_at_default;
+  return f;
+}
+
 std::vector<FieldSpec> build_fields() {
   using E = Experiment;
   std::vector<FieldSpec> v;
@@ -251,82 +308,11 @@ std::vector<FieldSpec> build_fields() {
       "samples", "samples", "samples", "n, Monte Carlo samples per D0", 1,
       static_cast<std::uint64_t>(kMaxSamples), [](E & e) -> auto& { return e.samples; }));
 
-  // What a follower knows (docs/MODEL.md, "Beyond the paper"): the V2V channel.
-  v.push_back(number(
-      "comms.beacon", "beacon", "comms_beacon", "s",
-      "time between V2V broadcasts, a multiple of h; 0 = every step",
-      [](E & e) -> auto& { return e.scenario.comms.beacon_s; }));
-  v.push_back(number(
-      "comms.latency", "latency", "comms_latency", "s",
-      "delay from sending to receiving, a multiple of h",
-      [](E & e) -> auto& { return e.scenario.comms.latency_s; }));
-  v.push_back(choice(
-      "comms.loss", "loss", "comms_loss", "how messages are lost on each link",
-      {"none", "bernoulli", "gilbert_elliott"},
-      [](E & e) -> auto& { return e.scenario.comms.loss; }));
-  v.push_back(with_implies(number(
-                               "comms.loss_p", "loss-p", "comms_loss_p", "1",
-                               "bernoulli: probability that a message is lost",
-                               [](E & e) -> auto& { return e.scenario.comms.loss_p; }),
-                           "comms.loss", "bernoulli"));
-  v.push_back(with_implies(
-      number(
-          "comms.p_gb", "p-gb", "comms_p_gb", "1", "gilbert_elliott: P(Good -> Bad) per message",
-          [](E & e) -> auto& { return e.scenario.comms.p_gb; }),
-      "comms.loss", "gilbert_elliott"));
-  v.push_back(with_implies(number(
-                               "comms.p_bg", "p-bg", "comms_p_bg", "1",
-                               "gilbert_elliott: P(Bad -> Good) per message (mean burst 1/p_bg)",
-                               [](E & e) -> auto& { return e.scenario.comms.p_bg; }),
-                           "comms.loss", "gilbert_elliott"));
-  v.push_back(with_implies(number(
-                               "comms.e_good", "e-good", "comms_e_good", "1",
-                               "gilbert_elliott: loss probability in Good",
-                               [](E & e) -> auto& { return e.scenario.comms.e_good; }),
-                           "comms.loss", "gilbert_elliott"));
-  v.push_back(with_implies(
-      number(
-          "comms.e_bad", "e-bad", "comms_e_bad", "1", "gilbert_elliott: loss probability in Bad",
-          [](E & e) -> auto& { return e.scenario.comms.e_bad; }),
-      "comms.loss", "gilbert_elliott"));
-  v.push_back(
-      with_implies(given_number(
-                       "comms.mean_loss", "mean-loss", "1",
-                       "gilbert_elliott in seconds: the long-run fraction of messages lost, with "
-                       "comms.burst (mapped onto p_gb, p_bg; docs/MODEL.md)",
-                       [](E & e) -> auto& { return e.scenario.comms.given_mean_loss; }),
-                   "comms.loss", "gilbert_elliott"));
-  v.push_back(with_implies(given_number(
-                               "comms.burst", "burst", "s",
-                               "gilbert_elliott in seconds: the mean duration of a Bad burst, with "
-                               "comms.mean_loss (p_bg = time between messages / burst)",
-                               [](E & e) -> auto& { return e.scenario.comms.given_burst_s; }),
-                           "comms.loss", "gilbert_elliott"));
-  v.push_back(derived("comms_mean_loss", FieldKind::number, "1",
-                      "long-run fraction of messages lost",
-                      [](const E& e) { return json(e.scenario.comms.mean_loss()); }));
-  v.push_back(choice(
-      "comms.on_loss", "on-loss", "comms_on_loss",
-      "hold: use the newest message; degrade: drop a term older than max_age", {"hold", "degrade"},
-      [](E & e) -> auto& { return e.scenario.comms.on_loss; }));
-  v.push_back(with_implies(number(
-                               "comms.max_age", "max-age", "comms_max_age", "s",
-                               "degrade: a message older than this is not used",
-                               [](E & e) -> auto& { return e.scenario.comms.max_age_s; }),
-                           "comms.on_loss", "degrade"));
-  v.push_back(choice(
-      "comms.compensation", "compensation", "comms_compensation",
-      "none: use a held message as received; kinematic: advance it by its age",
-      {"none", "kinematic"}, [](E & e) -> auto& { return e.scenario.comms.compensation; }));
-  // The radar.
-  v.push_back(number(
-      "sensors.gap_noise", "gap-noise", "sensors_gap_noise", "m",
-      "standard deviation of the radar gap's white Gaussian noise",
-      [](E & e) -> auto& { return e.scenario.sensors.gap_noise_m; }));
-  v.push_back(number(
-      "sensors.rel_speed_noise", "rel-speed-noise", "sensors_rel_speed_noise", "m/s",
-      "standard deviation of the radar relative speed's white Gaussian noise",
-      [](E & e) -> auto& { return e.scenario.sensors.rel_speed_noise_mps; }));
+  // What a follower knows (docs/MODEL.md, "Beyond the paper"): the fields of the channel's
+  // stages (model/channel/stages.h), the radar's last, then the lags, then connectivity.
+  for (const StageField& f : stage_fields<ExchangeStage, LatencyStage, LossStage, HoldStage,
+                                          CompensationStage, RadarStage>())
+    v.push_back(from_stage(f));
   // Per-vehicle lag and connectivity.
   v.push_back(choice(
       "vehicles.tau", "tau-model", "vehicles_tau",
@@ -361,31 +347,7 @@ std::vector<FieldSpec> build_fields() {
     };
     v.push_back(std::move(range));
   }
-  v.push_back(choice(
-      "vehicles.connected", "connected", "vehicles_connected",
-      "which followers are connected: all, a list of positions, or each with "
-      "probability penetration",
-      {"all", "list", "penetration"},
-      [](E & e) -> auto& { return e.scenario.vehicles.connected; }));
-  {
-    FieldSpec list;
-    list.key = "vehicles.connected_list", list.flag = "connected-list";
-    list.column = "vehicles_connected_list";
-    list.kind = FieldKind::integer_list;
-    list.help = "list: positions 1..N of the connected followers (a set: read sorted)";
-    list.min_integer = 1, list.max_integer = kMaxFollowers;
-    list.implies = {{"vehicles.connected", "list"}};
-    list.get = [](const E& e) { return json(e.scenario.vehicles.connected_list); };
-    list.set = [](E& e, const json& val) {
-      e.scenario.vehicles.connected_list = val.get<std::vector<int>>();
-    };
-    v.push_back(std::move(list));
-  }
-  v.push_back(with_implies(number(
-                               "vehicles.penetration", "penetration", "vehicles_penetration", "1",
-                               "penetration: probability that a follower is connected",
-                               [](E & e) -> auto& { return e.scenario.vehicles.penetration; }),
-                           "vehicles.connected", "penetration"));
+  for (const StageField& f : stage_fields<ConnectivityStage>()) v.push_back(from_stage(f));
   v.push_back(choice(
       "precision", "precision", "precision",
       "arithmetic of the kernel: double (the reference's bits) or single (ideal "
@@ -402,7 +364,6 @@ std::vector<FieldSpec> build_fields() {
 void mark_unused_fields(std::vector<FieldSpec>& fields) {
   using Rule = std::function<bool(const Scenario&)>;  // true: unused
   const Rule none = [](const Scenario& s) { return !law_is_used(s); };
-  const Rule direct = [](const Scenario& s) { return !law_is_used(s) || channel_is_direct(s); };
   const auto under = [](const std::string& key, const char* group) {
     return key.rfind(std::string(group) + ".", 0) == 0;
   };
@@ -412,17 +373,14 @@ void mark_unused_fields(std::vector<FieldSpec>& fields) {
     Rule rule;
     std::function<json(const Experiment&)> value;
     if (f.key == "r" || f.key == "ka" || f.key == "kv" || f.key == "kp" ||
-        under(f.key, "sensors") || under(f.key, "vehicles"))
+        under(f.key, "sensors") || under(f.key, "vehicles") || under(f.key, "comms"))
       rule = none;
-    else if (f.key == "comms.on_loss" || f.key == "comms.max_age" || f.key == "comms.compensation")
-      rule = direct;
-    else if (under(f.key, "comms") && f.key != "comms.beacon")
-      rule = none;
+    // A stage's field that changes nothing here (model/channel/stage_field.h, `moot`).
+    if (rule && f.moot)
+      rule = [none, moot = f.moot](const Scenario& s) { return none(s) || moot(s); };
     if (f.key == "tau") {
       rule = [](const Scenario& s) { return !tau_is_used(s); };
       value = [](const Experiment& e) { return json(e.scenario.tau0_s); };
-    } else if (f.key == "comms.beacon") {
-      rule = [](const Scenario& s) { return !law_is_used(s) || s.beacon_steps() == 1; };
     }
     if (!rule) continue;
     if (!value) {
@@ -594,7 +552,9 @@ std::string field_value_cell(FieldKind kind, const json& v) {
 
 std::string field_csv_cell(const FieldSpec& f, const Experiment& e) {
   if (!f.is_present(e)) return "";
-  return field_value_cell(f.kind, f.get(e));
+  const json v = f.get(e);
+  if (f.blank_at_default && v == f.get(Experiment{})) return "";
+  return field_value_cell(f.kind, v);
 }
 
 json field_docs() {

@@ -63,6 +63,12 @@ struct FieldSpec {
   //! experiment has one JSON, one CSV row and one job id (issue 21); nullopt where it is used.
   //! `get` already applies it. Null: always used.
   std::function<std::optional<nlohmann::json>(const Experiment&)> unused_as;
+  //! Where the field changes nothing whatever its value (a channel stage's, e.g. a beacon of one
+  //! step): it is then written as its default (mark_unused_fields). Null: never.
+  std::function<bool(const Scenario&)> moot;
+  //! Its CSV cell is empty where it has its default, so that tables that never set a field added
+  //! later keep their columns (and their bits).
+  bool blank_at_default = false;
 
   bool is_input() const { return !key.empty(); }
   bool is_present(const Experiment& e) const { return !present || present(e); }

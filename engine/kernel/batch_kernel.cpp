@@ -195,7 +195,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
       st.row(st.info.gain0, i)[j] = exact ? c.decay : c.rk4_gain;
       st.row(st.info.gain1, i)[j] = c.v_gain;
       st.row(st.info.gain2, i)[j] = c.x_gain;
-      if (info.mixed) st.row(st.info.connected, i)[j] = p.connected ? 1.0 : 0.0;
+      if (info.mixed()) st.row(st.info.connected, i)[j] = p.connected ? 1.0 : 0.0;
     }
   }
   if (info.on) init_informed(first, count);
@@ -236,8 +236,8 @@ void BatchKernel::init_informed(std::uint64_t first, int count) {
   // m B with x = x_i(0) + v0 (m B h), v = v0, a = 0. The ring holds m = -S .. -1 (its S slots,
   // kernel/informed_config.cpp), each link the newest that arrived before step 0,
   // m = floor((-1 - L) / B) = -C.
-  const std::int64_t B = info.beacon_steps;
-  const std::int64_t C = info.latency_steps / B + 1;
+  const std::int64_t B = info.beacon_steps();
+  const std::int64_t C = info.latency_steps() / B + 1;
   const std::int64_t S = info.ring_slots;
   const auto past = [&](int i, std::int64_t m) {
     return -i * gap0_m_ + v0_mps_ * (static_cast<double>(m * B) * h);

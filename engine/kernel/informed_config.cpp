@@ -6,24 +6,13 @@ namespace platoon {
 
 InformedConfig InformedConfig::make(const Scenario& s, std::uint64_t seed) {
   InformedConfig c;
+  c.stages = ChannelStages::make(s);
   c.on = s.coordination == Coordination::cacc &&
-         (!s.ideal_information() || s.vehicles.lag != LagModel::fixed);
-  c.noise = s.sensors.noisy();
-  c.mixed = s.vehicles.mixed();
-  c.gap_noise_m = s.sensors.gap_noise_m;
-  c.rel_speed_noise_mps = s.sensors.rel_speed_noise_mps;
-  c.beacon_steps = s.beacon_steps();
-  c.latency_steps = s.latency_steps();
-  assert(c.beacon_steps >= 1 && c.latency_steps >= 0);
-  c.max_age_steps = s.max_age_steps();
-  c.degrade = s.comms.on_loss == OnLoss::degrade;
-  c.kinematic = s.comms.compensation == Compensation::kinematic;
-  c.loss = LossParams::make(s.comms);
-  const bool lossless = s.comms.loss == LossModel::none ||
-                        (s.comms.loss == LossModel::bernoulli && s.comms.loss_p == 0);
-  if (!lossless)
+         (!c.stages.identity() || s.vehicles.lag != LagModel::fixed);
+  assert(c.beacon_steps() >= 1 && c.latency_steps() >= 0);
+  if (!c.stages.loss.identity())
     c.feed = Feed::lossy;
-  else if (c.beacon_steps > 1 || c.latency_steps > 0)
+  else if (!c.stages.exchange.identity() || !c.stages.latency.identity())
     c.feed = Feed::delayed;
   else
     c.feed = Feed::direct;
@@ -32,8 +21,9 @@ InformedConfig InformedConfig::make(const Scenario& s, std::uint64_t seed) {
   // does not divide L, the message of the last beacon is in flight beside the one in use). The
   // lossy feed without latency reads a message from its sender's current state, at the step it
   // is sent.
-  const bool ring = c.feed == Feed::delayed || (c.feed == Feed::lossy && c.latency_steps > 0);
-  c.ring_slots = ring ? (c.latency_steps + c.beacon_steps - 1) / c.beacon_steps + 1 : 0;
+  const bool ring = c.feed == Feed::delayed || (c.feed == Feed::lossy && c.latency_steps() > 0);
+  const std::int64_t B = c.beacon_steps(), L = c.latency_steps();
+  c.ring_slots = ring ? (L + B - 1) / B + 1 : 0;
   c.key0 = static_cast<std::uint32_t>(seed);
   c.key1 = static_cast<std::uint32_t>(seed >> 32);
   return c;
@@ -47,7 +37,7 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
     *this = InformedRows{};
     return;
   }
-  connected.assign(c.mixed ? rows * L : 0, 1.0);
+  connected.assign(c.mixed() ? rows * L : 0, 1.0);
   gain0.assign(rows * L, 0.0);
   gain1.assign(rows * L, 0.0);
   gain2.assign(rows * L, 0.0);
@@ -55,7 +45,8 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   sample_lo.assign(L, 0u);
   sample_hi.assign(L, 0u);
   for (AlignedWords* m : {&words0, &words1, &words2, &words3}) m->assign(L, 0u);
-  for (AlignedFloats* m : {&noise_gap, &noise_rel}) m->assign(c.noise ? L : 0, 0.0f);
+  for (AlignedFloats* m : {&noise_gap, &noise_rel}) m->assign(c.noise() ? L : 0, 0.0f);
+  for (AlignedDoubles* m : {&radar_gap, &radar_rel}) m->assign(c.sampled() ? rows * L : 0, 0.0);
   const std::size_t ring =
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
   for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);

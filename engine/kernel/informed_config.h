@@ -2,7 +2,9 @@
 //! The batch kernel's informed path (kernel/informed_steps.inc): what it needs beyond the fast
 //! path when followers do not know their predecessors' true state (docs/MODEL.md, "what a follower
 //! knows") or have lags of their own. Chosen once per batch; the fast path (batch_steps.inc)
-//! runs whenever Scenario::ideal_information() holds and every follower has the lag tau.
+//! runs whenever every stage of model/channel/stages.h is at identity and every follower has the
+//! lag tau. The stages' own constants (ChannelStages) are read as they are; what is here besides
+//! is the kernel's layout of them (the feed, the ring).
 //!
 //! Rows are vehicle-major like BatchState's: [row * stride + lane].
 
@@ -10,7 +12,7 @@
 #include <vector>
 
 #include "core/aligned_vector.h"
-#include "model/loss_process.h"
+#include "model/channel/stages.h"
 #include "model/scenario.h"
 
 namespace platoon {
@@ -25,18 +27,18 @@ enum class Feed {
 
 //! The informed path's constants, derived once per batch.
 struct InformedConfig {
-  bool on = false;  //!< false: the fast path runs
+  bool on = false;       //!< false: the fast path runs
+  ChannelStages stages;  //!< each stage's constants (model/channel/stages.h)
   Feed feed = Feed::direct;
-  bool noise = false;  //!< radar noise on
-  bool mixed = false;  //!< some follower may be unconnected
-  double gap_noise_m = 0, rel_speed_noise_mps = 0;
-  std::int64_t beacon_steps = 1, latency_steps = 0;
   std::int64_t ring_slots = 0;  //!< messages kept per sender: ceil(L / B) + 1, 0 without a ring
-  std::int64_t max_age_steps = 0;
-  bool degrade = false;    //!< on_loss degrade
-  bool kinematic = false;  //!< compensation kinematic
-  LossParams loss;
   std::uint32_t key0 = 0, key1 = 0;  //!< the seed as Philox key words
+
+  bool noise() const { return stages.radar.noisy(); }       //!< radar noise on
+  bool sampled() const { return stages.radar.sampled(); }   //!< radar held between steps
+  bool mixed() const { return stages.connectivity.mixed; }  //!< some follower unconnected
+  std::int64_t beacon_steps() const { return stages.exchange.beacon_steps; }
+  std::int64_t latency_steps() const { return stages.latency.latency_steps; }
+  const LossParams& loss() const { return stages.loss.process; }
 
   static InformedConfig make(const Scenario& s, std::uint64_t seed);
 };
@@ -58,6 +60,8 @@ struct InformedRows {
   AlignedWords words0, words1, words2, words3;
   //! [lane] (noise only): one follower's radar-noise normals at a step, gap and relative speed
   AlignedFloats noise_gap, noise_rel;
+  //! [follower] (a radar period only): the last radar reading, gap and relative speed
+  AlignedDoubles radar_gap, radar_rel;
 
   void resize(const InformedConfig& c, int followers, int r, int lanes);
 };

@@ -15,15 +15,18 @@
 // The per-step Philox draws of a row (noise, loss) are made first, for the whole row, by
 // philox_rows (kernel/philox_rows.inc); the lane loops read their words, or (noise) the normals
 // noise_row made from them.
-// Lane loops have no lane-dependent branches; what is on (feed, noise, mixed platoon, integrator,
-// number of terms) is a template parameter, the rest (degrade, kinematic, followers_stop_at_rest,
-// leader_lag) is the same for every lane and step and costs a select.
+// Lane loops have no lane-dependent branches; what is on (feed, noise, a radar period, mixed
+// platoon, integrator, number of terms) is a template parameter, the rest (degrade, kinematic,
+// followers_stop_at_rest, leader_lag) is the same for every lane and step and costs a select.
+// The per-lane pieces of each stage of what a follower knows (radar, hold or degrade,
+// compensation, loss, connectivity) are that stage's lane code (model/channel/*.h).
 #include <cstdint>
 
 #include "kernel/batch_kernel.h"
 #include "kernel/lane_physics.h"
 #include "kernel/philox_rows.inc"
 #include "kernel/static_dispatch.h"
+#include "model/channel/stages.h"
 #include "model/control_law.h"
 #include "model/measured_state.h"
 #include "model/radar_noise.h"
@@ -160,12 +163,12 @@ struct LaneConstants {
     l.kp = k.kp;
     l.h = k.step.h;
     l.step_d = view.step_d;
-    l.max_age = static_cast<double>(c.max_age_steps);
+    l.max_age = static_cast<double>(c.stages.hold.max_age_steps);
     l.age_s = view.age_s;
-    l.age_scale = c.kinematic ? 1.0 : 0.0;
-    l.degrade = c.degrade;
-    l.gap_noise_m = c.gap_noise_m;
-    l.rel_speed_noise_mps = c.rel_speed_noise_mps;
+    l.age_scale = c.stages.compensation.age_scale();
+    l.degrade = c.stages.hold.degrade;
+    l.gap_noise_m = c.stages.radar.spec.gap_noise_m;
+    l.rel_speed_noise_mps = c.stages.radar.spec.rel_speed_noise_mps;
     l.noise = noise;
     return l;
   }
@@ -181,22 +184,45 @@ PLATOON_INLINE bool message_fresh(const LaneConstants& c, const TermSource& t, i
     return true;
   } else {
     const double age = c.step_d - t.sent[j];
-    return !c.degrade | (age <= c.max_age);
+    return HoldStage::usable(c.degrade, age, c.max_age);
   }
 }
 
+//! How the radar term reads its gap and relative speed at a step (model/channel/radar.h): a
+//! measurement at every step (live), a measurement kept for the steps until the next (sample),
+//! or the kept one (held, between measurements). Fixed per step, so a template parameter.
+enum class RadarRead { live, sample, held };
+
+//! Follower i's kept radar reading (a radar period only): rows of the batch's radar_gap and
+//! radar_rel.
+struct RadarRows {
+  double* gap;
+  double* rel;
+};
+
 //! Term q = 1 in lane j: radar gap and relative speed (plus noise), the predecessor's a by V2V.
-template <Feed F, bool Noise, bool Mixed>
+template <Feed F, bool Noise, bool Mixed, RadarRead R>
 PLATOON_INLINE double radar_term(const LaneConstants& c, const TermSource& t, const double* xr,
-                                 const double* vr, const double* conn_i, int j, double x,
-                                 double v) {
-  double gap = xr[j] - x, rel = vr[j] - v;
-  if constexpr (Noise) {
-    gap = gap + c.gap_noise_m * static_cast<double>(c.noise.gap[j]);
-    rel = rel + c.rel_speed_noise_mps * static_cast<double>(c.noise.rel[j]);
+                                 const double* vr, const double* conn_i, RadarRows kept, int j,
+                                 double x, double v) {
+  double gap, rel;
+  if constexpr (R == RadarRead::held) {
+    gap = kept.gap[j];
+    rel = kept.rel[j];
+  } else {
+    gap = xr[j] - x;
+    rel = vr[j] - v;
+    if constexpr (Noise) {
+      gap = RadarStage::with_noise(gap, c.gap_noise_m, c.noise.gap[j]);
+      rel = RadarStage::with_noise(rel, c.rel_speed_noise_mps, c.noise.rel[j]);
+    }
+    if constexpr (R == RadarRead::sample) {
+      kept.gap[j] = gap;
+      kept.rel[j] = rel;
+    }
   }
   bool accel = message_fresh<F>(c, t, j);
-  if constexpr (Mixed) accel = accel & (conn_i[j] != 0.0) & (t.connected[j] != 0.0);
+  if constexpr (Mixed) accel = accel & ConnectivityStage::linked(conn_i[j], t.connected[j]);
   return ControlLaw::masked_term(c.ka, c.kv, c.kp, t.dq, t.qhw, v, gap, rel, t.a[j], true, accel);
 }
 
@@ -209,15 +235,11 @@ PLATOON_INLINE double v2v_term(const LaneConstants& c, const TermSource& t, cons
   if constexpr (F != Feed::direct) {  // direct: age 0, compensation changes nothing
     // Without compensation the age is taken as 0, which leaves the message as it is (x + 0 + 0,
     // v + 0): a product instead of a select on a flag the same in every lane (see message_fresh).
-    double age_s;
-    if constexpr (F == Feed::delayed)
-      age_s = c.age_s * c.age_scale;
-    else
-      age_s = (c.step_d - t.sent[j]) * c.h * c.age_scale;
-    compensate_kinematic(age_s, xm, vm, am, xm, vm);
+    const double age_s = F == Feed::delayed ? c.age_s : (c.step_d - t.sent[j]) * c.h;
+    CompensationStage::advance(c.age_scale, age_s, xm, vm, am);
   }
   bool ok = message_fresh<F>(c, t, j);
-  if constexpr (Mixed) ok = ok & (conn_i[j] != 0.0) & (t.connected[j] != 0.0);
+  if constexpr (Mixed) ok = ok & ConnectivityStage::linked(conn_i[j], t.connected[j]);
   return ControlLaw::masked_term(c.ka, c.kv, c.kp, t.dq, t.qhw, v, xm - x, vm - v, am, ok, ok);
 }
 
@@ -227,12 +249,16 @@ PLATOON_INLINE double v2v_term(const LaneConstants& c, const TermSource& t, cons
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
 //! the step: row i + 1 and row i read it before), as the fast path does.
-template <Feed F, bool Noise, bool Mixed, Integrator I, int M>
+template <Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
 double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   const int L = s.stride;
-  // This row's radar-noise normals, for every lane, before its lane loops.
-  const NoiseRows noise = Noise ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
+  // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
+  constexpr bool draws = Noise && R != RadarRead::held;
+  const NoiseRows noise = draws ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
+  const RadarRows kept = R == RadarRead::live
+                             ? RadarRows{nullptr, nullptr}
+                             : RadarRows{s.row(s.info.radar_gap, i), s.row(s.info.radar_rel, i)};
   const LaneConstants c = LaneConstants::make(k, view, noise);
   const double h = k.step.h, half_h2 = k.step.half_h2;
   const bool stop = k.options.followers_stop_at_rest;
@@ -259,7 +285,7 @@ double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, 
     const int m = k.r < i ? k.r : i;
 #pragma omp simd
     for (int j = 0; j < L; ++j)
-      u[j] = 0.0 + radar_term<F, Noise, Mixed>(c, t1, xr, vr, conn_i, j, xi[j], vi[j]);
+      u[j] = 0.0 + radar_term<F, Noise, Mixed, R>(c, t1, xr, vr, conn_i, kept, j, xi[j], vi[j]);
     for (int q = 2; q <= m; ++q) {
       const TermSource t = term_source<F>(k, s, view, i, q);
 #pragma omp simd
@@ -274,7 +300,7 @@ double informed_row(const KernelConfig& k, BatchState& s, const StepView& view, 
     const bool frozen = (csi[j] != 0.0) | (cs_behind != 0.0);
     double command;
     if constexpr (M > 0) {
-      command = 0.0 + radar_term<F, Noise, Mixed>(c, t1, xr, vr, conn_i, j, x, v);
+      command = 0.0 + radar_term<F, Noise, Mixed, R>(c, t1, xr, vr, conn_i, kept, j, x, v);
       if constexpr (M >= 2) command += v2v_term<F, Mixed>(c, t2, conn_i, j, x, v);
       if constexpr (M >= 3) command += v2v_term<F, Mixed>(c, t3, conn_i, j, x, v);
     } else {
@@ -369,11 +395,11 @@ void broadcast(BatchState& s, std::int64_t slot) {
 template <LossModel LM, bool First>
 void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
   const InformedConfig& c = k.info;
-  const LossParams& p = c.loss;
+  const LossParams& p = c.loss();
   const int L = s.stride, N = s.followers;
   const bool from_ring = c.ring_slots > 0;
   const std::int64_t slot = from_ring ? floor_mod(m, c.ring_slots) : 0;
-  const double sent_step = static_cast<double>(m * c.beacon_steps);
+  const double sent_step = static_cast<double>(m * c.beacon_steps());
   for (int i = 1; i <= N; ++i) {
     const int terms = k.r < i ? k.r : i;
     for (int q = 1; q <= terms; ++q) {
@@ -416,20 +442,13 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
         const double u_chain = uniform01_of_words(u.w0[j], u.w1[j]);
         bool lost;
         if constexpr (LM == LossModel::bernoulli) {
-          lost = u_chain < p.p;
+          lost = LossStage::lost_bernoulli(u_chain, p.p);
         } else {
-          // The chain in doubles (1 = Bad): from Bad it leaves iff u < p_bg, from Good iff
-          // u < p_gb (selects on double comparisons only: those GCC vectorises).
-          double bad;
-          if constexpr (First) {
-            bad = u_chain < p.stationary_bad ? 1.0 : 0.0;
-          } else {
-            const double was_bad = bad_row[j];
-            const bool leaves = u_chain < (was_bad != 0.0 ? p.p_bg : p.p_gb);
-            bad = leaves ? 1.0 - was_bad : was_bad;
-          }
+          // The chain in doubles (1 = Bad; selects on double comparisons only: those GCC
+          // vectorises).
+          const double bad = LossStage::next_bad<First>(p, u_chain, bad_row[j]);
           bad_row[j] = bad;
-          lost = uniform01_of_words(u.w2[j], u.w3[j]) < (bad != 0.0 ? p.e_bad : p.e_good);
+          lost = LossStage::lost_in_state(p, bad, uniform01_of_words(u.w2[j], u.w3[j]));
         }
         hx[j] = lost ? hx[j] : mx[j];
         hv[j] = lost ? hv[j] : mv[j];
@@ -440,11 +459,39 @@ void arrivals(const KernelConfig& k, BatchState& s, std::int64_t m) {
   }
 }
 
-template <Feed F, bool Noise, bool Mixed, Integrator I>
+//! Moves follower i one step with its number of terms as a template argument (informed_row).
+template <Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
+double informed_row_of(const KernelConfig& k, BatchState& s, const StepView& view, int i,
+                       int terms) {
+  switch (terms) {
+    case 1:
+      return informed_row<F, Noise, Mixed, I, R, 1>(k, s, view, i);
+    case 2:
+      return informed_row<F, Noise, Mixed, I, R, 2>(k, s, view, i);
+    case 3:
+      return informed_row<F, Noise, Mixed, I, R, 3>(k, s, view, i);
+    default:
+      return informed_row<F, Noise, Mixed, I, R, -1>(k, s, view, i);
+  }
+}
+
+//! Every follower, back to front, as the fast path: follower i reads its predecessors' step-k
+//! state in place. A stale delayed message (degrade) leaves every row one term, the same for the
+//! whole step.
+template <Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
+double informed_followers(const KernelConfig& k, BatchState& s, const StepView& view) {
+  const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
+  double hits = 0;
+  for (int i = k.followers; i >= 1; --i)
+    hits += informed_row_of<F, Noise, Mixed, I, R>(k, s, view, i, max_terms < i ? max_terms : i);
+  return hits;
+}
+
+template <Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
-  const int N = k.followers;
-  const std::int64_t B = c.beacon_steps, Lat = c.latency_steps;
+  const std::int64_t B = c.beacon_steps(), Lat = c.latency_steps();
+  const HoldStage::Params& hold = c.stages.hold;
   StepView view;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     if (k.cancel && step % kCancelCheckSteps == 0 && k.cancel->load(std::memory_order_relaxed)) {
@@ -466,12 +513,12 @@ void informed_loop(const KernelConfig& k, BatchState& s) {
       view.slot = floor_mod(m, c.ring_slots);
       const std::int64_t age = step - m * B;
       view.age_s = static_cast<double>(age) * k.step.h;
-      view.fresh = !c.degrade || age <= c.max_age_steps;
+      view.fresh = HoldStage::usable(hold.degrade, age, hold.max_age_steps);
     }
     if constexpr (F == Feed::lossy) {
       if ((step - Lat) % B == 0) {
         const std::int64_t m = (step - Lat) / B;
-        if (c.loss.model == LossModel::bernoulli)
+        if (c.loss().model == LossModel::bernoulli)
           arrivals<LossModel::bernoulli, false>(k, s, m);
         else if (m == 0)
           arrivals<LossModel::gilbert_elliott, true>(k, s, m);
@@ -479,26 +526,13 @@ void informed_loop(const KernelConfig& k, BatchState& s) {
           arrivals<LossModel::gilbert_elliott, false>(k, s, m);
       }
     }
-    // Back to front, as the fast path: follower i reads its predecessors' step-k state in place.
-    // A stale delayed message (degrade) leaves every row one term, the same for the whole step.
-    const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
-    double hits = 0;
-    for (int i = N; i >= 1; --i) {
-      switch (max_terms < i ? max_terms : i) {
-        case 1:
-          hits += informed_row<F, Noise, Mixed, I, 1>(k, s, view, i);
-          break;
-        case 2:
-          hits += informed_row<F, Noise, Mixed, I, 2>(k, s, view, i);
-          break;
-        case 3:
-          hits += informed_row<F, Noise, Mixed, I, 3>(k, s, view, i);
-          break;
-        default:
-          hits += informed_row<F, Noise, Mixed, I, -1>(k, s, view, i);
-          break;
-      }
-    }
+    double hits;
+    if constexpr (!Sampled)
+      hits = informed_followers<F, Noise, Mixed, I, RadarRead::live>(k, s, view);
+    else if (RadarStage::measures_at(c.stages.radar, step))
+      hits = informed_followers<F, Noise, Mixed, I, RadarRead::sample>(k, s, view);
+    else
+      hits = informed_followers<F, Noise, Mixed, I, RadarRead::held>(k, s, view);
     if (k.options.leader_lag)
       hits += informed_leader<I, true>(k, s);
     else
@@ -525,16 +559,16 @@ double draw_floor(const KernelConfig& k, BatchState& s) {
         const NoiseRows z = noise_row(k, s, w1, w3, i);
 #pragma omp simd reduction(+ : sum)
         for (int j = 0; j < L; ++j)
-          sum += c.gap_noise_m * static_cast<double>(z.gap[j]) +
-                 c.rel_speed_noise_mps * static_cast<double>(z.rel[j]);
+          sum += c.stages.radar.spec.gap_noise_m * static_cast<double>(z.gap[j]) +
+                 c.stages.radar.spec.rel_speed_noise_mps * static_cast<double>(z.rel[j]);
       } else {
         const NoiseWords w = noise_words(k, s, w1, w3, i);
         const std::uint32_t* __restrict wr = w.radius;
         const std::uint32_t* __restrict wa = w.angle;
 #pragma omp simd reduction(+ : sum)
         for (int j = 0; j < L; ++j)
-          sum += c.gap_noise_m * (exact_double_of_u32(wr[j]) * 0x1.0p-32) +
-                 c.rel_speed_noise_mps * (exact_double_of_u32(wa[j]) * 0x1.0p-32);
+          sum += c.stages.radar.spec.gap_noise_m * (exact_double_of_u32(wr[j]) * 0x1.0p-32) +
+                 c.stages.radar.spec.rel_speed_noise_mps * (exact_double_of_u32(wa[j]) * 0x1.0p-32);
       }
     }
   }
@@ -551,11 +585,12 @@ double PLATOON_INFORMED_DRAWS_ENTRY(const KernelConfig& k, BatchState& s, DrawFl
 }
 
 void PLATOON_INFORMED_ENTRY(const KernelConfig& k, BatchState& s) {
-  auto run = [&]<Feed F, bool Noise, bool Mixed, Integrator I>() {
-    PLATOON_KERNEL_NS::informed_loop<F, Noise, Mixed, I>(k, s);
+  auto run = [&]<Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>() {
+    PLATOON_KERNEL_NS::informed_loop<F, Noise, Mixed, Sampled, I>(k, s);
   };
   dispatch(run, OneOf<Feed, Feed::direct, Feed::delayed, Feed::lossy>{k.info.feed},
-           flag(k.info.noise), flag(k.info.mixed), integrator_choice(k.options.integrator));
+           flag(k.info.noise()), flag(k.info.mixed()), flag(k.info.sampled()),
+           integrator_choice(k.options.integrator));
 }
 
 }  // namespace platoon

@@ -17,14 +17,14 @@ InformationChannel::InformationChannel(const Scenario& s, const std::vector<bool
                                        const std::vector<double>& x0_m, std::uint64_t seed,
                                        std::uint64_t sample, LossOverride lost)
     : s_(&s),
+      stages_(ChannelStages::make(s)),
       n_(s.followers),
       r_(s.coordination == Coordination::none ? 1 : (s.r > 0 ? s.r : 1)),
       beacon_(s.beacon_steps()),
       latency_(s.latency_steps()),
       max_age_(s.max_age_steps()),
-      direct_(beacon_ == 1 && latency_ == 0 && !lost &&
-              (s.comms.loss == LossModel::none ||
-               (s.comms.loss == LossModel::bernoulli && s.comms.loss_p == 0))),
+      direct_(stages_.messages_direct() && !lost),
+      radar_(static_cast<std::size_t>(n_ + 1)),
       connected_(connected.begin(), connected.end()),
       seed_(seed),
       sample_(sample),
@@ -50,11 +50,15 @@ InformationChannel::InformationChannel(const Scenario& s, const std::vector<bool
 
 void InformationChannel::exchange(std::int64_t k, const std::vector<double>& x,
                                   const std::vector<double>& v, const std::vector<double>& a) {
+  if (RadarStage::measures_at(stages_.radar, k))
+    for (int i = 1; i <= n_; ++i)
+      radar_[i] =
+          RadarStage::read(stages_.radar, seed_, sample_, i, k, x[i - 1] - x[i], v[i - 1] - v[i]);
   if (direct_) return;  // measure() reads the messages of this step from the state
-  if (k % beacon_ == 0)
+  if (ExchangeStage::sends(stages_.exchange, k))
     for (int j = 0; j < n_; ++j)
       if (connected_[j]) sent_[j].push_back({x[j], v[j], a[j], k});
-  if ((k - latency_) % beacon_ != 0) return;
+  if (!LatencyStage::arrives(stages_.latency, beacon_, k)) return;
   const std::int64_t m = (k - latency_) / beacon_;  // the message arriving now, on every link
   for (int i = 1; i <= n_; ++i) {
     if (!connected_[i]) continue;
@@ -63,7 +67,7 @@ void InformationChannel::exchange(std::int64_t k, const std::vector<double>& x,
       if (!connected_[j]) continue;
       // The link's loss process sees every message m >= 0 in order, whatever the override.
       bool lost = false;
-      if (m >= 0 && s_->comms.loss != LossModel::none)
+      if (m >= 0 && !stages_.loss.identity())
         lost = loss_[link(i, q)].lost(m, loss_uniforms(seed_, sample_, i, q, m));
       if (m >= 0 && override_) lost = override_(i, q, m);
       if (!lost) held_[link(i, q)] = sent_[j][static_cast<std::size_t>(m - first_message_[j])];

@@ -23,7 +23,11 @@
 //!    compensate_kinematic before the gap and relative speed of a q >= 2 term are formed; for q = 1
 //!    the radar gives gap and speed and the acceleration is used as received, so it changes
 //!    nothing there.
-//!  - Radar noise: drawn at every step for every follower (model/radar_noise.h), connected or not.
+//!  - Radar (model/channel/radar.h): every follower's reading of its predecessor is taken at the
+//!    radar's steps 0, P, 2P, ... first thing in exchange(k), from the step-k state (noise drawn
+//!    with index k), connected or not, and held until the next one.
+//! Each effect is a stage of model/channel/stages.h; this class strings their reference code
+//! together.
 //! A channel with messages every step, no latency and no loss (and no scripted loss) keeps no
 //! messages: the newest one is then always the sender's state at this step, read from the state.
 
@@ -32,6 +36,7 @@
 #include <functional>
 #include <vector>
 
+#include "model/channel/stages.h"
 #include "model/loss_process.h"
 #include "model/measured_state.h"
 #include "model/radar_noise.h"
@@ -68,10 +73,12 @@ class InformationChannel {
   std::size_t link(int i, int q) const { return static_cast<std::size_t>((i - 1) * r_ + (q - 1)); }
 
   const Scenario* s_;
+  ChannelStages stages_;
   int n_, r_;
   std::int64_t beacon_, latency_, max_age_;
   bool direct_;  //!< every message arrives at the step it is sent, every step (see above)
-  std::vector<char> connected_;  //!< [j]: 1 when vehicle j is connected
+  std::vector<RadarReading> radar_;  //!< [i]: follower i's last radar reading
+  std::vector<char> connected_;      //!< [j]: 1 when vehicle j is connected
   std::uint64_t seed_, sample_;
   LossOverride override_;
   std::vector<std::deque<Message>>
@@ -87,20 +94,15 @@ inline MeasuredTerm InformationChannel::measure(std::int64_t k, int i, int q,
                                                 const std::vector<double>& v,
                                                 const std::vector<double>& a) const {
   const int j = i - q;
-  const bool linked = connected_[i] && connected_[j];
+  const bool linked = ConnectivityStage::linked(connected_[i], connected_[j]);
   MeasuredTerm t;
   const Message now{x[j], v[j], a[j], k};
   const Message& msg = direct_ ? now : held_[link(i, q)];
   const std::int64_t age = k - msg.sent_step;
-  const bool fresh = s_->comms.on_loss == OnLoss::hold || age <= max_age_;
+  const bool fresh = HoldStage::usable(stages_.hold.degrade, age, max_age_);
   if (q == 1) {  // radar for the gap and the relative speed
-    const RadarNoise noise = radar_noise(s_->sensors, seed_, sample_, i, k);
-    t.gap_m = x[j] - x[i];
-    t.rel_speed_mps = v[j] - v[i];
-    if (s_->sensors.noisy()) {
-      t.gap_m += noise.gap_m;
-      t.rel_speed_mps += noise.rel_speed_mps;
-    }
+    t.gap_m = radar_[i].gap_m;
+    t.rel_speed_mps = radar_[i].rel_speed_mps;
     t.available = true;
     t.accel_available = linked && fresh;
     t.a_pred_mps2 = t.accel_available ? msg.a_mps2 : 0.0;
@@ -109,7 +111,7 @@ inline MeasuredTerm InformationChannel::measure(std::int64_t k, int i, int q,
   t.available = t.accel_available = linked && fresh;
   if (!t.available) return t;
   double x_msg = msg.x_m, v_msg = msg.v_mps;
-  if (s_->comms.compensation == Compensation::kinematic)
+  if (stages_.compensation.kinematic)
     compensate_kinematic(static_cast<double>(age) * s_->h_s, msg.x_m, msg.v_mps, msg.a_mps2, x_msg,
                          v_msg);
   t.gap_m = x_msg - x[i];

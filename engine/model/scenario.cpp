@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "model/channel/stages.h"
+
 namespace platoon {
 
 std::int64_t Scenario::steps() const { return std::llround(T_s / h_s); }
@@ -21,10 +23,7 @@ std::int64_t Scenario::max_age_steps() const {
 
 bool Scenario::ideal_information() const {
   if (coordination == Coordination::none) return true;  // nobody listens to anything
-  const bool channel = beacon_steps() == 1 && latency_steps() == 0 &&
-                       (comms.loss == LossModel::none ||
-                        (comms.loss == LossModel::bernoulli && comms.loss_p == 0));
-  return channel && !sensors.noisy() && !vehicles.mixed();
+  return ChannelStages::make(*this).identity();
 }
 
 double CommsSpec::mean_loss() const {

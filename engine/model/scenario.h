@@ -49,7 +49,7 @@ struct Scenario {
   PmfSpec decel;        //!< distribution of the followers' maximum decelerations D_i
   ModelOptions options;
   CommsSpec comms;       //!< the V2V channel (ideal by default)
-  SensorSpec sensors;    //!< the radar's noise (none by default)
+  SensorSpec sensors;    //!< the radar's noise and period (none, every step by default)
   VehicleSpec vehicles;  //!< per-vehicle lag and connectivity (tau and all connected by default)
   Precision precision = Precision::double_precision;
 
@@ -63,9 +63,10 @@ struct Scenario {
   //! The largest message age in whole steps that `degrade` still uses: floor(max_age / h), with a
   //! tolerance of 1e-9 step so that decimal inputs such as 0.5 s / 0.01 s give 50.
   std::int64_t max_age_steps() const;
-  //! True when every follower knows its predecessors' true state at every step: messages every
-  //! step, no latency, no loss, no noise, every follower connected. The kernel then runs its fast
-  //! path, which gives the paper's numbers bit for bit. (The lag model does not matter here.)
+  //! True when every follower knows its predecessors' true state at every step: coordination
+  //! none, or every stage of what a follower knows at identity (model/channel/stages.h). The
+  //! kernel then runs its fast path, which gives the paper's numbers bit for bit. (The lag model
+  //! does not matter here.)
   bool ideal_information() const;
 };
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/pmf.h"
+#include "model/channel/stages.h"
 
 namespace platoon {
 
@@ -116,48 +117,79 @@ void unused(const std::string& where, const std::string& field, double x, double
                      used_with, mode_now, def));
 }
 
-void validate_comms(const Scenario& s, const std::string& where) {
+//! The mode field (a choice of the same stages) that field f belongs to.
+const StageField& mode_field(const StageField& f) {
+  for (const StageField& m : channel_fields())
+    if (m.key == f.mode_key && m.kind == StageFieldKind::choice) return m;
+  throw std::logic_error("stage field " + f.key + ": no mode field " + f.mode_key);
+}
+
+//! Every stage field's own range, then its mode (model/channel/stage_field.h): a field of another
+//! mode than the current one keeps its default.
+void validate_stage_fields(const Scenario& s, const std::string& where) {
+  const Scenario d;
+  for (const StageField& f : channel_fields()) {
+    if (f.kind != StageFieldKind::number) continue;
+    const double x = number_of(f, s);
+    switch (f.range) {
+      case StageRange::any:
+        break;
+      case StageRange::non_negative:
+        non_negative(where, f.key, x, f.unit.c_str());
+        break;
+      case StageRange::probability:
+        probability(where, f.key, x);
+        break;
+      case StageRange::multiple_of_h:
+        multiple_of_h(s, where, f.key, x, f.zero_means.c_str());
+        break;
+      case StageRange::std_dev:
+        non_negative(where, f.key, x, f.unit.c_str());
+        if (x > kMaxNoiseSigma)
+          fail(where, f.key, num(x),
+               fmt::format("{} is a standard deviation: it must be at most {:g} {}", f.key,
+                           kMaxNoiseSigma, f.unit));
+        break;
+    }
+  }
+  for (const StageField& f : channel_fields()) {
+    if (f.mode_key.empty()) continue;
+    const StageField& m = mode_field(f);
+    const std::string& now = choice_name(m, s);
+    if (now == f.mode_value) continue;
+    const std::string used_with = f.mode_key + " = " + f.mode_value;
+    const std::string mode_now = f.mode_key + " is " + now;
+    if (f.kind == StageFieldKind::number) {
+      unused(where, f.key, number_of(f, s), number_of(f, d), used_with, mode_now);
+    } else if (f.kind == StageFieldKind::integer_list) {
+      const auto& list = f.list(const_cast<Scenario&>(s));
+      if (!list.empty())
+        fail(where, f.key, fmt::format("a list of {}", list.size()),
+             fmt::format("{} is used only with {}, and {}; remove it", f.key, used_with, mode_now));
+    }
+  }
+}
+
+//! The rules of the channel that link fields beyond their modes.
+void validate_channel(const Scenario& s, const std::string& where) {
   const CommsSpec& c = s.comms;
-  const CommsSpec d;
-  multiple_of_h(s, where, "comms.beacon", c.beacon_s, "0 = every step");
-  multiple_of_h(s, where, "comms.latency", c.latency_s, "0 = no delay");
-  for (const auto& [field, x] : {std::pair<const char*, double>{"comms.loss_p", c.loss_p},
-                                 {"comms.p_gb", c.p_gb},
-                                 {"comms.p_bg", c.p_bg},
-                                 {"comms.e_good", c.e_good},
-                                 {"comms.e_bad", c.e_bad}})
-    probability(where, field, x);
-  const std::string mode = fmt::format("comms.loss is {}", loss_model_name(c.loss));
-  if (c.loss != LossModel::bernoulli)
-    unused(where, "comms.loss_p", c.loss_p, d.loss_p, "comms.loss = bernoulli", mode);
-  if (c.loss != LossModel::gilbert_elliott) {
-    const std::string ge = "comms.loss = gilbert_elliott";
-    unused(where, "comms.p_gb", c.p_gb, d.p_gb, ge, mode);
-    unused(where, "comms.p_bg", c.p_bg, d.p_bg, ge, mode);
-    unused(where, "comms.e_good", c.e_good, d.e_good, ge, mode);
-    unused(where, "comms.e_bad", c.e_bad, d.e_bad, ge, mode);
-  } else if (!(c.p_gb + c.p_bg > 0)) {
+  if (c.loss == LossModel::gilbert_elliott && !(c.p_gb + c.p_bg > 0))
     fail(where, "comms.p_bg", num(c.p_bg),
          "comms.p_gb + comms.p_bg must be > 0 for gilbert_elliott (with both 0 the chain never "
          "moves and has no stationary distribution)");
+  const VehicleSpec& v = s.vehicles;
+  std::vector<int> seen = v.connected_list;
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t j = 0; j < v.connected_list.size(); ++j) {
+    const int p = v.connected_list[j];
+    if (p < 1 || p > s.followers)
+      fail(where, fmt::format("vehicles.connected_list[{}]", j), std::to_string(p),
+           fmt::format("connected positions must be in 1..followers (1..{})", s.followers));
   }
-  non_negative(where, "comms.max_age", c.max_age_s, "s");
-  if (c.on_loss != OnLoss::degrade)
-    unused(where, "comms.max_age", c.max_age_s, d.max_age_s, "comms.on_loss = degrade",
-           fmt::format("comms.on_loss is {}", on_loss_name(c.on_loss)));
-}
-
-void validate_sensors(const Scenario& s, const std::string& where) {
-  for (const auto& [field, x, unit] :
-       {std::tuple<const char*, double, const char*>{"sensors.gap_noise", s.sensors.gap_noise_m,
-                                                     "m"},
-        {"sensors.rel_speed_noise", s.sensors.rel_speed_noise_mps, "m/s"}}) {
-    non_negative(where, field, x, unit);
-    if (x > kMaxNoiseSigma)
-      fail(where, field, num(x),
-           fmt::format("{} is a standard deviation: it must be at most {:g} {}", field,
-                       kMaxNoiseSigma, unit));
-  }
+  for (std::size_t j = 1; j < seen.size(); ++j)
+    if (seen[j] == seen[j - 1])
+      fail(where, "vehicles.connected_list", std::to_string(seen[j]),
+           "vehicles.connected_list lists a position more than once: each at most once");
 }
 
 void validate_vehicles(const Scenario& s, const std::string& where) {
@@ -178,28 +210,6 @@ void validate_vehicles(const Scenario& s, const std::string& where) {
     unused(where, "vehicles.tau_min", v.tau_min_s, d.tau_min_s, "vehicles.tau = uniform", mode);
     unused(where, "vehicles.tau_max", v.tau_max_s, d.tau_max_s, "vehicles.tau = uniform", mode);
   }
-  probability(where, "vehicles.penetration", v.penetration);
-  const std::string mode = fmt::format("vehicles.connected is {}", connectivity_name(v.connected));
-  if (v.connected != Connectivity::penetration)
-    unused(where, "vehicles.penetration", v.penetration, d.penetration,
-           "vehicles.connected = penetration", mode);
-  if (v.connected != Connectivity::list && !v.connected_list.empty())
-    fail(where, "vehicles.connected_list", fmt::format("a list of {}", v.connected_list.size()),
-         fmt::format("vehicles.connected_list is used only with vehicles.connected = list, and "
-                     "{}; remove it",
-                     mode));
-  std::vector<int> seen = v.connected_list;
-  std::sort(seen.begin(), seen.end());
-  for (std::size_t j = 0; j < v.connected_list.size(); ++j) {
-    const int p = v.connected_list[j];
-    if (p < 1 || p > s.followers)
-      fail(where, fmt::format("vehicles.connected_list[{}]", j), std::to_string(p),
-           fmt::format("connected positions must be in 1..followers (1..{})", s.followers));
-  }
-  for (std::size_t j = 1; j < seen.size(); ++j)
-    if (seen[j] == seen[j - 1])
-      fail(where, "vehicles.connected_list", std::to_string(seen[j]),
-           "vehicles.connected_list lists a position more than once: each at most once");
 }
 
 //! Bounds on what the kernel derives from the fields, so nothing overflows or loses precision.
@@ -270,12 +280,6 @@ bool law_is_used(const Scenario& s) {
   return s.coordination == Coordination::cacc;
 }
 
-bool channel_is_direct(const Scenario& s) {
-  const CommsSpec& c = s.comms;
-  return s.beacon_steps() == 1 && s.latency_steps() == 0 &&
-         (c.loss == LossModel::none || (c.loss == LossModel::bernoulli && c.loss_p == 0));
-}
-
 void validate(const Experiment& e, const std::string& where) {
   const Scenario& s = e.scenario;
   if (s.followers < 1 || s.followers > kMaxFollowers)
@@ -331,8 +335,8 @@ void validate(const Experiment& e, const std::string& where) {
   if (e.samples < 1 || e.samples > kMaxSamples)
     fail(where, "samples", fmt::format("{}", e.samples),
          fmt::format("samples (n) must be in 1..2^40 ({})", kMaxSamples));
-  validate_comms(s, where);
-  validate_sensors(s, where);
+  validate_stage_fields(s, where);
+  validate_channel(s, where);
   validate_vehicles(s, where);
   if (s.precision == Precision::single_precision) {
     const char* field = !(s.comms == CommsSpec{})        ? "comms"

@@ -56,9 +56,6 @@ bool tau_is_used(const Scenario& s);
 //! Whether the followers' control law (r, ka, kv, kp) and what feeds it (comms, sensors,
 //! vehicles) enter the simulation: coordination cacc. With coordination none they are unused.
 bool law_is_used(const Scenario& s);
-//! Whether every message arrives at once and whole (a beacon every step, no latency, no loss):
-//! then comms.on_loss, comms.max_age and comms.compensation change nothing.
-bool channel_is_direct(const Scenario& s);
 
 //! Throws FieldError for the first rule the experiment breaks; `where` names its origin. Besides
 //! each field's range it bounds what the kernel derives from them (speeds, positions, commands:

@@ -105,6 +105,7 @@ TEST_CASE("registry: every field once, with a help line, a unit or kind, get and
            {"comms.compensation", "compensation"},
            {"sensors.gap_noise", "gap-noise"},
            {"sensors.rel_speed_noise", "rel-speed-noise"},
+           {"sensors.period", "radar-period"},
            {"vehicles.tau", "tau-model"},
            {"vehicles.tau_min", "tau-min"},
            {"vehicles.tau_max", "tau-max"},
@@ -355,6 +356,7 @@ std::vector<std::pair<std::string, Experiment>> experiments_with_unused_fields()
   direct.scenario.comms.on_loss = OnLoss::degrade, direct.scenario.comms.max_age_s = 0.1;
   direct.scenario.comms.compensation = Compensation::kinematic;
   direct.scenario.comms.beacon_s = direct.scenario.h_s;
+  direct.scenario.sensors.period_s = direct.scenario.h_s;  // every step, as 0
   out.emplace_back("a direct channel", direct);
   return out;
 }
@@ -394,9 +396,9 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   };
   const std::set<std::string> in_defaults = unused_in(Experiment{});
   // The default experiment: CACC, fixed lag, a direct channel: only the handling of old messages
-  // (and the beacon, at one step) is unused.
+  // (and the beacon and the radar period, at one step) is unused.
   CHECK(in_defaults == std::set<std::string>{"comms.beacon", "comms.on_loss", "comms.max_age",
-                                             "comms.compensation"});
+                                             "comms.compensation", "sensors.period"});
   Experiment lagged;
   lagged.scenario.vehicles.lag = LagModel::uniform;
   lagged.scenario.vehicles.tau_min_s = 0.05, lagged.scenario.vehicles.tau_max_s = 0.5;
@@ -407,6 +409,9 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   beacon.scenario.comms.beacon_s = 2 * beacon.scenario.h_s;
   CHECK(unused_in(beacon).count("comms.beacon") == 0);
   CHECK(unused_in(beacon).count("comms.compensation") == 0);
+  Experiment radar;
+  radar.scenario.sensors.period_s = 2 * radar.scenario.h_s;
+  CHECK(unused_in(radar).count("sensors.period") == 0);
   Experiment none;
   none.scenario.coordination = Coordination::none;
   const std::set<std::string> n = unused_in(none);
@@ -415,4 +420,22 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
     CHECK(n.count(k) == 1);
   for (const char* k : {"d", "hw", "v0", "T", "h", "followers", "tau0", "seed"})
     CHECK(n.count(k) == 0);
+}
+
+TEST_CASE("sensors.period: its CSV cell is empty at its default, so old tables keep their columns",
+          "[io][registry]") {
+  const FieldSpec& f = *find_field("sensors.period");
+  Experiment e;
+  CHECK(field_csv_cell(f, e).empty());
+  e.scenario.sensors.period_s = e.scenario.h_s;  // every step: the default, written as 0
+  CHECK(field_csv_cell(f, e).empty());
+  CHECK(f.get(e) == json(0.0));
+  CHECK(unit_identity_json(e) == unit_identity_json(Experiment{}));
+  e.scenario.sensors.period_s = 0.05;
+  CHECK(field_csv_cell(f, e) == "0.05");
+  CHECK(unit_identity_json(e) != unit_identity_json(Experiment{}));
+  // --radar-period 0.05 through the flag's own check, and a bad value named by its key.
+  CHECK(check_field_value(f, json(0.05), "x", f.key) == json(0.05));
+  CHECK_THROWS_WITH(check_field_value(f, json("fast"), "x", f.key),
+                    Catch::Contains("sensors.period"));
 }

@@ -130,6 +130,32 @@ std::vector<Mode> informed_modes() {
     s.comms.on_loss = OnLoss::degrade;
     s.comms.max_age_s = 0;
   });
+  // The radar period (model/channel/radar.h): readings held between measurements, alone, with
+  // noise (drawn at the measurements only), and beside the message stages and a mixed platoon.
+  add("radar period 0.05", [](Scenario& s) { s.sensors.period_s = 0.05; });
+  add("radar period 0.05 noise", [](Scenario& s) {
+    s.sensors.period_s = 0.05;
+    s.sensors.gap_noise_m = 0.3;
+    s.sensors.rel_speed_noise_mps = 0.2;
+  });
+  add("radar period 0.07 noise, odd N, beacon 0.1 latency 0.05 bernoulli 0.2", [](Scenario& s) {
+    s.followers = 7;
+    s.sensors.period_s = 0.07;
+    s.sensors.gap_noise_m = 0.3;
+    s.comms.beacon_s = 0.1;
+    s.comms.latency_s = 0.05;
+    s.comms.loss = LossModel::bernoulli;
+    s.comms.loss_p = 0.2;
+  });
+  add("radar period 0.02 penetration 0.6 exact degrade", [](Scenario& s) {
+    s.sensors.period_s = 0.02;
+    s.vehicles.connected = Connectivity::penetration;
+    s.vehicles.penetration = 0.6;
+    s.options.integrator = Integrator::exact;
+    s.comms.latency_s = 0.04;
+    s.comms.on_loss = OnLoss::degrade;
+    s.comms.max_age_s = 0.03;
+  });
   add("everything, exact", [](Scenario& s) {
     s.comms.loss = LossModel::gilbert_elliott;
     s.comms.p_gb = 0.1;
@@ -141,6 +167,7 @@ std::vector<Mode> informed_modes() {
     s.comms.latency_s = 0.06;
     s.sensors.gap_noise_m = 0.2;
     s.sensors.rel_speed_noise_mps = 0.1;
+    s.sensors.period_s = 0.03;
     s.vehicles.lag = LagModel::uniform;
     s.vehicles.tau_min_s = 0.3;
     s.vehicles.tau_max_s = 0.5;
@@ -253,6 +280,9 @@ TEST_CASE("the ideal channel keeps the fast path and its informed twins give the
   Scenario zero_p = ideal;  // bernoulli with p = 0 is the ideal channel
   zero_p.comms.loss = LossModel::bernoulli;
   CHECK_FALSE(BatchKernel(zero_p, 7.25, 1, 8).informed());
+  Scenario period_h = ideal;  // a radar period of one step is every step
+  period_h.sensors.period_s = ideal.h_s;
+  CHECK_FALSE(BatchKernel(period_h, 7.25, 1, 8).informed());
   Scenario none = ideal;  // without coordination nobody listens
   none.coordination = Coordination::none;
   none.sensors.gap_noise_m = 1;
@@ -362,8 +392,7 @@ TEST_CASE("the bench's draw floor draws the step loop's radar noise", "[kernel][
       INFO("ISA " << isa << ", first sample " << first);
       force_kernel_isa(isa);
       BatchKernel k(s, 8.25, seed, lanes);
-      CHECK(k.draw_floor(first, count, DrawFloor::radar_noise) ==
-            Approx(expected).epsilon(1e-12));
+      CHECK(k.draw_floor(first, count, DrawFloor::radar_noise) == Approx(expected).epsilon(1e-12));
       CHECK(k.draw_floor(first, count, DrawFloor::philox) ==
             Approx(expected_uniform_words).epsilon(1e-12));
       // A different batch of samples draws different noise.
