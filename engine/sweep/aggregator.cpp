@@ -7,6 +7,7 @@
 #include "core/version.h"
 #include "io/atomic_file.h"
 #include "io/column_dictionary.h"
+#include "io/field_registry.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
 #include "sweep/cache_layout.h"
@@ -261,6 +262,14 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   write_job_files(plan, records, layout, info, options.cancel);
   std::vector<std::string> dropped;
   const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
+  // A column of a field added later (FieldSpec::blank_at_default) that no row sets is left out
+  // without a mention, so that the tables from before it keep their dictionary byte for byte.
+  std::erase_if(dropped, [](const std::string& column) {
+    const auto& fields = experiment_fields();
+    return std::any_of(fields.begin(), fields.end(), [&](const FieldSpec& f) {
+      return f.blank_at_default && f.column == column;
+    });
+  });
   out.table_csv = dir / "table.csv";
   out.table_dictionary = dir / kTableDictionaryFile;
   out.table_provenance = dir / kTableProvenanceFile;

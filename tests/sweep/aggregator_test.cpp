@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/field_registry.h"
 #include "sweep/job_stability.h"
 #include "sweep/sweep_plan.h"
 #include "sweep/sweep_spec.h"
@@ -292,7 +293,17 @@ TEST_CASE("table.csv has no always-empty column, a dictionary and provenance bes
   const auto dropped = dict.at("dropped_columns").get<std::vector<std::string>>();
   for (const char* c : {"gains_in_stability_region", "stability_lhs1", "stability_lhs2"})
     CHECK(std::find(dropped.begin(), dropped.end(), c) != dropped.end());
-  CHECK(dropped.size() + cols.size() == sweep_table_columns(3).size());
+  // A field added after the published tables (sensors.period) that no row sets is left out
+  // without a mention, so that the old tables keep their dictionary byte for byte.
+  std::size_t unlisted = 0;
+  for (const FieldSpec& f : experiment_fields())
+    if (f.blank_at_default && !f.column.empty()) {
+      CHECK(std::find(dropped.begin(), dropped.end(), f.column) == dropped.end());
+      CHECK(std::find(cols.begin(), cols.end(), f.column) == cols.end());
+      ++unlisted;
+    }
+  CHECK(unlisted >= 1);
+  CHECK(dropped.size() + cols.size() + unlisted == sweep_table_columns(3).size());
 
   // The provenance: the build, the run and the sweep.
   const json prov = json::parse(sweep_test::read_file(out.table_provenance));
