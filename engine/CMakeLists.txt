@@ -1,7 +1,7 @@
 # Three static libraries, one per layer, so that JSON never reaches the core:
 #   platoon::core  - core/ model/ kernel/ stats/ stability/ (the model and the kernel; no JSON)
 #   platoon::io    - io/ (JSON adapters, CSV, provenance)
-#   platoon::sweep - sweep/ (planner, worker pool, cache, aggregator)
+#   platoon::sweep - sweep/ (spec, plan, cache, run, mpi, output) and studies/ (the paper's studies)
 # and the thin `platoon` command in cli/.
 add_library(platoon_core STATIC)
 add_library(platoon::core ALIAS platoon_core)
@@ -38,5 +38,6 @@ if(PLATOON_HAVE_MPI)
   target_compile_definitions(platoon_sweep PUBLIC PLATOON_HAVE_MPI=1)
 endif()
 add_subdirectory(sweep)
+add_subdirectory(studies)
 
 add_subdirectory(cli)

@@ -1,6 +1,6 @@
 # libFuzzer targets (issue 4), built when PLATOON_FUZZ is ON with clang (scripts/ci_fuzz.sh):
 #   fuzz_experiment - the experiment JSON parser and validation (io/experiment_json.h, model/validate.h)
-#   fuzz_sweep      - the sweep file reader and planner (sweep/sweep_spec.h, sweep/sweep_plan.h)
+#   fuzz_sweep      - the sweep file reader and planner (sweep/spec/sweep_spec.h, sweep/plan/sweep_plan.h)
 #   fuzz_result     - the result-document reader that trusts job files again (io/result_json.h)
 # Seed corpora: fuzz/corpus/<target>/. The engine libraries get coverage instrumentation
 # (fuzzer-no-link) and the same sanitizers as the targets, so a report inside them is caught.

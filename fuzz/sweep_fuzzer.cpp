@@ -19,8 +19,8 @@
 #include "io/json_text.h"
 #include "model/validate.h"
 #include "model/validation_error.h"
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_spec.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/spec/sweep_spec.h"
 
 namespace {
 

@@ -10,7 +10,7 @@ import os
 import sys
 
 #: The exit status that means "matplotlib is missing" (kScriptLacksMatplotlib in
-#: engine/sweep/figure_script.h).
+#: engine/sweep/output/figure_script.h).
 EXIT_NO_MATPLOTLIB = 3
 
 try:

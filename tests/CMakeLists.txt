@@ -1,4 +1,5 @@
-# Tests mirror engine/: tests/<folder>/*_test.cpp become one Catch2 executable per folder, test_<folder>.
+# Tests mirror engine/: tests/<folder>/*_test.cpp (subfolders included, as tests/sweep/run/) become one
+# Catch2 executable per folder, test_<folder>.
 # A folder may hold a CMakeLists.txt of its own to add more (scripts, fixtures); it then calls
 # platoon_test_folder() itself.
 add_library(platoon_test_main STATIC test_main.cpp)
@@ -19,7 +20,7 @@ function(platoon_test_folder dir)
   if(NOT lib)
     set(lib platoon::sweep)
   endif()
-  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${dir}/*_test.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${dir}/*_test.cpp)
   if(srcs)
     add_executable(test_${dir} ${srcs})
     target_link_libraries(test_${dir} PRIVATE platoon_test_main ${lib} platoon_warnings)
@@ -36,7 +37,7 @@ function(platoon_test_folder dir)
   endif()
 endfunction()
 
-foreach(dir core model kernel stats stability io sweep cli regression faults mpi scripts docs)
+foreach(dir core model kernel stats stability io sweep studies cli regression faults mpi scripts docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   else()

@@ -4,7 +4,7 @@ add_executable(platoon ${sources})
 target_link_libraries(platoon PRIVATE platoon::sweep CLI11::CLI11 platoon_warnings)
 set_target_properties(platoon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Where the binary finds its scripts (engine/sweep/figure_script.h): installed, bin/platoon and
+# Where the binary finds its scripts (engine/sweep/output/figure_script.h): installed, bin/platoon and
 # share/platoon/scripts/ (the figure and page scripts and the module they import); in the build
 # tree the same layout, build/share/platoon/scripts a link to the checkout's scripts/.
 set(platoon_scripts plot_figures.py plot_contrasts.py plot_fig4.py write_page.py sweep_labels.py

@@ -16,7 +16,7 @@
 #include "io/json_fields.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
-#include "sweep/mpi_launch.h"
+#include "sweep/mpi/mpi_launch.h"
 
 namespace platoon::cli {
 

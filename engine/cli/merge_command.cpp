@@ -21,13 +21,13 @@
 #include "io/json_text.h"
 #include "kernel/simulate.h"
 #include "model/validation_error.h"
-#include "sweep/aggregator.h"
-#include "sweep/contrast.h"
-#include "sweep/figure_script.h"
-#include "sweep/result_layout.h"
-#include "sweep/shard_merge.h"
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_spec.h"
+#include "sweep/cache/shard_merge.h"
+#include "sweep/output/aggregator.h"
+#include "sweep/output/contrast.h"
+#include "sweep/output/figure_script.h"
+#include "sweep/output/result_layout.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/spec/sweep_spec.h"
 
 namespace platoon::cli {
 

@@ -37,13 +37,13 @@
 #include "model/validate.h"
 #include "stability/string_stability_region.h"
 #include "stats/metrics.h"
-#include "sweep/aggregator.h"
-#include "sweep/cache_layout.h"
-#include "sweep/grid_search.h"
-#include "sweep/precision_table.h"
-#include "sweep/precision_target.h"
-#include "sweep/threshold_table.h"
-#include "sweep/threshold_target.h"
+#include "sweep/cache/cache_layout.h"
+#include "sweep/output/aggregator.h"
+#include "sweep/output/grid_search.h"
+#include "sweep/output/precision_table.h"
+#include "sweep/output/threshold_table.h"
+#include "sweep/run/precision_target.h"
+#include "sweep/run/threshold_target.h"
 
 namespace platoon::cli {
 

@@ -5,7 +5,7 @@
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "kernel/simulate.h"
-#include "sweep/figure_script.h"
+#include "sweep/output/figure_script.h"
 
 namespace platoon::cli {
 

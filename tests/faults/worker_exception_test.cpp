@@ -13,10 +13,10 @@
 
 #include "io/json_text.h"
 #include "support/temp_dir.h"
-#include "sweep/block_store.h"
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_runner.h"
-#include "sweep/sweep_spec.h"
+#include "sweep/cache/block_store.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/run/sweep_runner.h"
+#include "sweep/spec/sweep_spec.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 // Launcher detection reads only the environment, so a plain run never initialises MPI.
-#include "sweep/mpi_launch.h"
+#include "sweep/mpi/mpi_launch.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 // What travels between ranks: tasks and computed blocks survive the trip bit for bit, and a rank
 // that planned another sweep is told apart by the plan's fingerprint.
 
-#include "sweep/mpi_transport.h"
+#include "sweep/mpi/mpi_transport.h"
 
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "model/validation_error.h"
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_spec.h"
-#include "sweep/task_pool.h"
+#include "sweep/mpi/task_pool.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/spec/sweep_spec.h"
 
 using namespace platoon;
 

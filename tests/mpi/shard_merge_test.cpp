@@ -1,5 +1,5 @@
 // Merging shard outputs: every block found once, copied unchanged, disagreeing copies refused.
-#include "sweep/shard_merge.h"
+#include "sweep/cache/shard_merge.h"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "support/temp_dir.h"
-#include "sweep/block_store.h"
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_runner.h"
-#include "sweep/sweep_spec.h"
+#include "sweep/cache/block_store.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/run/sweep_runner.h"
+#include "sweep/spec/sweep_spec.h"
 
 using namespace platoon;
 namespace fs = std::filesystem;

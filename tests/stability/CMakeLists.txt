@@ -1,5 +1,5 @@
-# Two executables, because the region and |rH| tests must build against platoon::core alone (no
-# JSON), while the sweep and CLI tests need platoon::sweep and the `platoon` binary.
+# The region and |rH| tests build against platoon::core alone (no JSON); the stability sweep's
+# tests (it is a study: engine/studies/) are in tests/studies/.
 function(platoon_stability_test name lib)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE platoon_test_main ${lib} platoon_warnings)
@@ -13,5 +13,3 @@ endfunction()
 
 platoon_stability_test(test_stability platoon::core
   string_stability_region_test.cpp transfer_function_test.cpp)
-platoon_stability_test(test_stability_sweep platoon::sweep stability_sweep_test.cpp)
-add_dependencies(test_stability_sweep platoon)  # the CLI test runs the real binary

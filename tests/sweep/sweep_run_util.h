@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "sweep/sweep_runner.h"
+#include "sweep/run/sweep_runner.h"
 
 namespace sweep_test {
 

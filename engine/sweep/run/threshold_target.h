@@ -1,0 +1,64 @@
+#pragma once
+//! Threshold targets (issue 20): each (job, D0) takes blocks of samples, in index order, until
+//! the anytime-valid confidence sequence of P excludes the threshold p0, or max_samples are in;
+//! the verdict is below, above or undecided (stats/threshold_verdict.h). Stopping on half-width
+//! is the wrong rule for such a question: at 0 collisions in 1000 samples P <= 0.01 is already
+//! decided, long before the interval is 0.01 wide.
+//!
+//! The sequence is bernoulli_cs with the Jeffreys prior (tuned_n = 0): no tuning to fix in
+//! advance, and tight near P = 0 where thresholds on collision probabilities live. Being valid at
+//! every n at once, it makes the rate of wrong verdicts at most 1 - confidence whatever the true
+//! P, the stopping rule included. Decisions are made only at block boundaries on the blocks'
+//! exact sums, so the n a point stops at depends only on (seed, experiment, target).
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+#include "stats/interval.h"
+#include "stats/threshold_verdict.h"
+#include "sweep/cache/job_assembly.h"
+#include "sweep/run/sample_policy.h"
+#include "sweep/spec/threshold_spec.h"
+
+namespace platoon {
+
+//! Where a point's threshold test stands after some blocks.
+struct ThresholdPoint {
+  std::int64_t samples = 0;   //!< n the sequence has seen
+  std::int64_t collided = 0;  //!< samples with a collision among them
+  Interval cs{0, 1};          //!< the confidence sequence of P at n
+  ThresholdVerdict verdict = ThresholdVerdict::undecided;
+  bool capped = false;  //!< n >= max_samples
+  //! Whether the claim of the target holds: below for at_most, above for at_least.
+  bool met(const ThresholdSpec& t) const;
+  //! "decided" once the verdict is below or above, "max_samples" when capped first, "" before.
+  std::string stopped_by() const;
+};
+
+//! The test of `target` after `blocks` (in sample order) of one point.
+ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<BlockSums>& blocks);
+
+//! The test after `successes` in `n` samples (the same sequence, for callers without blocks).
+ThresholdPoint threshold_point(const ThresholdSpec& target, std::int64_t successes, std::int64_t n);
+
+//! The next n a target asks for after `done` samples of a point: `done` (close) once decided or
+//! capped, else the end of the next block, capped.
+std::int64_t threshold_samples_wanted(const ThresholdSpec& target, std::int64_t done,
+                                      const std::vector<BlockSums>& blocks);
+
+//! The sample policy of a threshold target: one more block until decided or capped.
+class ThresholdTarget final : public SamplePolicy {
+ public:
+  explicit ThresholdTarget(ThresholdSpec target) : target_(target) {}
+  std::int64_t samples_wanted(const SweepJob& job, std::size_t point,
+                              const PointAssembly& so_far) const override;
+  const ThresholdSpec& target() const { return target_; }
+
+ private:
+  ThresholdSpec target_;
+};
+
+}  // namespace platoon

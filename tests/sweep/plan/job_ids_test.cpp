@@ -1,0 +1,106 @@
+// The job ids of the paper's sweeps, pinned. A job id is the id of its cache unit
+// (sweep/plan/job_id.h): it keys every block of the results computed so far, in every results
+// folder that exists.
+//
+// THESE IDS MUST NEVER CHANGE. A field added later to the experiment (a new option, a new model
+// part) must take a default that leaves experiment_identity_json, and so these ids, as they are:
+// the identity leaves out every key equal to its default. Only a change of what the numbers are
+// may change them, and then through kModelVersion (model/...), kNoiseModelVersion (the jobs with
+// noise only) or kCacheLayoutVersion (sweep/cache/cache_layout.h), on purpose, with this list
+// recomputed in the same commit.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/version.h"
+#include "sweep/cache/cache_layout.h"
+#include "sweep/plan/job_id.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/spec/sweep_spec.h"
+
+using namespace platoon;
+
+namespace {
+
+// Computed once, at model version 2 and cache layout version 1, with `platoon sweep FILE
+// --dry-run`; in plan order.
+const std::map<std::string, std::vector<std::string>> kPinned = {
+    {"paper_table1", {"972755b569ac9ce0"}},
+    {"paper_fig5-13",
+     {"cfe417e9d792c30f", "7033b32ccc0d4f85", "7036af2ccc0f7e90", "7df59bf90f7aeb5d",
+      "0ddd690c3b07b15f", "0de16d0c3b0ba102", "a6c08eaeb8aeed1d", "45e1ae9b71de9517",
+      "45e5b29b71e284ba"}},
+    {"paper_fig14-15",
+     {"7df59bf90f7aeb5d", "a6c08eaeb8aeed1d", "7033b32ccc0d4f85", "0ddd690c3b07b15f"}},
+    {"smoke",
+     {"0b012fe5e3d83f79", "e78111e1fb282b7b", "f90c01101589e2c0", "6beb097eba64fc47",
+      "9cfebbd46e2bb095", "e60c64a33b8f5eba", "1222ed841d0411b7", "dde30ff487b09525",
+      "0569c625f31e7c8a"}},
+};
+
+}  // namespace
+
+TEST_CASE("the job ids of the paper's sweeps are pinned", "[sweep][ids]") {
+  REQUIRE(kModelVersion == 2);
+  REQUIRE(kCacheLayoutVersion == 1);
+  for (const auto& [name, ids] : kPinned) {
+    INFO(name);
+    const SweepPlan plan =
+        plan_sweep(load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/" + name + ".json"));
+    REQUIRE(plan.jobs.size() == ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      INFO("job " << k << ": " << unit_identity_text(plan.jobs[k].experiment));
+      CHECK(plan.jobs[k].id == ids[k]);
+    }
+  }
+}
+
+TEST_CASE("a job id does not change with n, the D0 list or a default written out", "[sweep][ids]") {
+  const SweepPlan plan =
+      plan_sweep(load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/paper_fig5-13.json"));
+  const SweepJob& job = plan.jobs[3];
+  Experiment e = job.experiment;
+  e.samples = 9600;
+  CHECK(unit_id(e) == job.id);
+  e.D0_mps2 = {6.25};
+  CHECK(unit_id(e) == job.id);
+  // The base experiment's own defaults (tau0 = 0.5 written or not) are the same unit.
+  e.scenario.tau0_s = Experiment{}.scenario.tau0_s;
+  CHECK(unit_id(e) == job.id);
+  // Everything that changes the numbers changes it.
+  e.seed += 1;
+  CHECK(unit_id(e) != job.id);
+  e = job.experiment;
+  e.scenario.kp += 1e-9;
+  CHECK(unit_id(e) != job.id);
+}
+
+TEST_CASE("the noise model's version is in the identity of the jobs with noise only",
+          "[sweep][ids]") {
+  // Changing the radar noise's draws (kNoiseModelVersion) moves the ids of the jobs that draw
+  // noise, and no other: future_noise's noise-free jobs keep the paper's ids.
+  REQUIRE(kNoiseModelVersion == 2);
+  const SweepPlan plan =
+      plan_sweep(load_sweep_file(std::string(PLATOON_SOURCE_DIR) + "/sweeps/future_noise.json"));
+  const std::vector<std::string>& paper = kPinned.at("paper_fig5-13");
+  const std::string line = "\nnoise_model_version=" + std::to_string(kNoiseModelVersion) + "\n";
+  int noisy = 0, quiet = 0;
+  for (const auto& job : plan.jobs) {
+    const std::string text = unit_identity_text(job.experiment);
+    INFO(text);
+    const bool has_noise = job.experiment.scenario.sensors.noisy();
+    CHECK((text.find(line) != std::string::npos) == has_noise);
+    CHECK((text.find("noise_model_version") != std::string::npos) == has_noise);
+    if (has_noise) {
+      ++noisy;
+    } else {
+      ++quiet;
+      CHECK(std::find(paper.begin(), paper.end(), job.id) != paper.end());
+    }
+  }
+  CHECK(quiet == 3);  // r = 1, 2, 3 without noise
+  CHECK(noisy == 69);
+}

@@ -1,0 +1,216 @@
+// Target precision: each (job, D0) samples blocks until its confidence sequence is narrow enough.
+// Every point ends at or under the target, with fewer samples than the fixed n that guarantees it
+// everywhere; the n each point stops at does not depend on the thread count; a second run
+// computes nothing and a finer target extends the blocks already there.
+
+#include "sweep/run/precision_target.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "model/validate.h"
+#include "stats/confidence_sequence.h"
+#include "sweep/output/aggregator.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/run/sweep_runner.h"
+#include "sweep/spec/sweep_spec.h"
+#include "sweep/sweep_run_util.h"
+#include "sweep/sweep_test_util.h"
+
+using namespace platoon;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+json precision_sweep(double halfwidth, const std::string& metric = "p_collision") {
+  json j = json::parse(R"({"name": "precise",
+    "base": {"coordination": "cacc", "followers": 4, "T": 6, "h": 0.02, "d": 2},
+    "axes": [{"field": "r", "values": [1, 2]},
+             {"field": "D0", "values": [4.75, 5.75, 6.75, 7.75, 8.75, 9.75]}],
+    "precision": {"max_samples": 60000}, "seed": 5})");
+  j["precision"]["halfwidth"] = halfwidth;
+  j["precision"]["metric"] = metric;
+  return j;
+}
+
+SweepRunSummary run(const SweepPlan& plan, const fs::path& results, int threads) {
+  return sweep_test::run_on_threads(plan, results, threads);
+}
+
+}  // namespace
+
+TEST_CASE("a precision target asks for one block at a time until the sequence is narrow",
+          "[sweep][precision]") {
+  Experiment e;
+  e.scenario.followers = 4;
+  PrecisionSpec t;
+  t.halfwidth = 0.02;  // the sequence at P = 1/2 needs some 6000 samples for it
+  t.max_samples = 1200;
+  CHECK(precision_samples_wanted(t, e, 6, 0, {}) == 500);
+  BlockSums half;  // P = 1/2 in one block: the sequence is wider than 0.02
+  half.samples = 500;
+  half.collided = 250;
+  CHECK(precision_samples_wanted(t, e, 6, 500, {half}) == 1000);
+  CHECK(precision_samples_wanted(t, e, 6, 1000, {half, half}) == 1200);        // capped
+  CHECK(precision_samples_wanted(t, e, 6, 1200, {half, half, half}) == 1200);  // closed
+  BlockSums none;  // P = 0 in 500 samples: the sequence is [0, ~0.016]
+  none.samples = 500;
+  CHECK(precision_samples_wanted(t, e, 6, 500, {none}) == 500);
+  const PrecisionPoint p = precision_point(t, e, 6, {none});
+  CHECK(p.reached);
+  CHECK(p.stopped_by() == "halfwidth");
+  CHECK(p.cs.lo == 0.0);
+  CHECK(p.cs.hi <= 0.1);
+  CHECK(p.fixed.hi < p.cs.hi);  // the fixed-n Wilson interval is narrower: it is valid at one n
+  CHECK(wilson_worst_case_n(0.01, 0.95) == 9604);
+  // N lies in [0, followers]; S in +-2 (v0 + Dmax T).
+  CHECK(metric_value_range(PrecisionMetric::expected_collisions, e, 6).hi == 4.0);
+  const Interval s = metric_value_range(PrecisionMetric::severity, e, 9.75);
+  CHECK(s.hi == Approx(2 * (e.scenario.v0_mps + 9.75 * e.scenario.T_s)));
+  CHECK(s.lo == -s.hi);
+}
+
+TEST_CASE("a precision sweep at half-width 0.01 meets it everywhere with fewer samples",
+          "[sweep][precision]") {
+  sweep_test::TempDir dir("precision");
+  const SweepPlan plan = plan_sweep(sweep_from_json(precision_sweep(0.01), "precise.json"));
+  const SweepRunSummary one = run(plan, dir.path() / "t1", 1);
+  const PrecisionSpec& t = *plan.spec.precision;
+  std::int64_t used = 0, points = 0;
+  std::vector<std::int64_t> n_per_point;
+  for (const JobRecord& rec : one.records) {
+    const SweepJob& job = plan.jobs[rec.index];
+    for (std::size_t p = 0; p < job.experiment.D0_mps2.size(); ++p) {
+      const PrecisionPoint pp =
+          precision_point(t, job.experiment, job.experiment.D0_mps2[p], rec.block_sums[p]);
+      CHECK(pp.cs.halfwidth() <= 0.01);
+      CHECK(pp.stopped_by() == "halfwidth");
+      CHECK(pp.samples == rec.tallies[p].samples);
+      CHECK(pp.samples % 500 == 0);
+      // The sequence covers the estimate and is wider than the fixed-n Wilson interval.
+      const double p_hat =
+          static_cast<double>(rec.tallies[p].collided) / static_cast<double>(pp.samples);
+      CHECK(pp.cs.contains(p_hat));
+      CHECK(pp.fixed.lo >= pp.cs.lo);
+      CHECK(pp.fixed.hi <= pp.cs.hi);
+      used += pp.samples;
+      ++points;
+      n_per_point.push_back(pp.samples);
+    }
+  }
+  CHECK(points == 12);
+  const std::int64_t fixed = wilson_worst_case_n(0.01, 0.95) * points;  // 9604 per point
+  CHECK(used < fixed);
+  // Not every point stopped at the first block: some needed the sequence to narrow.
+  CHECK(*std::max_element(n_per_point.begin(), n_per_point.end()) > 500);
+
+  // The same n and the same bits at 2 threads.
+  const SweepRunSummary two = run(plan, dir.path() / "t2", 2);
+  REQUIRE(two.records.size() == one.records.size());
+  for (std::size_t k = 0; k < one.records.size(); ++k) {
+    CHECK(two.records[k].tallies == one.records[k].tallies);
+    CHECK(two.records[k].block_sums == one.records[k].block_sums);
+  }
+  CHECK(sweep_table(plan, one.records).to_string() == sweep_table(plan, two.records).to_string());
+
+  // A second run computes nothing; a finer target extends what is there.
+  const SweepRunSummary again = run(plan, dir.path() / "t1", 2);
+  CHECK(again.blocks.computed == 0);
+  CHECK(again.blocks.extended == 0);
+  CHECK(again.records.at(0).tallies == one.records.at(0).tallies);
+  const SweepPlan finer = plan_sweep(sweep_from_json(precision_sweep(0.007), "precise.json"));
+  const SweepRunSummary more = run(finer, dir.path() / "t1", 2);
+  CHECK(more.blocks.reused >= static_cast<std::int64_t>(used / 500));
+  CHECK(more.blocks.computed > 0);
+  for (std::size_t k = 0; k < more.records.size(); ++k)
+    for (std::size_t p = 0; p < more.records[k].tallies.size(); ++p)
+      CHECK(more.records[k].tallies[p].samples >= one.records[k].tallies[p].samples);
+}
+
+TEST_CASE("a precision target on N stops on its empirical-Bernstein sequence",
+          "[sweep][precision]") {
+  sweep_test::TempDir dir("precision-n");
+  const SweepPlan plan =
+      plan_sweep(sweep_from_json(precision_sweep(0.08, "expected_collisions"), "precise.json"));
+  const SweepRunSummary r = run(plan, dir.path(), 2);
+  for (const JobRecord& rec : r.records) {
+    const SweepJob& job = plan.jobs[rec.index];
+    for (std::size_t p = 0; p < job.experiment.D0_mps2.size(); ++p) {
+      const PrecisionPoint pp = precision_point(*plan.spec.precision, job.experiment,
+                                                job.experiment.D0_mps2[p], rec.block_sums[p]);
+      CHECK((pp.reached || pp.capped));
+      if (pp.reached) CHECK(pp.cs.halfwidth() <= 0.08);
+      const double mean =
+          static_cast<double>(rec.tallies[p].collisions) / static_cast<double>(pp.samples);
+      CHECK(pp.cs.contains(mean));
+      CHECK(pp.cs.lo >= 0.0);
+      CHECK(pp.cs.hi <= 4.0);
+    }
+  }
+}
+
+TEST_CASE("precision targets that cannot be met are refused when the sweep is read",
+          "[sweep][precision]") {
+  const auto refused = [](json j, const std::string& field) {
+    try {
+      sweep_from_json(j, "bad.json");
+      FAIL("accepted");
+    } catch (const FieldError& e) {
+      CHECK(e.field() == field);
+      CHECK_THAT(e.what(), Catch::Contains("bad.json"));
+    }
+  };
+  json j = precision_sweep(0.01);
+  j["precision"]["halfwidth"] = 0;
+  refused(j, "precision.halfwidth");
+  j = precision_sweep(0.6);
+  refused(j, "precision.halfwidth");
+  j = precision_sweep(0.01);
+  j["precision"]["confidence"] = 1.5;
+  refused(j, "precision.confidence");
+  j = precision_sweep(0.01);
+  j["precision"]["metric"] = "speed";
+  refused(j, "precision.metric");
+  j = precision_sweep(0.01);
+  j["precision"]["max_samples"] = 0;
+  refused(j, "precision.max_samples");
+  j = precision_sweep(0.01);
+  j["samples"] = 2000;
+  refused(j, "samples");
+  j = precision_sweep(0.01);
+  j["precision"].erase("halfwidth");
+  refused(j, "precision.halfwidth");
+}
+
+TEST_CASE("a precision sweep's progress is told of every later round, so it ends at its total",
+          "[sweep][precision]") {
+  struct Counting : SweepProgress {
+    std::int64_t planned = 0, done = 0;
+    int rounds = 0;
+    void begin(std::size_t, std::int64_t samples) override {
+      planned += samples;
+      ++rounds;
+    }
+    void more(std::size_t blocks, std::int64_t samples) override {
+      CHECK(blocks > 0);
+      planned += samples;
+      ++rounds;
+    }
+    void samples_done(std::int64_t samples) override { done += samples; }
+  };
+  sweep_test::TempDir dir("precision-progress");
+  const SweepPlan plan = plan_sweep(sweep_from_json(precision_sweep(0.03), "precise.json"));
+  Counting progress;
+  SweepRunOptions o;
+  o.results_dir = dir.path();
+  o.threads = 2;
+  o.progress = &progress;
+  const SweepRunSummary s = run_sweep(plan, o);
+  std::int64_t used = 0;
+  for (const JobRecord& rec : s.records)
+    for (const Tally& t : rec.tallies) used += t.samples;
+  CHECK(progress.rounds > 1);  // some point needed more than its first block
+  CHECK(progress.done == used);
+  CHECK(progress.planned == progress.done);
+}
