@@ -2,7 +2,7 @@
 //! The one registry of the experiment's fields (issue 12). Each entry names a field once: its JSON
 //! key path, its `platoon run` flag, its CSV column, its kind and range, its unit, a one-line help
 //! and how to get and set it on an Experiment. The JSON reader and writer (io/experiment_json.h),
-//! the run command's flags (cli/run_command.cpp), the CSV parameter columns (io/csv_table.h),
+//! the run command's flags (cli/run_flags.cpp), the CSV parameter columns (io/csv_table.h),
 //! `run --dump-default`'s "_doc" and `run --list-fields` are all driven from this table, so a new
 //! field is one entry in field_registry.cpp (plus its rule in model/validate.cpp).
 //!

@@ -187,16 +187,10 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
       used += pp.samples;
       reached += pp.reached ? 1 : 0;
       ++count;
-      points.push_back({{"job_id", job.id},
-                        {"label", job.label()},
-                        {"D0", D0},
-                        {"n_used", pp.samples},
-                        {"cs", {pp.cs.lo, pp.cs.hi}},
-                        {"cs_halfwidth", pp.cs.halfwidth()},
-                        {"fixed", {pp.fixed.lo, pp.fixed.hi}},
-                        {"stopped_by", pp.stopped_by()},
-                        {"sequences", metric_sequences_json(metric_sequences(
-                                          target, job.experiment, D0, rec.block_sums.at(p)))}});
+      nlohmann::json point = precision_point_json(target, job.experiment, D0, rec.block_sums.at(p));
+      point["job_id"] = job.id;
+      point["label"] = job.label();
+      points.push_back(std::move(point));
       line +=
           fmt::format("{}{:g}: {}{}", p ? ", " : "", D0, pp.samples, pp.reached ? "" : " (cap)");
     }

@@ -116,6 +116,18 @@ nlohmann::json metric_sequences_json(const MetricSequences& seq) {
   return out;
 }
 
+nlohmann::json precision_point_json(const PrecisionSpec& target, const Experiment& e,
+                                    double D0_mps2, const std::vector<BlockSums>& blocks) {
+  const PrecisionPoint pp = precision_point(target, e, D0_mps2, blocks);
+  return {{"D0", D0_mps2},
+          {"n_used", pp.samples},
+          {"cs", {pp.cs.lo, pp.cs.hi}},
+          {"cs_halfwidth", pp.cs.halfwidth()},
+          {"fixed", {pp.fixed.lo, pp.fixed.hi}},
+          {"stopped_by", pp.stopped_by()},
+          {"sequences", metric_sequences_json(metric_sequences(target, e, D0_mps2, blocks))}};
+}
+
 std::optional<ColumnDoc> precision_column_doc(const std::string& column) {
   const auto doc = [&](std::string unit, std::string text) {
     return ColumnDoc{column, std::move(unit), std::move(text)};

@@ -47,6 +47,11 @@ CsvTable precision_experiment_table(const PrecisionSpec& target, const Experimen
 //! "severity_given_collision": ...}: the sequences as summary.json and `run --out` write them.
 nlohmann::json metric_sequences_json(const MetricSequences& seq);
 
+//! A point's entry in the "precision" points of summary.json and `run --out`: D0, n_used, cs,
+//! cs_halfwidth, fixed, stopped_by and every metric's sequences, after `blocks` of D0 = `D0_mps2`.
+nlohmann::json precision_point_json(const PrecisionSpec& target, const Experiment& e,
+                                    double D0_mps2, const std::vector<BlockSums>& blocks);
+
 //! The unit and meaning, under a precision target, of a column that the target adds or whose
 //! meaning it changes (samples, every metric's _lo and _hi, hoeffding_epsilon); nullopt for the
 //! others (their meaning is experiment_column_doc's).

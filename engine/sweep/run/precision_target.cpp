@@ -113,8 +113,13 @@ std::int64_t precision_samples_wanted(const PrecisionSpec& target, const Experim
 }
 
 std::unique_ptr<SamplePolicy> sample_policy_for(const SweepSpec& spec) {
-  if (spec.precision) return std::make_unique<PrecisionTarget>(*spec.precision);
-  if (spec.threshold) return std::make_unique<ThresholdTarget>(*spec.threshold);
+  return sample_policy_for(spec.precision, spec.threshold);
+}
+
+std::unique_ptr<SamplePolicy> sample_policy_for(const std::optional<PrecisionSpec>& precision,
+                                                const std::optional<ThresholdSpec>& threshold) {
+  if (precision) return std::make_unique<PrecisionTarget>(*precision);
+  if (threshold) return std::make_unique<ThresholdTarget>(*threshold);
   return std::make_unique<FixedSamples>();
 }
 

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@
 #include "sweep/cache/job_assembly.h"
 #include "sweep/run/sample_policy.h"
 #include "sweep/spec/precision_spec.h"
+#include "sweep/spec/threshold_spec.h"
 
 namespace platoon {
 
@@ -96,6 +98,11 @@ class PrecisionTarget final : public SamplePolicy {
 //! FixedSamples (the sweep's n) without either. The
 //! local runner, the MPI coordinator and the shard merge all take it, so they agree on every n.
 std::unique_ptr<SamplePolicy> sample_policy_for(const SweepSpec& spec);
+
+//! The policy of a precision target, else of a threshold target, else FixedSamples (the
+//! experiment's n): the sweep's and `platoon run`'s (policy_run.h) choice.
+std::unique_ptr<SamplePolicy> sample_policy_for(const std::optional<PrecisionSpec>& precision,
+                                                const std::optional<ThresholdSpec>& threshold);
 
 //! The next n a target asks for after `done` samples of the point: `done` (close) when the
 //! sequence is narrow enough or done >= max_samples, else the end of the next block, capped.
