@@ -21,9 +21,21 @@ namespace platoon::cli {
 
 namespace {
 
-//! A field's flag value as the JSON value check_field_value() takes.
-nlohmann::json flag_json(const FieldSpec& f, const RunFlags& flags) {
-  const std::string& name = f.flag;
+//! The flag that gives field `f` on this command line: its own or its second spelling's
+//! (io/field_registry.h, field_spellings()); nullptr when neither. Both is an error.
+const std::string* given_flag(const FieldSpec& f, const RunFlags& flags) {
+  if (f.flag.empty()) return nullptr;
+  const FieldSpelling* sp = find_spelling_of(f.key);
+  const bool own = flags.given(f.flag), other = sp && flags.given(sp->flag);
+  if (own && other)
+    throw FieldError(sp->flag, kCommandLine,
+                     fmt::format("--{} and --{} are two spellings of one field: give one of them",
+                                 sp->flag, f.flag));
+  return own ? &f.flag : other ? &sp->flag : nullptr;
+}
+
+//! A field's flag value, given as --`name`, as the JSON value check_field_value() takes.
+nlohmann::json flag_json(const FieldSpec& f, const RunFlags& flags, const std::string& name) {
   if (f.kind == FieldKind::boolean) return switch_given(flags.opt.at(name), name);
   std::string text;
   if (f.list_size == 2) {
@@ -78,33 +90,36 @@ void apply_field_flags(const RunFlags& flags, Experiment& e, Origins& origins) {
   const auto& fields = experiment_fields();
   std::map<std::string, std::string> set_by;  // key -> the flag that sets it
   for (const auto& f : fields) {
-    if (f.flag.empty() || !flags.given(f.flag)) continue;
+    const std::string* flag = given_flag(f, flags);
+    if (!flag) continue;
     std::vector<std::string> keys = f.also_sets;
     if (!f.key.empty()) keys.push_back(f.key);
     for (const auto& k : keys) {
       if (const auto it = set_by.find(k); it != set_by.end())
         throw FieldError(
-            f.flag, kCommandLine,
-            fmt::format("--{} and --{} both set {}: give one of them", it->second, f.flag, k));
-      set_by[k] = f.flag;
+            *flag, kCommandLine,
+            fmt::format("--{} and --{} both set {}: give one of them", it->second, *flag, k));
+      set_by[k] = *flag;
     }
   }
   for (const auto& f : fields) {
-    if (f.flag.empty() || !flags.given(f.flag)) continue;
+    const std::string* flag = given_flag(f, flags);
+    if (!flag) continue;
     for (const auto& [key, value] : f.implies) {
       if (set_by.count(key)) continue;  // its own flag decides
       const FieldSpec* target = find_field(key);
       target->set(e, value);
-      origins[key] = fmt::format("command line (--{} implies {} = {})", f.flag, key,
+      origins[key] = fmt::format("command line (--{} implies {} = {})", *flag, key,
                                  value.is_string() ? value.get<std::string>() : value.dump());
     }
   }
   for (const auto& f : fields) {
-    if (f.flag.empty() || !flags.given(f.flag)) continue;
-    const std::string origin = fmt::format("command line (--{})", f.flag);
-    nlohmann::json v = flag_json(f, flags);
+    const std::string* flag = given_flag(f, flags);
+    if (!flag) continue;
+    const std::string origin = fmt::format("command line (--{})", *flag);
+    nlohmann::json v = flag_json(f, flags, *flag);
     if (f.kind == FieldKind::boolean && !v.get<bool>()) continue;
-    v = check_field_value(f, v, origin, f.key.empty() ? f.flag : f.key);
+    v = check_field_value(f, v, origin, f.key.empty() ? *flag : f.key);
     f.set(e, v);
     if (!f.key.empty()) origins[f.key] = origin;
     for (const auto& k : f.also_sets) origins[k] = origin;

@@ -120,6 +120,12 @@ void add_run_flags(CLI::App* cmd, RunFlags& f) {
     else
       o[field.flag] = add_value(cmd, name, flag_help(field));
     o[field.flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    if (const FieldSpelling* sp = find_spelling_of(field.key)) {
+      const std::string help = "the same as " + name + " (another spelling)";
+      o[sp->flag] = field.kind == FieldKind::boolean ? add_switch(cmd, "--" + sp->flag, help)
+                                                     : add_value(cmd, "--" + sp->flag, help);
+      o[sp->flag]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    }
   }
   for (const char* name :
        {"config", "out", "threads", "pmf", "halfwidth", "precision-metric", "max-samples",

@@ -55,10 +55,25 @@ void read_field_group(const json& j, const std::string& where, const std::string
     for (const auto& g : group_names()) known.push_back(g);
     known.push_back(kDocKey);
   }
+  for (const FieldSpec* f : fields)
+    if (const FieldSpelling* sp = find_spelling_of(f->key)) known.push_back(leaf_of(sp->key));
   in.reject_unknown(known);
   for (const FieldSpec* f : fields)
-    if (in.has(leaf_of(f->key)))
+    if (const FieldSpelling* sp = find_spelling_of(f->key);
+        sp && in.has(leaf_of(f->key)) && in.has(leaf_of(sp->key)))
+      throw FieldError(sp->key, where,
+                       fmt::format("{} and {} are two spellings of one field: give one of them",
+                                   sp->key, f->key));
+  for (const FieldSpec* f : fields) {
+    if (in.has(leaf_of(f->key))) {
       f->set(e, check_field_value(*f, in.at(leaf_of(f->key)), where, f->key));
+      continue;
+    }
+    // A second spelling (field_spellings()): read as the field, never both.
+    const FieldSpelling* sp = find_spelling_of(f->key);
+    if (!sp || !in.has(leaf_of(sp->key))) continue;
+    f->set(e, check_field_value(*f, in.at(leaf_of(sp->key)), where, sp->key));
+  }
   // A field of another mode (pmf.sigma with shape "table") is refused, naming what the mode takes.
   for (const FieldSpec* f : fields) {
     if (!in.has(leaf_of(f->key)) || f->is_present(e)) continue;

@@ -507,10 +507,29 @@ const std::vector<FieldSpec>& experiment_fields() {
   return fields;
 }
 
+const std::vector<FieldSpelling>& field_spellings() {
+  static const std::vector<FieldSpelling> spellings = {{"arithmetic", "arithmetic", "precision"}};
+  return spellings;
+}
+
+const FieldSpelling* find_spelling_of(const std::string& canonical) {
+  for (const auto& s : field_spellings())
+    if (s.canonical == canonical) return &s;
+  return nullptr;
+}
+
+std::string written_key(const std::string& key) {
+  for (const auto& s : field_spellings())
+    if (s.key == key) return s.canonical;
+  return key;
+}
+
 const FieldSpec* find_field(const std::string& key) {
   if (key.empty()) return nullptr;
   for (const auto& f : experiment_fields())
     if (f.key == key) return &f;
+  for (const auto& s : field_spellings())
+    if (s.key == key) return find_field(s.canonical);
   return nullptr;
 }
 
@@ -616,6 +635,9 @@ std::string field_table_text() {
     if (def.size() > 24) def = def.substr(0, 21) + "...";
     rows.push_back({f.key.empty() ? "(" + join(f.also_sets, ", ") + ")" : f.key,
                     f.flag.empty() ? "" : "--" + f.flag, short_allowed(f), def, f.help});
+    if (const FieldSpelling* sp = find_spelling_of(f.key))
+      rows.push_back({sp->key, "--" + sp->flag, short_allowed(f), def,
+                      "another spelling of " + f.key + " (read, never written)"});
   }
   std::size_t w[4] = {};
   for (const auto& r : rows) {

@@ -73,7 +73,26 @@ struct FieldSpec {
 
 //! Every field, in the order of the CSV columns and of --help.
 const std::vector<FieldSpec>& experiment_fields();
-//! The field with this JSON key path, or nullptr.
+//! A second spelling of a field: read from JSON (its key) and from `platoon run` (its flag), and
+//! never written: JSON, CSV, job ids and messages use the field's own key, so both spellings of
+//! one experiment are one experiment. `arithmetic` / `--arithmetic` spell `precision` (float or
+//! double), whose name also means the precision target (issue 18); `precision` stays the written
+//! name, because the published tables and their data dictionaries carry it.
+struct FieldSpelling {
+  std::string key;        //!< the JSON key path of the spelling ("arithmetic")
+  std::string flag;       //!< its flag without dashes ("arithmetic")
+  std::string canonical;  //!< the key of the field it spells ("precision")
+};
+
+//! Every second spelling.
+const std::vector<FieldSpelling>& field_spellings();
+//! The spelling of the field `canonical` (its key) with this JSON key or flag, or nullptr.
+const FieldSpelling* find_spelling_of(const std::string& canonical);
+
+//! The key a field is written under: `key`, or the key of the field a second spelling spells.
+std::string written_key(const std::string& key);
+
+//! The field with this JSON key path (or a second spelling of it, field_spellings()), or nullptr.
 const FieldSpec* find_field(const std::string& key);
 //! The field set by this flag (without dashes), or nullptr.
 const FieldSpec* find_field_by_flag(const std::string& flag);

@@ -234,3 +234,21 @@ TEST_CASE("platoon bench --informed prints every mode and the noise floor for r 
     }
   CHECK_THAT(out, Catch::Contains("of ideal"));
 }
+
+TEST_CASE("platoon run --arithmetic is --precision spelled otherwise: the same run and files",
+          "[cli]") {
+  TempDir dir;
+  std::string out_a, out_p, err;
+  const std::string args = "run --followers 3 --samples 600 --D0 7.25,9.25 --T 20 --out ";
+  REQUIRE(run_platoon(dir.path, args + "a --arithmetic single", out_a, err) == 0);
+  REQUIRE(run_platoon(dir.path, args + "p --precision single", out_p, err) == 0);
+  CHECK(out_a == out_p);
+  CHECK(slurp(dir.path / "a.csv") == slurp(dir.path / "p.csv"));
+  const auto doc = parse_json_text(slurp(dir.path / "a.json"), "a.json");
+  CHECK(doc.at("experiment").at("precision") == "single");
+  CHECK_FALSE(doc.at("experiment").contains("arithmetic"));
+  std::string help;
+  REQUIRE(run_platoon(dir.path, "run --list-fields", help, err) == 0);
+  CHECK_THAT(help,
+             Catch::Contains("--arithmetic") && Catch::Contains("another spelling of precision"));
+}

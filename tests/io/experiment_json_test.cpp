@@ -162,3 +162,27 @@ TEST_CASE("line_of_field finds the key's line", "[io]") {
   CHECK(line_of_field(t, "tau") == 0);
   CHECK(line_and_column("ab\ncd", 4) == std::pair<int, int>{2, 2});
 }
+
+TEST_CASE("experiment: arithmetic is a second spelling of precision, read and never written",
+          "[io]") {
+  for (const char* value : {"double", "single"}) {
+    INFO(value);
+    const std::string v = std::string("\"") + value + "\"";
+    const Experiment a = parse_experiment_text("{\"arithmetic\": " + v + "}", "cfg.json");
+    const Experiment p = parse_experiment_text("{\"precision\": " + v + "}", "cfg.json");
+    CHECK(same(a, p));
+    CHECK(canonical_experiment_text(a) == canonical_experiment_text(p));
+    const json j = experiment_to_json(a);
+    CHECK(j.at("precision") == value);  // the written name: the published tables carry it
+    CHECK_FALSE(j.contains("arithmetic"));
+  }
+  CHECK(parse_experiment_text(R"({"arithmetic": "single"})", "c").scenario.precision ==
+        Precision::single_precision);
+  // The default stays out of the identity whichever spelling gives it.
+  CHECK(unit_identity_json(parse_experiment_text(R"({"arithmetic": "double"})", "c")) ==
+        unit_identity_json(Experiment{}));
+  const std::string bad = error_of(R"({"arithmetic": "quad"})");
+  CHECK_THAT(bad, Catch::Contains("arithmetic = \"quad\"") && Catch::Contains("\"single\""));
+  const std::string both = error_of(R"({"arithmetic": "single", "precision": "single"})");
+  CHECK_THAT(both, Catch::Contains("arithmetic and precision are two spellings of one field"));
+}

@@ -416,3 +416,22 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   for (const char* k : {"d", "hw", "v0", "T", "h", "followers", "tau0", "seed"})
     CHECK(n.count(k) == 0);
 }
+
+TEST_CASE("registry: a second spelling names one field and clashes with no key or flag",
+          "[io][registry]") {
+  REQUIRE_FALSE(field_spellings().empty());
+  for (const FieldSpelling& sp : field_spellings()) {
+    INFO(sp.key);
+    const FieldSpec* f = find_field(sp.canonical);
+    REQUIRE(f != nullptr);
+    CHECK(find_field(sp.key) == f);
+    CHECK(find_spelling_of(sp.canonical) == &sp);
+    CHECK(find_field_by_flag(sp.flag) == nullptr);  // its flag is nobody's own
+    for (const FieldSpec& g : experiment_fields()) {
+      CHECK(g.key != sp.key);
+      CHECK(g.flag != sp.flag);
+    }
+  }
+  CHECK(find_field("arithmetic") == find_field("precision"));
+  CHECK(find_spelling_of("kp") == nullptr);
+}

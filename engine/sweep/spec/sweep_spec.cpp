@@ -209,6 +209,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
     if (f.is_input() && f.present && f.present_mode.empty() &&
         std::find(known.begin(), known.end(), f.key) == known.end())
       known.push_back(f.key);
+  for (const FieldSpelling& sp : field_spellings()) known.push_back(sp.key);  // read, not written
 
   std::vector<std::pair<std::string, std::string>> used;  // (field, origin)
   const auto claim = [&](const std::string& field, const std::string& origin) {
@@ -232,8 +233,9 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
         throw FieldError(ax.field("field"), where, fmt::format("{}.field is missing", origin));
       if (!ax.has("values"))
         throw FieldError(ax.field("values"), where, fmt::format("{}.values is missing", origin));
-      const std::string field = read_field_name(ax, "field");
-      check_field(field, known, where, ax.field("field"));
+      const std::string given = read_field_name(ax, "field");
+      check_field(given, known, where, ax.field("field"));
+      const std::string field = written_key(given);  // "arithmetic" varies "precision"
       claim(field, origin);
       const auto& values = require_array(ax, "values", true);
       if (field == "D0") {
@@ -271,8 +273,9 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
           throw FieldError(fo, where,
                            fmt::format("{} = {} has the wrong type ({}): expected a field name", fo,
                                        json_excerpt(fields[f]), json_type_phrase(fields[f])));
-        const std::string field = fields[f].get<std::string>();
-        check_field(field, known, where, fo);
+        const std::string given = fields[f].get<std::string>();
+        check_field(given, known, where, fo);
+        const std::string field = written_key(given);
         if (field == "D0")
           throw FieldError(
               fo, where,

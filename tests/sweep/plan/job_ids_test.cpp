@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -103,4 +104,28 @@ TEST_CASE("the noise model's version is in the identity of the jobs with noise o
   }
   CHECK(quiet == 3);  // r = 1, 2, 3 without noise
   CHECK(noisy == 69);
+}
+
+TEST_CASE("a field's second spelling gives the same job ids, in the base and on an axis",
+          "[sweep][ids]") {
+  const auto ids = [](const std::string& key, bool axis) {
+    nlohmann::json j = {{"name", "spell"},
+                        {"base", {{"coordination", "cacc"}, {"followers", 3}, {"T", 5}}},
+                        {"samples", 100}};
+    if (axis)
+      j["axes"] = {{{"field", key}, {"values", {"double", "single"}}}};
+    else if (!key.empty())
+      j["base"][key] = "single";
+    std::vector<std::string> out;
+    for (const SweepJob& job : plan_sweep(sweep_from_json(j, "spell.json")).jobs)
+      out.push_back(job.id);
+    return out;
+  };
+  CHECK(ids("arithmetic", false) == ids("precision", false));
+  const std::vector<std::string> on_axis = ids("arithmetic", true);
+  CHECK(on_axis == ids("precision", true));
+  REQUIRE(on_axis.size() == 2);
+  CHECK(on_axis[1] == ids("precision", false)[0]);
+  // double, the default, stays out of the id: the base experiment's own id.
+  CHECK(on_axis[0] == ids("", false)[0]);
 }
