@@ -14,6 +14,13 @@ set(PLATOON_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,und
 set(PLATOON_MPI "AUTO" CACHE STRING "MPI support: ON, OFF or AUTO (on when found)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# ccache caches files built with a precompiled header (engine/CMakeLists.txt) only with these
+# sloppiness settings; without them it compiles such files uncached (correct, slower).
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND NOT CMAKE_CXX_COMPILER_LAUNCHER MATCHES "env")
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
 include(PlatoonDependencies)
 include(PlatoonWarnings)
 

@@ -40,4 +40,15 @@ endif()
 add_subdirectory(sweep)
 add_subdirectory(studies)
 
+# Precompiled headers (issue 18's build time): nlohmann-json, spdlog and fmt (and CLI11 for cli/)
+# compiled once per library instead of in every file of io/, sweep/ and cli/; the core (no JSON)
+# has none. Measured once (docs/BENCHMARKS.md, 2026-12-21): 10 % less compile CPU for the binary,
+# not the 3-minute goal, and not yet through every CI stage, so off by default: -DPLATOON_PCH=ON.
+option(PLATOON_PCH "Precompile the third-party headers of the io, sweep and cli targets" OFF)
+set(platoon_pch_headers <nlohmann/json.hpp> <spdlog/spdlog.h> <fmt/format.h>)
+if(PLATOON_PCH)
+  target_precompile_headers(platoon_io PRIVATE ${platoon_pch_headers})
+  target_precompile_headers(platoon_sweep PRIVATE ${platoon_pch_headers})
+endif()
+
 add_subdirectory(cli)

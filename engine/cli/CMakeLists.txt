@@ -3,6 +3,9 @@ file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(platoon ${sources})
 target_link_libraries(platoon PRIVATE platoon::sweep CLI11::CLI11 platoon_warnings)
 set_target_properties(platoon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(PLATOON_PCH)
+  target_precompile_headers(platoon PRIVATE ${platoon_pch_headers} <CLI/CLI.hpp>)
+endif()
 
 # Where the binary finds its scripts (engine/sweep/output/figure_script.h): installed, bin/platoon and
 # share/platoon/scripts/ (the figure and page scripts and the module they import); in the build
