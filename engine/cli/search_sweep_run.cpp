@@ -12,10 +12,10 @@
 #include "cli/sweep_page.h"
 #include "io/provenance.h"
 #include "model/validate.h"
-#include "sweep/mpi_launch.h"
-#include "sweep/result_layout.h"
-#include "sweep/search_sweep.h"
-#include "sweep/search_table.h"
+#include "sweep/mpi/mpi_launch.h"
+#include "sweep/output/result_layout.h"
+#include "sweep/run/search_sweep.h"
+#include "sweep/output/search_table.h"
 
 namespace platoon::cli {
 

@@ -1,13 +1,13 @@
 #pragma once
-//! `platoon sweep FILE` for a sweep with a "search" key (sweep/search_spec.h): the searches run
-//! round by round in this process (sweep/search_sweep.h), then the answers, the probes, the
+//! `platoon sweep FILE` for a sweep with a "search" key (sweep/spec/search_spec.h): the searches run
+//! round by round in this process (sweep/run/search_sweep.h), then the answers, the probes, the
 //! figure (scripts/plot_search.py) and the page are written under <results>/<name>/.
 
 #include <filesystem>
 #include <string>
 
-#include "sweep/sweep_plan.h"
-#include "sweep/sweep_progress.h"
+#include "sweep/plan/sweep_plan.h"
+#include "sweep/run/sweep_progress.h"
 
 namespace platoon::cli {
 

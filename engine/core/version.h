@@ -15,7 +15,7 @@ inline constexpr int kSchemaVersion = 2;
 //! Version of the model's numerics: bumped whenever the same scenario would give other numbers.
 inline constexpr int kModelVersion = 2;
 //! Version of the radar noise's draws (model/radar_noise.h): part of the identity of the jobs with
-//! noise only (sweep/job_id.cpp), so that changing the draws moves their job ids and no other's.
+//! noise only (sweep/plan/job_id.cpp), so that changing the draws moves their job ids and no other's.
 //! 1: one Philox draw per follower, 53-bit uniforms, Box-Muller in double; 2: one draw per two
 //! followers, 32-bit uniforms, Box-Muller in float.
 inline constexpr int kNoiseModelVersion = 2;

@@ -439,3 +439,22 @@ TEST_CASE("sensors.period: its CSV cell is empty at its default, so old tables k
   CHECK_THROWS_WITH(check_field_value(f, json("fast"), "x", f.key),
                     Catch::Contains("sensors.period"));
 }
+
+TEST_CASE("registry: a second spelling names one field and clashes with no key or flag",
+          "[io][registry]") {
+  REQUIRE_FALSE(field_spellings().empty());
+  for (const FieldSpelling& sp : field_spellings()) {
+    INFO(sp.key);
+    const FieldSpec* f = find_field(sp.canonical);
+    REQUIRE(f != nullptr);
+    CHECK(find_field(sp.key) == f);
+    CHECK(find_spelling_of(sp.canonical) == &sp);
+    CHECK(find_field_by_flag(sp.flag) == nullptr);  // its flag is nobody's own
+    for (const FieldSpec& g : experiment_fields()) {
+      CHECK(g.key != sp.key);
+      CHECK(g.flag != sp.flag);
+    }
+  }
+  CHECK(find_field("arithmetic") == find_field("precision"));
+  CHECK(find_spelling_of("kp") == nullptr);
+}
