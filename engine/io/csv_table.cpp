@@ -85,6 +85,40 @@ constexpr const char* kMetricNames[] = {"p_collision", "expected_collisions", "s
                                         "severity_given_collision"};
 constexpr const char* kMetricSuffixes[] = {"", "_se", "_lo", "_hi"};
 constexpr const char* kLinkPrefix = "link_collisions_";
+//! Importance sampling's columns (empty under crude sampling, so a sweep drops them).
+constexpr const char* kImportanceColumns[] = {"is_effective_samples", "is_max_weight_share",
+                                              "is_relative_error",    "is_event_samples",
+                                              "is_pilot_samples",     "is_proposal_mean"};
+constexpr const char* kLinkPPrefix = "link_p_";
+constexpr const char* kLinkPSePrefix = "link_p_se_";
+
+//! The importance cells of one row: the diagnostics, then each link's P and its se.
+std::vector<std::string> importance_cells(const Metrics& m, const Pmf* pmf, int links) {
+  std::vector<std::string> c;
+  const WeightDiagnostics& d = m.importance;
+  if (!d.on) return std::vector<std::string>(std::size(kImportanceColumns) + 2 * links, "");
+  c.push_back(CsvTable::number(d.effective_samples));
+  c.push_back(CsvTable::number(d.max_weight_share));
+  c.push_back(CsvTable::number(d.relative_error));
+  c.push_back(std::to_string(d.event_samples));
+  c.push_back(std::to_string(d.pilot_samples));
+  std::string means;
+  const std::size_t count = pmf ? pmf->values().size() : 0;
+  for (std::size_t l = 0; count > 0 && (l + 1) * count <= d.proposal.size(); ++l) {
+    double mean = 0;
+    for (std::size_t j = 0; j < count; ++j) mean += d.proposal[l * count + j] * pmf->values()[j];
+    means += (means.empty() ? "" : ";") + CsvTable::number(mean);
+  }
+  c.push_back(means);
+  for (const char* which : {"p", "se"})
+    for (int l = 1; l <= links; ++l) {
+      const std::size_t i = static_cast<std::size_t>(l - 1);
+      c.push_back(i < m.link_p.size()
+                      ? CsvTable::number(std::string(which) == "p" ? m.link_p[i].mean : m.link_p[i].se)
+                      : "");
+    }
+  return c;
+}
 
 //! "q50" for 0.5, "q99" for 0.99.
 std::string quantile_suffix(double q) {
@@ -118,6 +152,9 @@ std::vector<std::string> experiment_table_columns(int links) {
   for (const char* stem : {"collision_time", "impact_speed"})
     for (auto& name : distribution_columns(stem)) c.push_back(std::move(name));
   for (int l = 1; l <= links; ++l) c.push_back(fmt::format("{}{}", kLinkPrefix, l));
+  for (const char* name : kImportanceColumns) c.push_back(name);
+  for (int l = 1; l <= links; ++l) c.push_back(fmt::format("{}{}", kLinkPPrefix, l));
+  for (int l = 1; l <= links; ++l) c.push_back(fmt::format("{}{}", kLinkPSePrefix, l));
   for (const auto& f : experiment_fields())
     if (!f.column.empty()) c.push_back(f.column);
   return c;
@@ -133,6 +170,7 @@ CsvTable experiment_table(const Experiment& e, const std::vector<Tally>& tallies
   for (const auto& f : experiment_fields())
     if (!f.column.empty()) parameters.push_back(field_csv_cell(f, e));
   const auto num = CsvTable::number;
+  const Pmf pmf(e.scenario.decel);
   CsvTable table(experiment_table_columns(links));
   for (std::size_t j = 0; j < tallies.size(); ++j) {
     const Tally& t = tallies[j];
@@ -149,6 +187,7 @@ CsvTable experiment_table(const Experiment& e, const std::vector<Tally>& tallies
       row.push_back(static_cast<std::size_t>(l) <= t.link_collisions.size()
                         ? std::to_string(t.link_collisions[static_cast<std::size_t>(l - 1)])
                         : "");
+    for (auto& cell : importance_cells(m, &pmf, links)) row.push_back(std::move(cell));
     row.insert(row.end(), parameters.begin(), parameters.end());
     table.add_row(std::move(row));
   }
@@ -235,6 +274,31 @@ ColumnDoc experiment_column_doc(const std::string& column) {
           fmt::format("samples in which follower {} hit the vehicle ahead of it "
                       "({}); empty when the row's platoon has fewer followers",
                       l, l == "1" ? "the leader" : "follower " + std::to_string(std::stoi(l) - 1)));
+  }
+  if (column == "is_effective_samples")
+    return doc("1", "importance sampling: effective sample size of the event's weights, (sum w I)^2 "
+                    "/ sum (w I)^2; empty under crude sampling");
+  if (column == "is_max_weight_share")
+    return doc("1", "importance sampling: the largest weight of a sample in the event over the sum "
+                    "of the event's weights (near 1: one sample is all of P)");
+  if (column == "is_relative_error")
+    return doc("1", "importance sampling: p_collision_se / p_collision");
+  if (column == "is_event_samples")
+    return doc("1", "importance sampling: samples in the event, unweighted");
+  if (column == "is_pilot_samples")
+    return doc("1", "importance sampling: platoons simulated by the cross-entropy pilot rounds, "
+                    "besides `samples` (0 for a proposal given by hand)");
+  if (column == "is_proposal_mean")
+    return doc("m/s^2", "importance sampling: the mean D of each follower's proposal q_l, "
+                        "';'-separated from follower 1");
+  for (const auto& [prefix, what] : {std::pair{kLinkPSePrefix, "standard error of link_p_"},
+                                     std::pair{kLinkPPrefix, "importance sampling: probability that follower "}}) {
+    if (column.rfind(prefix, 0) != 0) continue;
+    const std::string l = column.substr(std::char_traits<char>::length(prefix));
+    if (l.empty() || l.find_first_not_of("0123456789") != std::string::npos || l[0] == '0') continue;
+    return doc("1", std::string(prefix) == kLinkPPrefix
+                        ? fmt::format("{}{} hit the vehicle ahead of it (weighted)", what, l)
+                        : fmt::format("{}{}", what, l));
   }
   for (const auto& f : experiment_fields())
     if (f.column == column)

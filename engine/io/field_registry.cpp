@@ -137,6 +137,84 @@ bool pmf_normal(const Experiment& e) {
   return e.scenario.decel.shape == PmfSpec::Shape::normal;
 }
 
+bool importance(const Experiment& e) { return e.scenario.sampling.importance(); }
+bool proposal_is(const Experiment& e, ProposalKind k) {
+  return importance(e) && e.scenario.sampling.proposal == k;
+}
+
+//! Importance sampling and the event (docs/MODEL.md, "Rare events"). Every field but the method
+//! exists only under importance, and the method and the event have no CSV column of their own at
+//! their defaults (derived columns, empty there), so crude tables keep their columns and bits.
+void add_sampling_fields(std::vector<FieldSpec>& v) {
+  using E = Experiment;
+  FieldSpec method = choice(
+      "sampling.method", "sampling", "",
+      "crude: plain Monte Carlo from the pmf; importance: D_l from a proposal, each sample "
+      "weighted by its likelihood ratio",
+      {"crude", "importance"}, [](E & e) -> auto& { return e.scenario.sampling.method; });
+  v.push_back(std::move(method));
+  v.push_back(with_present(
+      derived("sampling_method", FieldKind::choice, "", "how the samples were drawn",
+              [](const E& e) { return json(sampling_method_name(e.scenario.sampling.method)); }),
+      importance, "sampling.method"));
+  const auto under_importance = [](FieldSpec f) {
+    return with_implies(with_present(std::move(f), importance, "sampling.method"),
+                        "sampling.method", "importance");
+  };
+  v.push_back(under_importance(choice(
+      "sampling.proposal", "proposal", "sampling_proposal",
+      "importance: where g_l comes from: cross_entropy (tuned by pilot rounds), tilt or table "
+      "(given by hand)",
+      {"cross_entropy", "tilt", "table"},
+      [](E & e) -> auto& { return e.scenario.sampling.proposal; })));
+  v.push_back(under_importance(number(
+      "sampling.alpha", "alpha", "sampling_alpha", "1",
+      "importance: share of the true pmf in the proposal q_l = alpha p + (1 - alpha) g_l, in "
+      "(0, 1]: weights <= alpha^-N",
+      [](E & e) -> auto& { return e.scenario.sampling.alpha; })));
+  const auto of_proposal = [](FieldSpec f, ProposalKind k, const char* name) {
+    f = with_present(std::move(f), [k](const E& e) { return proposal_is(e, k); },
+                     "sampling.proposal");
+    f.implies = {{"sampling.method", "importance"}, {"sampling.proposal", name}};
+    return f;
+  };
+  v.push_back(of_proposal(
+      number("sampling.tilt", "tilt", "sampling_tilt", "s^2/m",
+             "tilt: g(D_j) proportional to p_j exp(-tilt (D_j - mean of p)); > 0 favours weak brakes",
+             [](E & e) -> auto& { return e.scenario.sampling.tilt_per_mps2; }),
+      ProposalKind::tilt, "tilt"));
+  v.push_back(of_proposal(
+      number_list("sampling.table", "proposal-table", "sampling_table", "1",
+                  "table: g over the pmf's values, one row (every follower) or N rows, each "
+                  "normalised",
+                  [](E & e) -> auto& { return e.scenario.sampling.table; }),
+      ProposalKind::table, "table"));
+  v.push_back(of_proposal(
+      integer("sampling.pilot_samples", "pilot-samples", "sampling_pilot_samples",
+              "cross_entropy: platoons per pilot round", 10, 10000000,
+              [](E & e) -> auto& { return e.scenario.sampling.pilot_samples; }),
+      ProposalKind::cross_entropy, "cross_entropy"));
+  v.push_back(of_proposal(
+      integer("sampling.pilot_rounds", "pilot-rounds", "sampling_pilot_rounds",
+              "cross_entropy: the most pilot rounds", 1, 50,
+              [](E & e) -> auto& { return e.scenario.sampling.pilot_rounds; }),
+      ProposalKind::cross_entropy, "cross_entropy"));
+  v.push_back(of_proposal(
+      number("sampling.rho", "rho", "sampling_rho", "1",
+             "cross_entropy: the elite fraction of a pilot round, in (0, 0.5]",
+             [](E & e) -> auto& { return e.scenario.sampling.rho; }),
+      ProposalKind::cross_entropy, "cross_entropy"));
+  v.push_back(integer(
+      "event.at_or_behind", "at-or-behind", "",
+      "the event P counts: a collision of this follower or of one behind it (1: any collision)", 1,
+      kMaxFollowers, [](E & e) -> auto& { return e.scenario.event.at_or_behind; }));
+  v.push_back(with_present(
+      derived("event_at_or_behind", FieldKind::integer, "1",
+              "P counts collisions of this follower and those behind it",
+              [](const E& e) { return json(e.scenario.event.at_or_behind); }),
+      [](const E& e) { return e.scenario.event.at_or_behind != 1; }, "event.at_or_behind"));
+}
+
 std::vector<FieldSpec> build_fields() {
   using E = Experiment;
   std::vector<FieldSpec> v;
@@ -391,6 +469,7 @@ std::vector<FieldSpec> build_fields() {
       "arithmetic of the kernel: double (the reference's bits) or single (ideal "
       "channel only)",
       {"double", "single"}, [](E & e) -> auto& { return e.scenario.precision; }));
+  add_sampling_fields(v);
   return v;
 }
 

@@ -20,7 +20,81 @@ nlohmann::json tally_to_json(const Tally& t) {
   j["link_collisions"] = t.link_collisions;
   j["collision_time_s"] = histogram_to_json(t.collision_time_s);
   j["impact_speed_mps"] = histogram_to_json(t.impact_speed_mps);
+  if (t.weighted.on) j["weighted"] = weighted_tally_to_json(t.weighted);
   return j;
+}
+
+nlohmann::json weighted_tally_to_json(const WeightedTally& w) {
+  nlohmann::json j;
+  j["event_from"] = w.event_from;
+  j["event_samples"] = w.event_samples;
+  const std::pair<const char*, const WideSum*> sums[] = {
+      {"weight", &w.weight},         {"weight_sq", &w.weight_sq},
+      {"event", &w.event},           {"event_sq", &w.event_sq},
+      {"collisions", &w.collisions}, {"collisions_sq", &w.collisions_sq},
+      {"severity", &w.severity},     {"severity_sq", &w.severity_sq}};
+  for (const auto& [key, sum] : sums) j[key] = sum->to_string();
+  nlohmann::json link = nlohmann::json::array(), link_sq = nlohmann::json::array();
+  for (std::size_t l = 0; l < w.link.size(); ++l) {
+    link.push_back(w.link[l].to_string());
+    link_sq.push_back(w.link_sq[l].to_string());
+  }
+  j["link"] = link;
+  j["link_sq"] = link_sq;
+  j["max_event_weight"] = w.max_event_weight;
+  j["max_weight"] = w.max_weight;
+  j["proposal"] = w.proposal;
+  j["pilot_samples"] = w.pilot_samples;
+  return j;
+}
+
+WeightedTally weighted_tally_from_json(const nlohmann::json& j, const std::string& where,
+                                       std::size_t links) {
+  JsonObjectReader in(j, where, "tally.weighted");
+  static const char* kSums[] = {"weight", "event", "collisions", "severity",
+                                "weight_sq", "event_sq", "collisions_sq", "severity_sq"};
+  std::vector<std::string> known = {"event_from", "event_samples", "link", "link_sq",
+                                    "max_event_weight", "max_weight", "proposal", "pilot_samples"};
+  for (const char* k : kSums) known.push_back(k);
+  in.reject_unknown(known);
+  for (const auto& k : known)
+    if (!in.has(k))
+      throw FieldError(in.field(k), where, fmt::format("{} is missing from the tally", in.field(k)));
+  const auto wide = [&](const nlohmann::json& v, const std::string& field) {
+    try {
+      if (!v.is_string()) throw std::invalid_argument("not a string");
+      return WideSum::from_string(v.get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw FieldError(field, where, fmt::format("{} = {}: {}", field, json_excerpt(v), e.what()));
+    }
+  };
+  WeightedTally w = WeightedTally::kept(
+      static_cast<int>(links),
+      static_cast<int>(json_integer(in.at("event_from"), where, in.field("event_from"), 1,
+                                    std::numeric_limits<int>::max())));
+  w.event_samples = json_integer(in.at("event_samples"), where, in.field("event_samples"), 0,
+                                 std::numeric_limits<std::int64_t>::max());
+  WideSum* sums[] = {&w.weight, &w.event, &w.collisions, &w.severity,
+                     &w.weight_sq, &w.event_sq, &w.collisions_sq, &w.severity_sq};
+  for (std::size_t k = 0; k < 8; ++k) *sums[k] = wide(in.at(kSums[k]), in.field(kSums[k]));
+  for (const char* key : {"link", "link_sq"}) {
+    const auto& v = in.at(key);
+    if (!v.is_array() || v.size() != links)
+      throw FieldError(in.field(key), where,
+                       fmt::format("{} must list one sum per link ({})", in.field(key), links));
+    for (std::size_t l = 0; l < links; ++l)
+      (std::string(key) == "link" ? w.link : w.link_sq)[l] =
+          wide(v[l], fmt::format("{}[{}]", in.field(key), l));
+  }
+  w.max_event_weight = json_number(in.at("max_event_weight"), where, in.field("max_event_weight"));
+  w.max_weight = json_number(in.at("max_weight"), where, in.field("max_weight"));
+  const auto& q = in.at("proposal");
+  if (!q.is_array()) in.type_error("proposal", q, "a list of numbers");
+  for (std::size_t k = 0; k < q.size(); ++k)
+    w.proposal.push_back(json_number(q[k], where, fmt::format("{}[{}]", in.field("proposal"), k)));
+  w.pilot_samples = json_integer(in.at("pilot_samples"), where, in.field("pilot_samples"), 0,
+                                 std::numeric_limits<std::int64_t>::max());
+  return w;
 }
 
 nlohmann::json histogram_to_json(const Histogram& h) {
@@ -94,7 +168,8 @@ ExactSum required_sum(const JsonObjectReader& in, const std::string& key) {
 Tally tally_from_json(const nlohmann::json& j, const std::string& where) {
   JsonObjectReader in(j, where, "tally");
   in.reject_unknown({"samples", "collided", "collisions", "collisions_sq", "severity",
-                     "severity_sq", "link_collisions", "collision_time_s", "impact_speed_mps"});
+                     "severity_sq", "link_collisions", "collision_time_s", "impact_speed_mps",
+                     "weighted"});
   if (!in.has("link_collisions"))
     throw FieldError("tally.link_collisions", where,
                      "tally.link_collisions is missing from the tally");
@@ -136,6 +211,12 @@ Tally tally_from_json(const nlohmann::json& j, const std::string& where) {
   if (t.collisions_sq < t.collisions)
     inconsistent(
         fmt::format("collisions_sq = {} < collisions = {}", t.collisions_sq, t.collisions));
+  if (in.has("weighted")) {
+    t.weighted = weighted_tally_from_json(in.at("weighted"), where, links.size());
+    if (t.weighted.event_samples > t.collided)
+      inconsistent(fmt::format("weighted.event_samples = {} > collided = {}",
+                               t.weighted.event_samples, t.collided));
+  }
   return t;
 }
 

@@ -129,13 +129,30 @@ void BatchState::resize_single() {
   single_block.assign(static_cast<std::size_t>(followers + 2) * kSingleFields * kLanePadding, 0.0f);
 }
 
+namespace {
+
+FollowerDraw make_draw(const Scenario& s, std::uint64_t seed) {
+  const Pmf pmf(s.decel);
+  if (!s.sampling.importance()) return FollowerDraw(s, pmf, seed);
+  return FollowerDraw(s, pmf, seed, Proposal::from_spec(pmf, s.sampling, s.followers));
+}
+
+}  // namespace
+
 BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes)
     : cfg_(KernelConfig::make(s, D0_mps2)),
-      draw_(s, Pmf(s.decel), seed),
+      draw_(make_draw(s, seed)),
+      weighted_(s.sampling.importance() || s.event.at_or_behind > 1),
+      event_from_(s.event.at_or_behind),
+      weight_(static_cast<std::size_t>(lanes > 0 ? lanes : 1), 1.0),
+      pilot_samples_(s.sampling.pilot_samples_used),
       seed_(seed),
       v0_mps_(s.v0_mps),
       gap0_m_(s.d_m + s.hw_s * s.v0_mps) {
   if (lanes < 1) throw std::invalid_argument("BatchKernel: lanes must be >= 1");
+  if (s.sampling.importance())
+    for (const auto& row : Proposal::from_spec(Pmf(s.decel), s.sampling, s.followers).rows())
+      proposal_.insert(proposal_.end(), row.begin(), row.end());
   cfg_.info = InformedConfig::make(s, seed);
   state_.resize(s.followers, lanes);
   if (s.precision == Precision::single_precision) {
@@ -179,16 +196,22 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   }
   // Every follower's parameters from the one draw (model/vehicle_draw.h): D_i always, tau_i and
   // connectivity for the informed path. Lanes past count repeat the last sample.
+  // Under importance sampling each lane's weight is the product of its followers' likelihood
+  // ratios, in follower order 1..N.
+  std::fill(weight_.begin(), weight_.end(), 1.0);
   for (int i = 1; i <= N; ++i) {
     double* D = st.row(st.D, i);
     for (int j = 0; j < L; ++j) {
       const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
       if (!info.on) {
-        D[j] = draw_.draw(sample, i).max_decel_mps2;
+        const FollowerParams p = draw_.draw(sample, i);
+        D[j] = p.max_decel_mps2;
+        if (j < count) weight_[static_cast<std::size_t>(j)] *= p.weight;
         continue;
       }
       const FollowerParams p = draw_.draw(sample, i);
       D[j] = p.max_decel_mps2;
+      if (j < count) weight_[static_cast<std::size_t>(j)] *= p.weight;
       const StepConstants c =
           p.tau_s == cfg_.tau_s ? cfg_.step : StepConstants::make(cfg_.step.h, p.tau_s);
       const bool exact = cfg_.options.integrator == Integrator::exact;
@@ -266,21 +289,33 @@ void BatchKernel::init_informed(std::uint64_t first, int count) {
 
 void BatchKernel::add_to(Tally& t, std::vector<SampleRecord>* records) const {
   const int N = cfg_.followers;
+  if (weighted_ && !t.weighted.on) {
+    t.weighted = WeightedTally::kept(N, event_from_);
+    t.weighted.proposal = proposal_;
+    t.weighted.pilot_samples = pilot_samples_;
+  }
   const double h = cfg_.step.h;
   for (int j = 0; j < count_; ++j) {
     int collisions = 0;
     double rv_sum = 0.0;
+    bool in_event = false;
+    const double w = weight_[static_cast<std::size_t>(j)];
     for (int l = 1; l <= N; ++l) {
       const double rv = state_.row(state_.rv, l)[j];
       if (state_.row(state_.cs, l)[j] != 0.0) {
         ++collisions;
         t.add_collision(l, state_.row(state_.ct, l)[j] * h, rv);
+        if (weighted_) {
+          in_event = in_event || l >= event_from_;
+          t.weighted.add_link(l, w);
+        }
       }
       rv_sum += rv;
     }
     const double severity = collisions > 0 ? rv_sum / collisions : 0.0;
     const Int128 units = ExactSum::fixed(severity);
     t.add_sample_units(collisions, units, severity);
+    if (weighted_) t.weighted.add_sample(w, in_event, collisions, severity);
     if (records) {
       if (units > INT64_MAX || units < INT64_MIN)
         throw std::overflow_error("BatchKernel: a severity too large for a sample record");

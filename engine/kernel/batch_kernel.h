@@ -119,6 +119,8 @@ void force_full_horizon(bool full);
 
 class BatchKernel {
  public:
+  //! Under importance sampling the proposal must be given by hand (tilt or table): a
+  //! cross_entropy one is tuned first (kernel/cross_entropy.h; simulate_block does it).
   //! Runs the double-precision step loop, or the single-precision one when s.precision is single
   //! (which supports ideal information only: std::invalid_argument otherwise).
   BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, int lanes);
@@ -134,6 +136,8 @@ class BatchKernel {
   //! Per-link outcome of lane j of the last run (for the tests against the reference).
   SampleOutcome outcome(int lane) const;
   int lanes() const { return state_.lanes; }
+  //! Lane j's likelihood ratio in the last run (1 under crude sampling).
+  double weight(int lane) const { return weight_[static_cast<std::size_t>(lane)]; }
   //! Steps the last run simulated, summed over its samples (K count without the early exit).
   std::int64_t sample_steps() const { return state_.sample_steps; }
   //! Whether this kernel runs the informed path (kernel/informed_config.h) or the fast path.
@@ -149,6 +153,12 @@ class BatchKernel {
   KernelConfig cfg_;
   HorizonBound horizon_;
   FollowerDraw draw_;
+  //! Importance sampling or an event other than any collision: add_to keeps Tally::weighted.
+  bool weighted_ = false;
+  int event_from_ = 1;          //!< the event: a collision of follower event_from_ or behind it
+  std::vector<double> weight_;  //!< [j]: lane j's likelihood ratio (1 under crude sampling)
+  std::vector<double> proposal_;  //!< q_lj, N rows (importance only), for the tally
+  std::int64_t pilot_samples_ = 0;
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
   BatchState state_;

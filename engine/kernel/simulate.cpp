@@ -5,6 +5,7 @@
 
 #include "core/parallel.h"
 #include "kernel/batch_kernel.h"
+#include "kernel/cross_entropy.h"
 
 namespace platoon {
 
@@ -12,7 +13,11 @@ BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t see
                             std::int64_t first, std::int64_t count, const RunControl& control,
                             bool keep_samples) {
   const int lanes = std::max(1, control.lanes);
-  BatchKernel kernel(s, D0_mps2, seed, lanes);
+  // A cross_entropy proposal is tuned here when the caller has not (simulate_range, a sweep's
+  // blocks): the same proposal either way, only the pilot's time differs.
+  const bool tune = s.sampling.importance() && s.sampling.proposal == ProposalKind::cross_entropy;
+  const Scenario tuned = tune ? tuned_scenario(s, D0_mps2, seed) : Scenario{};
+  BatchKernel kernel(tune ? tuned : s, D0_mps2, seed, lanes);
   kernel.set_cancel(control.cancel);
   BlockOutcome out{Tally(s.followers), {}};
   if (keep_samples) out.samples.reserve(static_cast<std::size_t>(std::max<std::int64_t>(count, 0)));
@@ -33,6 +38,9 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
   const std::int64_t points = static_cast<std::int64_t>(e.D0_mps2.size());
   std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
   std::mutex merge_mutex;
+  // Every D0's proposal tuned once, before its chunks (kernel/cross_entropy.h).
+  std::vector<Scenario> tuned;
+  for (double D0 : e.D0_mps2) tuned.push_back(tuned_scenario(s, D0, e.seed));
 
   // One pool of (D0, chunk) tasks. Each task tallies its chunk, then adds it to its D0's total:
   // tallies are exact sums, so neither the split nor the order in which tasks finish changes a
@@ -45,7 +53,7 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
         const std::int64_t end = std::min(first + count, begin + chunk);
         Tally t;
         try {
-          t = simulate_block(s, e.D0_mps2[point], e.seed, begin, end - begin, control, false).tally;
+          t = simulate_block(tuned[static_cast<std::size_t>(point)], e.D0_mps2[point], e.seed, begin, end - begin, control, false).tally;
         } catch (const Cancelled&) {
           return;  // seen after the loop
         }

@@ -10,6 +10,7 @@
 
 #include "core/pmf.h"
 #include "model/comms.h"
+#include "model/sampling.h"
 #include "model/sensors.h"
 #include "model/vehicles.h"
 
@@ -52,6 +53,8 @@ struct Scenario {
   SensorSpec sensors;    //!< the radar's noise (none by default)
   VehicleSpec vehicles;  //!< per-vehicle lag and connectivity (tau and all connected by default)
   Precision precision = Precision::double_precision;
+  SamplingSpec sampling;  //!< crude Monte Carlo (default) or importance sampling of the D_l
+  EventSpec event;        //!< the event P counts (default: any collision)
 
   //! K = T/h, rounded to the nearest integer (validation insists T/h is whole).
   std::int64_t steps() const;

@@ -202,6 +202,45 @@ void validate_vehicles(const Scenario& s, const std::string& where) {
            "vehicles.connected_list lists a position more than once: each at most once");
 }
 
+//! Importance sampling's proposal and the event (docs/MODEL.md, "Rare events").
+void validate_sampling(const Scenario& s, const std::string& where) {
+  if (s.event.at_or_behind < 1 || s.event.at_or_behind > s.followers)
+    fail(where, "event.at_or_behind", std::to_string(s.event.at_or_behind),
+         fmt::format("event.at_or_behind names a follower: 1..followers (1..{})", s.followers));
+  const SamplingSpec& p = s.sampling;
+  if (!p.importance()) return;
+  finite(where, "sampling.alpha", p.alpha);
+  if (!(p.alpha > 0 && p.alpha <= 1))
+    fail(where, "sampling.alpha", num(p.alpha),
+         "sampling.alpha is the true pmf's share of the proposal: in (0, 1] (0 would leave the "
+         "weights unbounded)");
+  finite(where, "sampling.tilt", p.tilt_per_mps2);
+  finite(where, "sampling.rho", p.rho);
+  if (!(p.rho > 0 && p.rho <= 0.5))
+    fail(where, "sampling.rho", num(p.rho), "sampling.rho (the elite fraction) must be in (0, 0.5]");
+  if (p.proposal == ProposalKind::table) {
+    const std::size_t count = Pmf(s.decel).values().size();
+    const std::size_t n = p.table.size();
+    if (n != count && n != count * static_cast<std::size_t>(s.followers))
+      fail(where, "sampling.table", fmt::format("a list of {}", n),
+           fmt::format("sampling.table holds one row of weights over the pmf's {} values (every "
+                       "follower) or followers x {} = {} (row l - 1 for follower l)",
+                       count, count, count * static_cast<std::size_t>(s.followers)));
+    for (std::size_t r = 0; r < n / count; ++r) {
+      double total = 0;
+      for (std::size_t j = 0; j < count; ++j) {
+        const double x = p.table[r * count + j];
+        const std::string field = fmt::format("sampling.table[{}]", r * count + j);
+        non_negative(where, field, x, "a weight");
+        total += x;
+      }
+      if (!(total > 0))
+        fail(where, "sampling.table", fmt::format("row {} of zeros", r + 1),
+             "each row of sampling.table must have a positive sum");
+    }
+  }
+}
+
 //! Bounds on what the kernel derives from the fields, so nothing overflows or loses precision.
 void validate_derived(const Experiment& e, const std::string& where) {
   const Scenario& s = e.scenario;
@@ -334,6 +373,7 @@ void validate(const Experiment& e, const std::string& where) {
   validate_comms(s, where);
   validate_sensors(s, where);
   validate_vehicles(s, where);
+  validate_sampling(s, where);
   if (s.precision == Precision::single_precision) {
     const char* field = !(s.comms == CommsSpec{})        ? "comms"
                         : !(s.sensors == SensorSpec{})   ? "sensors"

@@ -1,6 +1,7 @@
 #include "model/vehicle_draw.h"
 
 #include <cassert>
+#include <utility>
 
 #include "core/rng.h"
 
@@ -22,11 +23,25 @@ FollowerDraw::FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed
     if (l >= 1 && l <= followers_) listed_[static_cast<std::size_t>(l)] = 1;
 }
 
+FollowerDraw::FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed, Proposal proposal)
+    : FollowerDraw(s, pmf, seed) {
+  assert(proposal.followers() == followers_);
+  proposal_ = std::move(proposal);
+  importance_ = true;
+}
+
 FollowerParams FollowerDraw::draw(std::uint64_t sample, int l) const {
   assert(l >= 1 && l <= followers_);
   const auto vehicle = static_cast<std::uint32_t>(l);
   FollowerParams p;
-  p.max_decel_mps2 = pmf_.sample(uniform01(seed_, sample, vehicle, Stream::max_decel));
+  const double u = uniform01(seed_, sample, vehicle, Stream::max_decel);
+  if (importance_) {
+    const int j = proposal_.index(l, u);
+    p.max_decel_mps2 = pmf_.values()[static_cast<std::size_t>(j)];
+    p.weight = proposal_.ratio(l, j);
+  } else {
+    p.max_decel_mps2 = pmf_.sample(u);
+  }
   p.tau_s = lag_ == LagModel::fixed
                 ? tau_s_
                 : tau_min_s_ + tau_span_s_ * uniform01(seed_, sample, vehicle, Stream::lag);

@@ -11,6 +11,8 @@
 //!            follower and are ignored, validation refuses them); u < penetration with
 //!            u = uniform01(seed, i, l, Stream::connected) (penetration: 1 connects every
 //!            follower, 0 none). The leader (vehicle 0) is always connected and draws nothing.
+//! Under importance sampling (model/sampling.h) D_l = the support value whose interval of the
+//! proposal's CDF holds the same uniform (model/proposal.h), and `weight` = p(D_l) / q_l(D_l).
 //! A stream is drawn only when its model needs it; each has its own counter, so adding one never
 //! shifts another.
 
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "core/pmf.h"
+#include "model/proposal.h"
 #include "model/scenario.h"
 
 namespace platoon {
@@ -27,6 +30,7 @@ struct FollowerParams {
   double max_decel_mps2 = 0;  //!< D_l
   double tau_s = 0;           //!< tau_l
   bool connected = true;      //!< sends and receives V2V messages
+  double weight = 1;          //!< p(D_l) / q_l(D_l): 1 under crude sampling
 };
 
 //! The draw of every follower's parameters for one scenario and seed; building it does the
@@ -35,6 +39,8 @@ struct FollowerParams {
 class FollowerDraw {
  public:
   FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed);
+  //! The same under importance sampling from `proposal` (its followers must be s.followers).
+  FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed, Proposal proposal);
   //! Follower l (1..N) of sample `sample`: a pure function of (seed, sample, l).
   FollowerParams draw(std::uint64_t sample, int l) const;
   //! Followers 1..N of one sample, [l - 1] = follower l.
@@ -42,6 +48,8 @@ class FollowerDraw {
 
  private:
   Pmf pmf_;
+  Proposal proposal_;
+  bool importance_ = false;
   std::uint64_t seed_;
   int followers_;
   LagModel lag_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace platoon {
@@ -50,6 +51,37 @@ Estimate from_moments(double n, double sum, double sum_sq, double z) {
   return e;
 }
 
+//! P, N, S, the links' P and the diagnostics of a tally that keeps its weighted sums.
+void summarize_weighted(const Tally& t, double z, double confidence, Metrics& m) {
+  const WeightedTally& w = t.weighted;
+  const double n = static_cast<double>(t.samples);
+  if (w.proposal.empty()) {  // crude sampling of another event: every weight is 1
+    m.p_collision = wilson(w.event_samples, t.samples, confidence);
+    return;
+  }
+  m.p_collision = from_moments(n, w.event.value(), w.event_sq.value(), z);
+  m.p_collision.lo = std::max(0.0, m.p_collision.lo);
+  m.p_collision.hi = std::min(1.0, m.p_collision.hi);
+  m.expected_collisions = from_moments(n, w.collisions.value(), w.collisions_sq.value(), z);
+  m.severity = from_moments(n, w.severity.value(), w.severity_sq.value(), z);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.severity_given_collision = {nan, nan, nan, nan};
+  if (t.samples > 0 && w.event_from == 1 &&
+      m.p_collision.mean > 0)
+    m.severity_given_collision.mean = m.severity.mean / m.p_collision.mean;
+  for (std::size_t l = 0; l < w.link.size(); ++l)
+    m.link_p.push_back(from_moments(n, w.link[l].value(), w.link_sq[l].value(), z));
+  WeightDiagnostics& d = m.importance;
+  d.on = true;
+  const double sum = w.event.value(), sum_sq = w.event_sq.value();
+  d.effective_samples = sum_sq > 0 ? sum * sum / sum_sq : 0;
+  d.max_weight_share = sum > 0 ? w.max_event_weight / sum : 0;
+  d.relative_error = m.p_collision.mean > 0 ? m.p_collision.se / m.p_collision.mean : nan;
+  d.event_samples = w.event_samples;
+  d.pilot_samples = w.pilot_samples;
+  d.proposal = w.proposal;
+}
+
 }  // namespace
 
 Metrics summarize(const Tally& t, double confidence) {
@@ -64,6 +96,7 @@ Metrics summarize(const Tally& t, double confidence) {
   m.severity = from_moments(n, t.severity.value(), t.severity_sq.value(), z);
   m.severity_given_collision = from_moments(static_cast<double>(t.collided), t.severity.value(),
                                             t.severity_sq.value(), z);
+  if (t.weighted.on) summarize_weighted(t, z, confidence, m);
   if (t.samples > 0) m.hoeffding_epsilon = std::sqrt(std::log(2.0 / (1.0 - confidence)) / (2.0 * n));
   return m;
 }

@@ -2,6 +2,7 @@
 //! The paper's three metrics (Algorithm 1's last line) with their sampling statistics.
 
 #include <cstdint>
+#include <vector>
 
 #include "stats/tally.h"
 
@@ -12,6 +13,17 @@ struct Estimate {
   double mean = 0, se = 0, lo = 0, hi = 0;
 };
 
+//! Importance sampling's diagnostics (docs/MODEL.md, "Rare events"); on = false under crude.
+struct WeightDiagnostics {
+  bool on = false;
+  double effective_samples = 0;  //!< ESS of the event's weights: (sum w I)^2 / sum (w I)^2
+  double max_weight_share = 0;   //!< the largest w I over sum w I (1: one sample is all of P)
+  double relative_error = 0;     //!< se(P) / P (NaN when P = 0)
+  std::int64_t event_samples = 0;  //!< samples in the event, unweighted
+  std::int64_t pilot_samples = 0;  //!< cross-entropy pilot platoons (not in `samples`)
+  std::vector<double> proposal;    //!< q_lj, N rows of the pmf's count
+};
+
 struct Metrics {
   std::int64_t samples = 0;
   std::int64_t colliding_samples = 0;
@@ -20,13 +32,21 @@ struct Metrics {
   Estimate severity;                  //!< S = sum severity(i) / n, non-colliding samples as 0
   Estimate severity_given_collision;  //!< mean severity over colliding samples only
   double hoeffding_epsilon = 0;       //!< eps with 2 exp(-2 n eps^2) = 1 - confidence, for P
+  //! Under importance sampling: each link's P (follower l hit l - 1) at [l - 1], and the
+  //! diagnostics. P, N, S and these are then weighted means with normal intervals.
+  std::vector<Estimate> link_p;
+  WeightDiagnostics importance;
 };
 
 //! Two-sided standard normal quantile for a confidence level, e.g. 1.95996 for 0.95.
 double normal_quantile_two_sided(double confidence);
 //! Wilson score interval of a proportion `successes / n`.
 Estimate wilson(std::int64_t successes, std::int64_t n, double confidence = 0.95);
-//! Metrics of a tally at the given confidence.
+//! Metrics of a tally at the given confidence. With Tally::weighted kept, P is the event's
+//! (EventSpec): Wilson on the event's count under crude sampling; under importance sampling P, N,
+//! S and each link's P are weighted means sum(w x) / n with normal intervals (P's clamped to
+//! [0, 1]), and severity_given_collision is S / P where the event is any collision (NaN
+//! otherwise: the weighted count of colliding samples is not kept).
 Metrics summarize(const Tally& t, double confidence = 0.95);
 //! Samples Hoeffding's bound (the paper's eq. 12) needs for P{|X_n - X| > eps} <= delta, for a
 //! quantity with values in an interval of the given width (1 for P, N for the collision count).

@@ -16,6 +16,7 @@ void Tally::merge(const Tally& o) {
   for (std::size_t l = 0; l < link_collisions.size(); ++l) link_collisions[l] += o.link_collisions[l];
   collision_time_s.merge(o.collision_time_s);
   impact_speed_mps.merge(o.impact_speed_mps);
+  weighted.merge(o.weighted);
 }
 
 }  // namespace platoon

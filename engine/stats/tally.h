@@ -8,6 +8,7 @@
 
 #include "core/exact_sum.h"
 #include "stats/histogram.h"
+#include "stats/weighted_tally.h"
 
 namespace platoon {
 
@@ -25,6 +26,8 @@ struct Tally {
   std::vector<std::int64_t> link_collisions;  //!< [l - 1]: samples in which follower l hit l - 1
   Histogram collision_time_s{kCollisionTimeBin_s};   //!< time of every collision (all links)
   Histogram impact_speed_mps{kImpactSpeedBin_mps};   //!< RV of every collision (all links)
+  //! Kept only under importance sampling or an event other than any collision (stats/weighted_tally.h).
+  WeightedTally weighted;
 
   explicit Tally(int followers = 0) : link_collisions(followers, 0) {}
   //! Adds one sample: its number of collisions and its mean relative velocity at impact.

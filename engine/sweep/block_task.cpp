@@ -3,6 +3,7 @@
 #include <new>
 
 #include "io/provenance.h"
+#include "kernel/cross_entropy.h"
 
 namespace platoon {
 
@@ -26,7 +27,11 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
   const Experiment& e = job.experiment;
   RunInfo info = start_run(e.seed, 1);
   ComputedBlock out;
-  out.outcome = simulate_block(e.scenario, e.D0_mps2.at(task.point), e.seed, task.begin(),
+  // A cross_entropy proposal is tuned once per (job, D0) in this process (every process tunes
+  // the same one: kernel/cross_entropy.h).
+  const double D0 = e.D0_mps2.at(task.point);
+  const Scenario s = tuned_scenario_cached(job.id, e.scenario, D0, e.seed);
+  out.outcome = simulate_block(s, D0, e.seed, task.begin(),
                                task.samples(), control, /*keep_samples=*/true);
   finish_run(info);
   out.provenance = provenance_to_json(info);

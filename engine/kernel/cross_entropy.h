@@ -1,0 +1,43 @@
+#pragma once
+//! The cross-entropy tuning of an importance-sampling proposal (docs/MODEL.md, "Rare events").
+//!
+//! Pilot rounds of `pilot_samples` platoons each, drawn on their own stream (Stream::pilot, index
+//! = the round) from the current proposal q = alpha p + (1 - alpha) g, are simulated by the scalar
+//! reference with the score s = the largest value, over the steps and the links of the event, of
+//! x_l - x_{l-1} (>= 0: the link collided; below 0: minus the smallest gap). Multilevel: each
+//! round's level is the (1 - rho) quantile of the scores, or, when that is not above the last
+//! level (a discrete pmf ties scores), the smallest score above the last level; capped at 0. g_l
+//! becomes the likelihood-ratio-weighted frequency of each support value among the samples at or
+//! above the level, mixed 0.7 : 0.3 with the previous g_l. The rounds stop after the first round whose
+//! level reached 0 (the event itself), or after pilot_rounds. The result depends only on the
+//! scenario, D0 and the seed: every thread, process, rank and shard computes the same proposal.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+
+namespace platoon {
+
+//! What the tuning did.
+struct CrossEntropyResult {
+  std::vector<double> table;     //!< g, N rows of `count` (SamplingSpec::table's layout)
+  std::vector<double> levels;    //!< each round's level (0 once the event was reached)
+  std::int64_t pilot_samples = 0;  //!< platoons simulated, all rounds
+  bool reached = false;          //!< some round's level was the event
+};
+
+//! Tunes g for a scenario whose sampling is importance with a cross_entropy proposal.
+CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed);
+
+//! The scenario with its cross_entropy proposal replaced by the tuned table (proposal = table,
+//! pilot_samples_used set); any other scenario unchanged.
+Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed);
+
+//! tuned_scenario, computed once per process for each (key, D0): `key` must name the scenario and
+//! seed (a sweep's job id). Thread-safe.
+Scenario tuned_scenario_cached(const std::string& key, const Scenario& s, double D0_mps2,
+                               std::uint64_t seed);
+
+}  // namespace platoon
