@@ -812,6 +812,9 @@ int run(const RunFlags& f) {
       target      ? target
       : threshold ? std::optional<PrecisionSpec>(threshold_sequence_view(*threshold))
                   : std::nullopt;
+  for (std::size_t p = 0; p < tallies.size(); ++p)
+    if (const std::string w = importance_warning(summarize(tallies[p])); !w.empty())
+      spdlog::get(kLoggerName)->warn("D0 = {:g}: {}", e.D0_mps2[p], w);
   std::cout << table_text(e, tallies, sequences, blocks) << std::flush;
   nlohmann::json precision = nullptr;
   const CsvTable csv = target      ? precision_experiment_table(*target, e, tallies, blocks)

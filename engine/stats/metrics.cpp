@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace platoon {
 
 double normal_quantile_two_sided(double confidence) {
@@ -99,6 +101,23 @@ Metrics summarize(const Tally& t, double confidence) {
   if (t.weighted.on) summarize_weighted(t, z, confidence, m);
   if (t.samples > 0) m.hoeffding_epsilon = std::sqrt(std::log(2.0 / (1.0 - confidence)) / (2.0 * n));
   return m;
+}
+
+std::string importance_warning(const Metrics& m) {
+  const WeightDiagnostics& d = m.importance;
+  if (!d.on) return "";
+  if (d.event_samples == 0)
+    return "importance sampling saw no sample in the event: P = 0 says only that the proposal "
+           "missed it (more pilot or final samples, or another proposal)";
+  if (d.max_weight_share > kMaxWeightShare)
+    return fmt::format("importance sampling: one sample carries {:.0f}% of P (effective sample "
+                       "size {:.1f}): the estimate and its standard error are not to be trusted",
+                       100 * d.max_weight_share, d.effective_samples);
+  if (d.effective_samples < kMinEffectiveSamples)
+    return fmt::format("importance sampling: effective sample size {:.1f} of the event's weights "
+                       "(below {:g}): the standard error is not to be trusted",
+                       d.effective_samples, kMinEffectiveSamples);
+  return "";
 }
 
 std::int64_t hoeffding_samples(double epsilon, double delta, double range) {

@@ -2,6 +2,7 @@
 //! The paper's three metrics (Algorithm 1's last line) with their sampling statistics.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "stats/tally.h"
@@ -48,6 +49,14 @@ Estimate wilson(std::int64_t successes, std::int64_t n, double confidence = 0.95
 //! [0, 1]), and severity_given_collision is S / P where the event is any collision (NaN
 //! otherwise: the weighted count of colliding samples is not kept).
 Metrics summarize(const Tally& t, double confidence = 0.95);
+//! Thresholds of importance_warning: the effective sample size below which the standard error
+//! is not to be trusted, and the share of P one sample may carry.
+inline constexpr double kMinEffectiveSamples = 30;
+inline constexpr double kMaxWeightShare = 0.5;
+//! Under importance sampling, a sentence when the estimate rests on too few effective samples
+//! (ESS < kMinEffectiveSamples, the event never seen included) or one sample carries more than
+//! kMaxWeightShare of P; empty otherwise (and always under crude sampling).
+std::string importance_warning(const Metrics& m);
 //! Samples Hoeffding's bound (the paper's eq. 12) needs for P{|X_n - X| > eps} <= delta, for a
 //! quantity with values in an interval of the given width (1 for P, N for the collision count).
 std::int64_t hoeffding_samples(double epsilon, double delta, double range = 1.0);

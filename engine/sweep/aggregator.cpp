@@ -1,5 +1,7 @@
 #include "sweep/aggregator.h"
 
+#include "stats/metrics.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -259,6 +261,11 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
     finish_run(info);
   }
   write_job_files(plan, records, layout, info, options.cancel);
+  for (const auto& rec : records)  // importance sampling's diagnostics (one warning per kind)
+    for (std::size_t p = 0; p < rec.tallies.size(); ++p)
+      if (const std::string w = importance_warning(summarize(rec.tallies[p])); !w.empty())
+        sweep_log().warn("job {} D0 = {:g}: {}", plan.jobs.at(rec.index).id,
+                         plan.jobs.at(rec.index).experiment.D0_mps2.at(p), w);
   std::vector<std::string> dropped;
   const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
   out.table_csv = dir / "table.csv";
