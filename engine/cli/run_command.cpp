@@ -756,6 +756,11 @@ int run(const RunFlags& f) {
   if (threshold) e.samples = threshold->max_samples;
   const std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
   validate_with_origins(e, where, config_text, origins, pmf_text);
+  if ((target || threshold) && e.scenario.sampling.importance())
+    throw FieldError("sampling.method", kCommandLine,
+                     "--halfwidth, --at-most and --at-least stop on crude Monte Carlo's confidence "
+                     "sequences, which do not hold for importance-weighted samples: give --samples "
+                     "with --sampling importance (docs/SWEEPS.md, \"Target precision\")");
   if (dump) {
     std::cout << experiment_json_with_docs(e).dump(2) << '\n';
     return 0;

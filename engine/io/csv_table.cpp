@@ -160,6 +160,12 @@ std::vector<std::string> experiment_table_columns(int links) {
   return c;
 }
 
+bool is_rare_event_column(const std::string& column) {
+  for (const char* prefix : {"is_", "link_p_", "sampling_"})
+    if (column.rfind(prefix, 0) == 0) return true;
+  return column == "event_at_or_behind";
+}
+
 CsvTable experiment_table(const Experiment& e, const std::vector<Tally>& tallies, int links) {
   if (tallies.size() != e.D0_mps2.size())
     throw std::invalid_argument(fmt::format("experiment_table: {} tallies for {} D0 values",

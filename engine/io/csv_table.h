@@ -61,6 +61,11 @@ inline constexpr double kTableQuantiles[] = {0.5, 0.9, 0.99};
 //! vehicles_connected, vehicles_connected_list, vehicles_penetration, precision.
 std::vector<std::string> experiment_table_columns(int links);
 
+//! True for a column only importance sampling or an event other than any collision fills (is_*,
+//! link_p_*, sampling_*, event_at_or_behind): a sweep without either leaves them out of its data
+//! dictionary's dropped columns too, so crude tables keep their files byte for byte.
+bool is_rare_event_column(const std::string& column);
+
 //! One row per D0 of the experiment; tallies[j] belongs to e.D0_mps2[j]. `links` link columns
 //! (-1: the experiment's followers; more than that leaves the extra cells empty, for tables of
 //! several experiments). Cells a pmf shape does not use are empty; list values are

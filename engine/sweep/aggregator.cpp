@@ -268,6 +268,11 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                          plan.jobs.at(rec.index).experiment.D0_mps2.at(p), w);
   std::vector<std::string> dropped;
   const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
+  const bool rare = std::any_of(plan.jobs.begin(), plan.jobs.end(), [](const SweepJob& j) {
+    const Scenario& s = j.experiment.scenario;
+    return s.sampling.importance() || s.event.at_or_behind != 1;
+  });
+  if (!rare) std::erase_if(dropped, [](const std::string& c) { return is_rare_event_column(c); });
   out.table_csv = dir / "table.csv";
   out.table_dictionary = dir / kTableDictionaryFile;
   out.table_provenance = dir / kTableProvenanceFile;

@@ -34,7 +34,7 @@ TEST_CASE("a proposal is the defensive mixture, and its ratios are p / q", "[pro
   }
 }
 
-TEST_CASE("hand proposals: a tilt or a table of one row or one per follower; bad ones are refused",
+TEST_CASE("hand proposals: a tilt or a table of one row or one per follower, and bad ones refused",
           "[proposal]") {
   const Pmf p(PmfSpec{});
   SamplingSpec spec;

@@ -86,7 +86,7 @@ TEST_CASE("weighted metrics are sum(w x) / n with the weighted standard error", 
   CHECK(importance_warning(m).empty());
 }
 
-TEST_CASE("importance warnings: no event, one dominant weight, a small ESS; none under crude",
+TEST_CASE("importance warnings: no event, one dominant weight, a small ESS, and none under crude",
           "[weighted_tally]") {
   Tally t(1);
   t.weighted = WeightedTally::kept(1, 1);
