@@ -13,7 +13,8 @@ namespace {
 void add_at(std::array<std::uint64_t, WideSum::kLimbs>& limb, int idx, int bit, std::uint64_t m,
             bool negative) {
   const UInt128 v = static_cast<UInt128>(m) << bit;
-  const std::uint64_t parts[2] = {static_cast<std::uint64_t>(v), static_cast<std::uint64_t>(v >> 64)};
+  const std::uint64_t parts[2] = {static_cast<std::uint64_t>(v),
+                                  static_cast<std::uint64_t>(v >> 64)};
   std::uint64_t carry = 0;
   for (int i = idx; i < WideSum::kLimbs; ++i) {
     const std::uint64_t p = i - idx < 2 ? parts[i - idx] : 0;
@@ -37,9 +38,9 @@ void WideSum::add(double x) {
   if (!std::isfinite(x) || std::abs(x) >= std::ldexp(1.0, kIntegerBits))
     throw std::overflow_error("WideSum: term out of range or not finite");
   int e = 0;
-  const double m = std::frexp(std::abs(x), &e);  // |x| = m 2^e, m in [0.5, 1)
+  const double m = std::frexp(std::abs(x), &e);                     // |x| = m 2^e, m in [0.5, 1)
   std::uint64_t M = static_cast<std::uint64_t>(std::ldexp(m, 53));  // exact, < 2^53
-  int pos = e - 53 + kFractionBits;  // the place of M's lowest bit
+  int pos = e - 53 + kFractionBits;                                 // the place of M's lowest bit
   if (pos < 0) {
     const int shift = -pos;
     if (shift >= 55) return;  // below half a unit: rounds to 0

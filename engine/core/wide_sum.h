@@ -17,8 +17,8 @@ namespace platoon {
 
 class WideSum {
  public:
-  static constexpr int kLimbs = 6;            //!< 384 bits
-  static constexpr int kFractionBits = 200;   //!< resolution 2^-200
+  static constexpr int kLimbs = 6;           //!< 384 bits
+  static constexpr int kFractionBits = 200;  //!< resolution 2^-200
   //! Largest magnitude of a term or of the sum: 2^(384 - 200 - 2) leaves room for 2^40 terms.
   static constexpr int kIntegerBits = kLimbs * 64 - kFractionBits - 2 - 40;
 

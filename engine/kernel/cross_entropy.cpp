@@ -45,8 +45,9 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
       std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
       double w = 1;
       for (int l = 1; l <= N; ++l) {
-        const double u = uniform01(seed, static_cast<std::uint64_t>(i), static_cast<std::uint32_t>(l),
-                                   Stream::pilot, static_cast<std::uint64_t>(round));
+        const double u =
+            uniform01(seed, static_cast<std::uint64_t>(i), static_cast<std::uint32_t>(l),
+                      Stream::pilot, static_cast<std::uint64_t>(round));
         const int j = q.index(l, u);
         index[static_cast<std::size_t>(i * N + l - 1)] = j;
         f[static_cast<std::size_t>(l - 1)].max_decel_mps2 = p.values()[static_cast<std::size_t>(j)];
@@ -56,7 +57,9 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
       ReferenceHooks hooks;
       hooks.observer = [&](std::int64_t, const std::vector<double>& x, const std::vector<double>&,
                            const std::vector<double>&) {
-        for (int l = from; l <= N; ++l) worst = std::max(worst, x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
+        for (int l = from; l <= N; ++l)
+          worst =
+              std::max(worst, x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
       };
       reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
       score[static_cast<std::size_t>(i)] = worst;
@@ -64,8 +67,8 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
     }
     out.pilot_samples += n;
     std::vector<double> sorted = score;
-    const auto at = static_cast<std::ptrdiff_t>(
-        std::min<double>(static_cast<double>(n - 1), std::floor((1 - sp.rho) * static_cast<double>(n))));
+    const auto at = static_cast<std::ptrdiff_t>(std::min<double>(
+        static_cast<double>(n - 1), std::floor((1 - sp.rho) * static_cast<double>(n))));
     std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
     double level = sorted[static_cast<std::size_t>(at)];
     // A discrete pmf ties many scores: when the quantile does not rise above the last level,
@@ -81,19 +84,23 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
       out.reached = true;
     }
     out.levels.push_back(level);
-    std::vector<std::vector<double>> freq(static_cast<std::size_t>(N), std::vector<double>(static_cast<std::size_t>(J), 0.0));
+    std::vector<std::vector<double>> freq(static_cast<std::size_t>(N),
+                                          std::vector<double>(static_cast<std::size_t>(J), 0.0));
     double total = 0;
     for (std::int64_t i = 0; i < n; ++i) {
       if (!(score[static_cast<std::size_t>(i)] >= level)) continue;
       const double w = weight[static_cast<std::size_t>(i)];
       total += w;
-      for (int l = 0; l < N; ++l) freq[static_cast<std::size_t>(l)][static_cast<std::size_t>(index[static_cast<std::size_t>(i * N + l)])] += w;
+      for (int l = 0; l < N; ++l)
+        freq[static_cast<std::size_t>(l)]
+            [static_cast<std::size_t>(index[static_cast<std::size_t>(i * N + l)])] += w;
     }
     if (!(total > 0)) break;
     for (int l = 0; l < N; ++l)
       for (int j = 0; j < J; ++j) {
         double& gj = g[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)];
-        gj = kSmoothing * freq[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)] / total + (1 - kSmoothing) * gj;
+        gj = kSmoothing * freq[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)] / total +
+             (1 - kSmoothing) * gj;
         gj = (1 - kUniformShare) * gj + kUniformShare / J;  // no value is ever ruled out
       }
   }

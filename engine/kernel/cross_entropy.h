@@ -8,8 +8,8 @@
 //! round's level is the (1 - rho) quantile of the scores, or, when that is not above the last
 //! level (a discrete pmf ties scores), the smallest score above the last level; capped at 0. g_l
 //! becomes the likelihood-ratio-weighted frequency of each support value among the samples at or
-//! above the level, mixed 0.7 : 0.3 with the previous g_l. The rounds stop after the first round whose
-//! level reached 0 (the event itself), or after pilot_rounds. The result depends only on the
+//! above the level, mixed 0.7 : 0.3 with the previous g_l. The rounds stop after the first round
+//! whose level reached 0 (the event itself), or after pilot_rounds. The result depends only on the
 //! scenario, D0 and the seed: every thread, process, rank and shard computes the same proposal.
 
 #include <cstdint>
@@ -22,10 +22,10 @@ namespace platoon {
 
 //! What the tuning did.
 struct CrossEntropyResult {
-  std::vector<double> table;     //!< g, N rows of `count` (SamplingSpec::table's layout)
-  std::vector<double> levels;    //!< each round's level (0 once the event was reached)
+  std::vector<double> table;       //!< g, N rows of `count` (SamplingSpec::table's layout)
+  std::vector<double> levels;      //!< each round's level (0 once the event was reached)
   std::int64_t pilot_samples = 0;  //!< platoons simulated, all rounds
-  bool reached = false;          //!< some round's level was the event
+  bool reached = false;            //!< some round's level was the event
 };
 
 //! Tunes g for a scenario whose sampling is importance with a cross_entropy proposal.

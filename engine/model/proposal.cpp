@@ -9,8 +9,7 @@ namespace platoon {
 Proposal::Proposal(const Pmf& p, const std::vector<std::vector<double>>& g, double alpha,
                    int followers)
     : count_(static_cast<int>(p.values().size())), followers_(followers) {
-  if (!(alpha > 0 && alpha <= 1))
-    throw std::invalid_argument("proposal: alpha must be in (0, 1]");
+  if (!(alpha > 0 && alpha <= 1)) throw std::invalid_argument("proposal: alpha must be in (0, 1]");
   if (g.size() != 1 && g.size() != static_cast<std::size_t>(followers))
     throw std::invalid_argument("proposal: one row or one row per follower");
   const auto& probs = p.probabilities();
@@ -61,8 +60,9 @@ Proposal Proposal::from_spec(const Pmf& p, const SamplingSpec& spec, int followe
       const double mean = p.mean();
       std::vector<double> row;
       for (int j = 0; j < count; ++j)
-        row.push_back(p.probabilities()[static_cast<std::size_t>(j)] *
-                      std::exp(-spec.tilt_per_mps2 * (p.values()[static_cast<std::size_t>(j)] - mean)));
+        row.push_back(
+            p.probabilities()[static_cast<std::size_t>(j)] *
+            std::exp(-spec.tilt_per_mps2 * (p.values()[static_cast<std::size_t>(j)] - mean)));
       return Proposal(p, {row}, spec.alpha, followers);
     }
     case ProposalKind::table:

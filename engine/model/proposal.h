@@ -35,7 +35,9 @@ class Proposal {
   //! p_j / q_lj.
   double ratio(int l, int j) const { return ratio_[static_cast<std::size_t>(l - 1) * count_ + j]; }
   //! q_lj.
-  double probability(int l, int j) const { return q_[static_cast<std::size_t>(l - 1) * count_ + j]; }
+  double probability(int l, int j) const {
+    return q_[static_cast<std::size_t>(l - 1) * count_ + j];
+  }
   int count() const { return count_; }
   int followers() const { return followers_; }
   //! q as rows (follower l at [l - 1]): what the results report as the proposal.

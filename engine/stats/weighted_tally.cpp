@@ -43,9 +43,13 @@ void WeightedTally::merge(const WeightedTally& o) {
   if (link.size() != o.link.size() || event_from != o.event_from)
     throw std::invalid_argument("WeightedTally::merge: tallies of platoons of different sizes");
   event_samples += o.event_samples;
-  for (auto [a, b] : {std::pair{&weight, &o.weight}, {&weight_sq, &o.weight_sq}, {&event, &o.event},
-                      {&event_sq, &o.event_sq}, {&collisions, &o.collisions},
-                      {&collisions_sq, &o.collisions_sq}, {&severity, &o.severity},
+  for (auto [a, b] : {std::pair{&weight, &o.weight},
+                      {&weight_sq, &o.weight_sq},
+                      {&event, &o.event},
+                      {&event_sq, &o.event_sq},
+                      {&collisions, &o.collisions},
+                      {&collisions_sq, &o.collisions_sq},
+                      {&severity, &o.severity},
                       {&severity_sq, &o.severity_sq}})
     a->merge(*b);
   for (std::size_t l = 0; l < link.size(); ++l) {

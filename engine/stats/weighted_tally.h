@@ -13,13 +13,13 @@
 namespace platoon {
 
 struct WeightedTally {
-  bool on = false;                 //!< false: not kept (crude sampling of any collision)
-  int event_from = 1;              //!< the event: a collision of follower event_from or behind
-  std::int64_t event_samples = 0;  //!< samples in the event, unweighted
-  WideSum weight, weight_sq;       //!< sum of w and w^2 over every sample
-  WideSum event, event_sq;         //!< sum of w I and (w I)^2, I = 1 in the event
-  WideSum collisions, collisions_sq;  //!< sum of w N(j) and (w N(j))^2
-  WideSum severity, severity_sq;      //!< sum of w severity(j) and its square
+  bool on = false;                     //!< false: not kept (crude sampling of any collision)
+  int event_from = 1;                  //!< the event: a collision of follower event_from or behind
+  std::int64_t event_samples = 0;      //!< samples in the event, unweighted
+  WideSum weight, weight_sq;           //!< sum of w and w^2 over every sample
+  WideSum event, event_sq;             //!< sum of w I and (w I)^2, I = 1 in the event
+  WideSum collisions, collisions_sq;   //!< sum of w N(j) and (w N(j))^2
+  WideSum severity, severity_sq;       //!< sum of w severity(j) and its square
   std::vector<WideSum> link, link_sq;  //!< [l - 1]: sum of w CS_l and (w CS_l)^2
   double max_event_weight = 0;         //!< the largest w of a sample in the event (max: exact)
   double max_weight = 0;               //!< the largest w of any sample

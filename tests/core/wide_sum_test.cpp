@@ -1,11 +1,10 @@
+#include "core/wide_sum.h"
+
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <catch2/catch.hpp>
-
-#include "core/wide_sum.h"
 
 using platoon::WideSum;
 
@@ -56,7 +55,8 @@ TEST_CASE("WideSum keeps terms of 1e-12 and their squares exactly", "[wide_sum]"
   CHECK(p.value() == std::ldexp(3.0, -150) + std::ldexp(1.0, -199));
 }
 
-TEST_CASE("WideSum agrees with a long-double sum and handles signs and cancellation", "[wide_sum]") {
+TEST_CASE("WideSum agrees with a long-double sum and handles signs and cancellation",
+          "[wide_sum]") {
   const std::vector<double> xs = spread_terms(5000, 21);
   WideSum s;
   long double ref = 0;

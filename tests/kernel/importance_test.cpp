@@ -31,9 +31,10 @@ Experiment importance_experiment(ProposalKind kind) {
 
 }  // namespace
 
-TEST_CASE("importance sampling: tallies are bit-identical for any thread count, batch size and "
-          "chunk size",
-          "[simulate][importance]") {
+TEST_CASE(
+    "importance sampling: tallies are bit-identical for any thread count, batch size and "
+    "chunk size",
+    "[simulate][importance]") {
   for (ProposalKind kind : {ProposalKind::tilt, ProposalKind::cross_entropy}) {
     Experiment e = importance_experiment(kind);
     e.scenario.event.at_or_behind = kind == ProposalKind::tilt ? 1 : 2;
@@ -56,8 +57,10 @@ TEST_CASE("importance sampling: tallies are bit-identical for any thread count, 
     // Blocks of any split, merged, are the whole range (what a sweep's cache and shards do).
     for (std::size_t point = 0; point < e.D0_mps2.size(); ++point) {
       Tally merged(e.scenario.followers);
-      for (auto [first, count] : {std::pair<std::int64_t, std::int64_t>{0, 250}, {250, 1}, {251, 449}})
-        merged.merge(simulate_block(e.scenario, e.D0_mps2[point], e.seed, first, count, base, false).tally);
+      for (auto [first, count] :
+           {std::pair<std::int64_t, std::int64_t>{0, 250}, {250, 1}, {251, 449}})
+        merged.merge(
+            simulate_block(e.scenario, e.D0_mps2[point], e.seed, first, count, base, false).tally);
       CHECK(merged == expected[point]);
     }
   }
@@ -79,7 +82,8 @@ TEST_CASE("importance sampling: each lane's weight and outcome are the reference
     double w = 1;
     for (const FollowerParams& x : f) w *= x.weight;
     CHECK(k.weight(j) == w);
-    const SampleOutcome ref = reference_run(s, 9.75, f, e.seed, 100 + static_cast<std::uint64_t>(j));
+    const SampleOutcome ref =
+        reference_run(s, 9.75, f, e.seed, 100 + static_cast<std::uint64_t>(j));
     const SampleOutcome got = k.outcome(j);
     CHECK(got.collided == ref.collided);
     hits += ref.collisions() > 0;
@@ -121,13 +125,16 @@ TEST_CASE("crude sampling keeps no weighted tally and a crude event behind follo
     for (int j = 0; j < 100; ++j) {
       const SampleOutcome o = k.outcome(j);
       bool any = false;
-      for (int l = 2; l <= e.scenario.followers; ++l) any = any || o.collided[static_cast<std::size_t>(l - 1)];
+      for (int l = 2; l <= e.scenario.followers; ++l)
+        any = any || o.collided[static_cast<std::size_t>(l - 1)];
       want += any;
     }
   }
   CHECK(behind[1].weighted.event_samples == want);
-  CHECK(summarize(behind[1]).p_collision.mean == static_cast<double>(want) / static_cast<double>(e.samples));
+  CHECK(summarize(behind[1]).p_collision.mean ==
+        static_cast<double>(want) / static_cast<double>(e.samples));
   // The other metrics are crude's.
   CHECK(behind[1].collided == crude[1].collided);
-  CHECK(summarize(behind[1]).expected_collisions.mean == summarize(crude[1]).expected_collisions.mean);
+  CHECK(summarize(behind[1]).expected_collisions.mean ==
+        summarize(crude[1]).expected_collisions.mean);
 }

@@ -1,9 +1,9 @@
+#include "model/proposal.h"
+
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
-#include <catch2/catch.hpp>
-
-#include "model/proposal.h"
 #include "model/vehicle_draw.h"
 
 using namespace platoon;
@@ -45,7 +45,8 @@ TEST_CASE("hand proposals: a tilt or a table of one row or one per follower, and
   const Proposal t = Proposal::from_spec(p, spec, 3);
   // A positive tilt moves mass to weak brakes: the proposal's mean is below the pmf's.
   double mean = 0;
-  for (int j = 0; j < t.count(); ++j) mean += t.probability(2, j) * p.values()[static_cast<std::size_t>(j)];
+  for (int j = 0; j < t.count(); ++j)
+    mean += t.probability(2, j) * p.values()[static_cast<std::size_t>(j)];
   CHECK(mean < p.mean() - 0.3);
   spec.proposal = ProposalKind::table;
   spec.table.assign(11 * 3, 1.0);
@@ -54,7 +55,8 @@ TEST_CASE("hand proposals: a tilt or a table of one row or one per follower, and
   CHECK(rows.probability(3, 0) > rows.probability(1, 0));
   CHECK(rows.probability(1, 0) == rows.probability(2, 0));
   spec.table.assign(11, 1.0);
-  CHECK(Proposal::from_spec(p, spec, 3).probability(3, 5) == Proposal::from_spec(p, spec, 3).probability(1, 5));
+  CHECK(Proposal::from_spec(p, spec, 3).probability(3, 5) ==
+        Proposal::from_spec(p, spec, 3).probability(1, 5));
   spec.table.assign(7, 1.0);
   CHECK_THROWS_AS(Proposal::from_spec(p, spec, 3), std::invalid_argument);
   spec.table.assign(11, 0.0);

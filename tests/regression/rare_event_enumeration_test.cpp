@@ -3,10 +3,9 @@
 // P exactly, down to 1e-9 with sharp pmfs. Importance sampling (a cross-entropy proposal, and a
 // proposal given by hand) must land within 4 of its standard errors of it, and so must crude
 // Monte Carlo where P is about 1e-3. Fixed seeds.
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
-
-#include <catch2/catch.hpp>
 
 #include "kernel/reference.h"
 #include "kernel/simulate.h"
@@ -35,7 +34,8 @@ double exact_event_probability(const Scenario& s, double D0) {
     }
     const SampleOutcome o = reference_platoon(s, D0, D);
     bool event = false;
-    for (int l = s.event.at_or_behind; l <= N; ++l) event = event || o.collided[static_cast<std::size_t>(l - 1)];
+    for (int l = s.event.at_or_behind; l <= N; ++l)
+      event = event || o.collided[static_cast<std::size_t>(l - 1)];
     if (event) P += w;
   }
   return P;
@@ -71,8 +71,8 @@ Metrics run(const Scenario& s, double D0, std::int64_t n, std::uint64_t seed) {
 void check_importance(const Case& c, std::int64_t n) {
   Scenario s = scenario_of(c);
   const double P = exact_event_probability(s, c.D0);
-  INFO("N " << c.followers << " r " << c.r << " sigma " << c.sigma << " d " << c.d << " D0 "
-            << c.D0 << " event at or behind " << c.at_or_behind << ": exact P " << P);
+  INFO("N " << c.followers << " r " << c.r << " sigma " << c.sigma << " d " << c.d << " D0 " << c.D0
+            << " event at or behind " << c.at_or_behind << ": exact P " << P);
   REQUIRE(P >= c.p_lo);
   REQUIRE(P <= c.p_hi);
   s.sampling.method = SamplingMethod::importance;
@@ -96,8 +96,7 @@ TEST_CASE("importance sampling against exact enumeration: P from 1e-3 down to 1e
       {3, 2, 0.6, 4, 7.25, 2, 1e-5, 1e-4},   // behind follower 1, ~5e-5
       {3, 2, 0.4, 2, 7.25, 2, 3e-8, 5e-7},   // ~1e-7
       {3, 2, 0.4, 6, 9.75, 2, 5e-10, 2e-8},  // ~3e-9
-      {4, 2, 0.5, 4, 7.25, 2, 1e-9, 1e-3},
-      {4, 1, 0.4, 6, 7.25, 1, 1e-5, 1e-2},
+      {4, 2, 0.5, 4, 7.25, 2, 1e-9, 1e-3},  {4, 1, 0.4, 6, 7.25, 1, 1e-5, 1e-2},
   };
   for (const Case& c : cases) check_importance(c, 20000);
 }

@@ -1,11 +1,10 @@
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
-#include <catch2/catch.hpp>
-
+#include "seeded_uniform.h"
 #include "stats/metrics.h"
 #include "stats/tally.h"
-#include "seeded_uniform.h"
 
 using namespace platoon;
 
@@ -41,7 +40,8 @@ TEST_CASE("weighted tallies merge to the same bits in any order", "[weighted_tal
   y.merge(b);
   y.merge(a);
   CHECK(x == y);
-  CHECK(x.weighted.event_samples == a.weighted.event_samples + b.weighted.event_samples + c.weighted.event_samples);
+  CHECK(x.weighted.event_samples ==
+        a.weighted.event_samples + b.weighted.event_samples + c.weighted.event_samples);
   // A tally that keeps nothing merges into one that does without change, and the other way round.
   Tally empty(2);
   Tally z = x;
@@ -51,7 +51,8 @@ TEST_CASE("weighted tallies merge to the same bits in any order", "[weighted_tal
   CHECK(empty.weighted == x.weighted);
 }
 
-TEST_CASE("weighted metrics are sum(w x) / n with the weighted standard error", "[weighted_tally]") {
+TEST_CASE("weighted metrics are sum(w x) / n with the weighted standard error",
+          "[weighted_tally]") {
   test::SeededUniform u(9);
   Tally t(1);
   t.weighted = WeightedTally::kept(1, 1);
