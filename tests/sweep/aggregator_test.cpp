@@ -292,7 +292,13 @@ TEST_CASE("table.csv has no always-empty column, a dictionary and provenance bes
   const auto dropped = dict.at("dropped_columns").get<std::vector<std::string>>();
   for (const char* c : {"gains_in_stability_region", "stability_lhs1", "stability_lhs2"})
     CHECK(std::find(dropped.begin(), dropped.end(), c) != dropped.end());
-  CHECK(dropped.size() + cols.size() == sweep_table_columns(3).size());
+  // A sweep without importance sampling or another event lists its rare-event columns neither
+  // as kept nor as dropped (io/csv_table.h, is_rare_event_column): its files stay as before.
+  std::size_t rare = 0;
+  for (const auto& c : sweep_table_columns(3)) rare += is_rare_event_column(c) ? 1 : 0;
+  CHECK(rare > 0);
+  for (const auto& c : dropped) CHECK_FALSE(is_rare_event_column(c));
+  CHECK(dropped.size() + cols.size() + rare == sweep_table_columns(3).size());
 
   // The provenance: the build, the run and the sweep.
   const json prov = json::parse(sweep_test::read_file(out.table_provenance));
