@@ -69,6 +69,11 @@ int run(const RunFlags& f) {
   if (threshold) e.samples = threshold->max_samples;
   const std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
   validate_with_origins(e, where, config_text, origins, pmf_text);
+  if ((target || threshold) && e.scenario.sampling.importance())
+    throw FieldError("sampling.method", kCommandLine,
+                     "--halfwidth, --at-most and --at-least stop on crude Monte Carlo's confidence "
+                     "sequences, which do not hold for importance-weighted samples: give --samples "
+                     "with --sampling importance (docs/SWEEPS.md, \"Target precision\")");
   if (dump) {
     std::cout << experiment_json_with_docs(e).dump(2) << '\n';
     return 0;
@@ -122,6 +127,9 @@ int run(const RunFlags& f) {
       target      ? target
       : threshold ? std::optional<PrecisionSpec>(threshold_sequence_view(*threshold))
                   : std::nullopt;
+  for (std::size_t p = 0; p < tallies.size(); ++p)
+    if (const std::string w = importance_warning(summarize(tallies[p])); !w.empty())
+      spdlog::get(kLoggerName)->warn("D0 = {:g}: {}", e.D0_mps2[p], w);
   std::cout << table_text(e, tallies, sequences, blocks) << std::flush;
   nlohmann::json precision = nullptr;
   const CsvTable csv = target      ? precision_experiment_table(*target, e, tallies, blocks)

@@ -1,5 +1,7 @@
 #include "sweep/output/aggregator.h"
 
+#include "stats/metrics.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -254,6 +256,11 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
     finish_run(info);
   }
   write_job_files(plan, records, layout, info, options.cancel);
+  for (const auto& rec : records)  // importance sampling's diagnostics (one warning per kind)
+    for (std::size_t p = 0; p < rec.tallies.size(); ++p)
+      if (const std::string w = importance_warning(summarize(rec.tallies[p])); !w.empty())
+        sweep_log().warn("job {} D0 = {:g}: {}", plan.jobs.at(rec.index).id,
+                         plan.jobs.at(rec.index).experiment.D0_mps2.at(p), w);
   std::vector<std::string> dropped;
   const CsvTable table = sweep_table(plan, records).without_empty_columns(&dropped);
   // A column of a field added later (FieldSpec::blank_at_default) that no row sets is left out
@@ -264,6 +271,11 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
       return f.blank_at_default && f.column == column;
     });
   });
+  const bool rare = std::any_of(plan.jobs.begin(), plan.jobs.end(), [](const SweepJob& j) {
+    const Scenario& s = j.experiment.scenario;
+    return s.sampling.importance() || s.event.at_or_behind != 1;
+  });
+  if (!rare) std::erase_if(dropped, [](const std::string& c) { return is_rare_event_column(c); });
   out.table_csv = dir / "table.csv";
   out.table_dictionary = dir / kTableDictionaryFile;
   out.table_provenance = dir / kTableProvenanceFile;

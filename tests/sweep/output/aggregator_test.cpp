@@ -303,7 +303,13 @@ TEST_CASE("table.csv has no always-empty column, a dictionary and provenance bes
       ++unlisted;
     }
   CHECK(unlisted >= 1);
-  CHECK(dropped.size() + cols.size() + unlisted == sweep_table_columns(3).size());
+  // A sweep without importance sampling or another event lists its rare-event columns neither
+  // as kept nor as dropped (io/csv_table.h, is_rare_event_column): its files stay as before.
+  std::size_t rare = 0;
+  for (const auto& c : sweep_table_columns(3)) rare += is_rare_event_column(c) ? 1 : 0;
+  CHECK(rare > 0);
+  for (const auto& c : dropped) CHECK_FALSE(is_rare_event_column(c));
+  CHECK(dropped.size() + cols.size() + unlisted + rare == sweep_table_columns(3).size());
 
   // The provenance: the build, the run and the sweep.
   const json prov = json::parse(sweep_test::read_file(out.table_provenance));
