@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "core/parallel.h"
+#include "kernel/cross_entropy.h"
 #include "sweep/cache/cache_layout.h"
 #include "sweep/plan/sweep_plan.h"
 
@@ -29,6 +30,11 @@ PolicyRun run_under_policy(const Experiment& e, const SamplePolicy& policy,
   job.experiment = e;
   std::vector<PointAssembly> points(m, PointAssembly(e.scenario.followers));
   std::vector<bool> open(m, true);
+  // A cross_entropy proposal is tuned once per D0 here, before the rounds: simulate_block would
+  // otherwise run the pilot again in every block (the same proposal, 40 pilots for 20,000
+  // samples).
+  std::vector<Scenario> tuned;
+  for (double D0 : e.D0_mps2) tuned.push_back(tuned_scenario(e.scenario, D0, e.seed));
   for (;;) {
     std::vector<Ask> asks;
     std::vector<std::int64_t> ends;  // pieces of asks [0, i] together
@@ -58,8 +64,8 @@ PolicyRun run_under_policy(const Experiment& e, const SamplePolicy& policy,
           const std::int64_t end = std::min(a.end, block_first(b + 1));
           Tally t;
           try {
-            t = simulate_block(e.scenario, e.D0_mps2[a.point], e.seed, begin, end - begin, control,
-                               false)
+            t = simulate_block(tuned[a.point], e.D0_mps2[a.point], e.seed, begin, end - begin,
+                               control, false)
                     .tally;
           } catch (const Cancelled&) {
             return;  // seen after the loop
