@@ -23,9 +23,9 @@ results/<sweep>/figures/:
                      jobs; table.csv's quantile columns hold every job)
   "figures"          <name>: the sweep's own line figures and maps (docs/SWEEPS.md)
 
-Every figure states n, the seed, the intervals drawn (95% Wilson for P, 95% normal for N and S) and
-the parameters that are the same in all of its rows. Only matplotlib and numpy from Debian
-(python3-matplotlib) are used, through the Agg backend.
+Every figure states n, the seed, the intervals drawn (95% Wilson for crude P, 95% normal for
+importance-sampled P and for N and S) and the parameters that are the same in all of its rows.
+Only matplotlib and numpy from Debian (python3-matplotlib) are used, through the Agg backend.
 """
 
 import argparse
@@ -164,12 +164,41 @@ def precision_target(rows):
             "cap": max(caps)}
 
 
+def importance_share(rows):
+    """'none', 'some' or 'all': how many rows are importance-sampled (sampling_method; a blank
+    cell is the default, crude). Their P interval is normal (weighted mean -/+ 1.96 se), not
+    Wilson's."""
+    weighted = sum(1 for r in rows if r.get("sampling_method") == "importance")
+    if weighted == 0:
+        return "none"
+    return "all" if weighted == len(rows) else "some"
+
+
 def interval_name(rows, metric):
     """The interval the rows' _lo/_hi of metric are, as a footnote names it."""
     target = precision_target(rows)
     if target:
         return "%g%% anytime-valid confidence sequence" % (100 * target["confidence"])
-    return "95% Wilson interval" if metric == "p_collision" else "95% normal interval"
+    if metric != "p_collision":
+        return "95% normal interval"
+    return {"none": "95% Wilson interval",
+            "some": "95% Wilson interval (crude rows) or normal interval (importance-sampled rows)",
+            "all": "95% normal interval (importance-weighted estimate -/+ 1.96 se)"}[
+                importance_share(rows)]
+
+
+def default_intervals(rows):
+    """The footnote's error-bar sentence for rows without a precision target: Wilson for crude
+    P, normal for importance-sampled P and for N, S and S given a collision."""
+    share = importance_share(rows)
+    if share == "none":
+        return INTERVALS
+    if share == "all":
+        return ("error bars: 95% normal interval (estimate -/+ 1.96 se of the importance-weighted "
+                "mean) for P, N, S and S given a collision")
+    return ("error bars: P: 95% Wilson score interval for crude Monte Carlo, 95% normal interval "
+            "(estimate -/+ 1.96 se of the weighted mean) for importance sampling; 95% normal "
+            "interval for N, S and S given a collision")
 
 
 def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
@@ -189,6 +218,8 @@ def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
         if intervals is INTERVALS:
             intervals = ("error bars: %s (valid at the n the target chose, unlike a fixed-n "
                          "Wilson or normal interval)" % interval_name(rows, None))
+    elif intervals is INTERVALS:
+        intervals = default_intervals(rows)
     parts = ["%s; seed %s" % (n_text, ", ".join(seeds) if seeds else "?")]
     if intervals:
         parts.append(intervals)
