@@ -7,9 +7,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/parallel.h"
 #include "core/pmf.h"
 #include "core/rng.h"
 #include "kernel/reference.h"
+#include "kernel/simulate.h"
 #include "model/proposal.h"
 #include "model/vehicle_draw.h"
 
@@ -26,7 +28,8 @@ constexpr double kUniformShare = 0.05;
 
 }  // namespace
 
-CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed) {
+CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                                      int threads, const std::atomic<bool>* cancel) {
   const SamplingSpec& sp = s.sampling;
   if (!sp.importance() || sp.proposal != ProposalKind::cross_entropy)
     throw std::logic_error("tune_cross_entropy: not a cross_entropy proposal");
@@ -41,7 +44,9 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
   std::vector<int> index(static_cast<std::size_t>(n * N));
   for (int round = 0; round < sp.pilot_rounds && !out.reached; ++round) {
     const Proposal q(p, g, sp.alpha, N);
-    for (std::int64_t i = 0; i < n; ++i) {
+    // Each platoon writes only its own score, weight and draws (by index i), so the threads
+    // that simulate them change no bit of what follows.
+    parallel_for(n, threads, [&](std::int64_t i) {
       std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
       double w = 1;
       for (int l = 1; l <= N; ++l) {
@@ -64,7 +69,8 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
       reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
       score[static_cast<std::size_t>(i)] = worst;
       weight[static_cast<std::size_t>(i)] = w;
-    }
+    }, cancel);
+    if (cancel && cancel->load()) throw Cancelled();
     out.pilot_samples += n;
     std::vector<double> sorted = score;
     const auto at = static_cast<std::ptrdiff_t>(std::min<double>(
@@ -108,9 +114,10 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
   return out;
 }
 
-Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed) {
+Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed, int threads,
+                        const std::atomic<bool>* cancel) {
   if (!s.sampling.importance() || s.sampling.proposal != ProposalKind::cross_entropy) return s;
-  return with_tuned_table(s, tune_cross_entropy(s, D0_mps2, seed));
+  return with_tuned_table(s, tune_cross_entropy(s, D0_mps2, seed, threads, cancel));
 }
 
 Scenario with_tuned_table(const Scenario& s, const CrossEntropyResult& r) {

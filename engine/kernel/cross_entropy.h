@@ -10,8 +10,11 @@
 //! becomes the likelihood-ratio-weighted frequency of each support value among the samples at or
 //! above the level, mixed 0.7 : 0.3 with the previous g_l. The rounds stop after the first round
 //! whose level reached 0 (the event itself), or after pilot_rounds. The result depends only on the
-//! scenario, D0 and the seed: every thread, process, rank and shard computes the same proposal.
+//! scenario, D0 and the seed: every thread, process, rank and shard computes the same proposal,
+//! whatever the number of threads a round's platoons are simulated on (each platoon's score and
+//! weight are kept by its index, and the round's sums run over them in index order).
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,12 +31,17 @@ struct CrossEntropyResult {
   bool reached = false;            //!< some round's level was the event
 };
 
-//! Tunes g for a scenario whose sampling is importance with a cross_entropy proposal.
-CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed);
+//! Tunes g for a scenario whose sampling is importance with a cross_entropy proposal, each
+//! round's platoons on `threads` threads (0: all cores; the same result for any). Throws
+//! Cancelled (kernel/simulate.h) once `cancel` is set.
+CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                                      int threads = 1, const std::atomic<bool>* cancel = nullptr);
 
 //! The scenario with its cross_entropy proposal replaced by the tuned table (proposal = table,
-//! pilot_samples_used set); any other scenario unchanged.
-Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed);
+//! pilot_samples_used set); any other scenario unchanged. `threads` and `cancel`: as
+//! tune_cross_entropy.
+Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed, int threads = 1,
+                        const std::atomic<bool>* cancel = nullptr);
 
 //! The scenario with the tuned table in place of its cross_entropy proposal (proposal = table,
 //! pilot_samples_used = r.pilot_samples): tuned_scenario's result for the tuning r.

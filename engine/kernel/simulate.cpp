@@ -40,7 +40,8 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
   std::mutex merge_mutex;
   // Every D0's proposal tuned once, before its chunks (kernel/cross_entropy.h).
   std::vector<Scenario> tuned;
-  for (double D0 : e.D0_mps2) tuned.push_back(tuned_scenario(s, D0, e.seed));
+  for (double D0 : e.D0_mps2)
+    tuned.push_back(tuned_scenario(s, D0, e.seed, control.threads, control.cancel));
 
   // One pool of (D0, chunk) tasks. Each task tallies its chunk, then adds it to its D0's total:
   // tallies are exact sums, so neither the split nor the order in which tasks finish changes a

@@ -108,6 +108,27 @@ TEST_CASE("cross-entropy tuning is a pure function of (scenario, D0, seed)", "[i
   CHECK(tuned_scenario_cached("job", e.scenario, 9.75, 5).sampling.table == a.table);
 }
 
+TEST_CASE("cross-entropy tuning gives the same proposal on any number of threads",
+          "[importance]") {
+  // The pilot's platoons run on parallel_for (a round of 200 on up to 7 threads); each keeps its
+  // score and weight by index, so the elite and g cannot depend on who simulated what.
+  Experiment e = importance_experiment(ProposalKind::cross_entropy);
+  e.scenario.event.at_or_behind = 2;
+  const CrossEntropyResult one = tune_cross_entropy(e.scenario, 7.25, 11, 1);
+  REQUIRE(one.levels.size() >= 2);  // more than one round, so later rounds read earlier g
+  for (int threads : {2, 3, 7}) {
+    INFO("threads = " << threads);
+    const CrossEntropyResult many = tune_cross_entropy(e.scenario, 7.25, 11, threads);
+    CHECK(many.table == one.table);
+    CHECK(many.levels == one.levels);
+    CHECK(many.pilot_samples == one.pilot_samples);
+    CHECK(many.reached == one.reached);
+  }
+  // A cancelled pilot stops with Cancelled, not with a half-tuned proposal.
+  const std::atomic<bool> cancel{true};
+  CHECK_THROWS_AS(tune_cross_entropy(e.scenario, 7.25, 11, 2, &cancel), Cancelled);
+}
+
 TEST_CASE("crude sampling keeps no weighted tally and a crude event behind follower k counts it",
           "[importance]") {
   Experiment e = importance_experiment(ProposalKind::tilt);

@@ -138,7 +138,7 @@ std::optional<CrossEntropyResult> ProposalStore::find(const std::string& unit_id
 }
 
 Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, double D0_mps2,
-                              std::uint64_t seed) {
+                              std::uint64_t seed, int threads, const std::atomic<bool>* cancel) {
   if (!uses_cross_entropy(s)) return s;
   std::shared_ptr<Entry> entry;
   {
@@ -157,7 +157,7 @@ Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, dou
       if (why != "missing")
         sweep_log().warn("{} cannot be used ({}): the proposal is tuned again and written over it",
                          file(unit_id, D0_mps2).string(), why);
-      r = tune_cross_entropy(s, D0_mps2, seed);
+      r = tune_cross_entropy(s, D0_mps2, seed, threads, cancel);
       {
         std::lock_guard<std::mutex> lock(state_->mutex);
         ++state_->tunings;

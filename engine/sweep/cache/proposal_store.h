@@ -17,6 +17,7 @@
 //! is reported with a warning and not used: the proposal is tuned again and written over it, so a
 //! result never depends on a bad file.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -61,8 +62,10 @@ class ProposalStore {
 
   //! The scenario with its cross_entropy proposal replaced by the stored one (tuned_scenario's
   //! result), reading the file or, where there is none or it cannot be used (a warning says
-  //! why), tuning it and writing the file; any other scenario unchanged.
-  Scenario tuned(const std::string& unit_id, const Scenario& s, double D0_mps2, std::uint64_t seed);
+  //! why), tuning it (its pilot on `threads` threads: tune_cross_entropy) and writing the file;
+  //! any other scenario unchanged.
+  Scenario tuned(const std::string& unit_id, const Scenario& s, double D0_mps2, std::uint64_t seed,
+                 int threads = 1, const std::atomic<bool>* cancel = nullptr);
 
   //! Writes a tuned proposal atomically (folders created as needed).
   void store(const std::string& unit_id, double D0_mps2, int followers, int pmf_count,

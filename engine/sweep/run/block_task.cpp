@@ -44,7 +44,12 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
 
 std::function<ComputedBlock(const SweepPlan&, const BlockTask&, const RunControl&)>
 cached_block_compute(const std::filesystem::path& results_dir) {
-  auto store = std::make_shared<ProposalStore>(ProposalStore::of_results(results_dir));
+  return cached_block_compute(
+      std::make_shared<ProposalStore>(ProposalStore::of_results(results_dir)));
+}
+
+std::function<ComputedBlock(const SweepPlan&, const BlockTask&, const RunControl&)>
+cached_block_compute(std::shared_ptr<ProposalStore> store) {
   return [store](const SweepPlan& plan, const BlockTask& task, const RunControl& control) {
     return compute_block_task(plan, task, control, store.get());
   };

@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -58,5 +59,8 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
 //! of the function).
 std::function<ComputedBlock(const SweepPlan&, const BlockTask&, const RunControl&)>
 cached_block_compute(const std::filesystem::path& results_dir);
+//! The same with a given store (shared with whoever tuned proposals into it beforehand).
+std::function<ComputedBlock(const SweepPlan&, const BlockTask&, const RunControl&)>
+cached_block_compute(std::shared_ptr<ProposalStore> store);
 
 }  // namespace platoon

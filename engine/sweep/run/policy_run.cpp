@@ -30,11 +30,12 @@ PolicyRun run_under_policy(const Experiment& e, const SamplePolicy& policy,
   job.experiment = e;
   std::vector<PointAssembly> points(m, PointAssembly(e.scenario.followers));
   std::vector<bool> open(m, true);
-  // A cross_entropy proposal is tuned once per D0 here, before the rounds: simulate_block would
-  // otherwise run the pilot again in every block (the same proposal, 40 pilots for 20,000
-  // samples).
+  // A cross_entropy proposal is tuned once per D0 here, before the rounds, its pilot on every
+  // thread: simulate_block would otherwise run the pilot again in every block (the same
+  // proposal, 40 pilots for 20,000 samples).
   std::vector<Scenario> tuned;
-  for (double D0 : e.D0_mps2) tuned.push_back(tuned_scenario(e.scenario, D0, e.seed));
+  for (double D0 : e.D0_mps2)
+    tuned.push_back(tuned_scenario(e.scenario, D0, e.seed, control.threads, control.cancel));
   for (;;) {
     std::vector<Ask> asks;
     std::vector<std::int64_t> ends;  // pieces of asks [0, i] together

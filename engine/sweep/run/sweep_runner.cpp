@@ -11,6 +11,7 @@
 #include "model/validate.h"
 #include "sweep/cache/block_store.h"
 #include "sweep/cache/cache_layout.h"
+#include "sweep/cache/proposal_store.h"
 #include "sweep/plan/job_stability.h"
 #include "sweep/run/precision_target.h"
 #include "sweep/sweep_log.h"
@@ -49,15 +50,32 @@ void log_stability(const SweepPlan& plan, const std::vector<std::size_t>& select
   }
 }
 
+//! Reads or tunes every cross_entropy proposal the round's queued blocks need, one (job, D0) at a
+//! time with its pilot on every thread. Left to the blocks, one thread would run each pilot while
+//! the others waited for it (ProposalStore::tuned's call_once). The same proposals either way.
+void tune_round_proposals(const SweepPlan& plan, const WorkList& work, ProposalStore& proposals,
+                          int threads, const std::atomic<bool>* cancel) {
+  for (const WorkList::QueuedPoint& q : work.queued_points()) {
+    const SweepJob& job = plan.jobs.at(q.job);
+    const Experiment& e = job.experiment;
+    proposals.tuned(job.id, e.scenario, e.D0_mps2.at(q.point), e.seed, threads, cancel);
+  }
+}
+
 //! One round: workers pull tasks until none is left, each computed on its thread.
 void compute_round(const SweepPlan& plan, WorkList& work, const SweepRunOptions& options,
                    std::size_t tasks) {
   RunControl control;
   control.threads = 1;
   control.cancel = options.cancel;
-  const BlockCompute compute =
-      options.compute ? options.compute : cached_block_compute(options.results_dir);
   const int threads = options.threads > 0 ? options.threads : hardware_threads();
+  BlockCompute compute = options.compute;
+  if (!compute) {
+    auto proposals =
+        std::make_shared<ProposalStore>(ProposalStore::of_results(options.results_dir));
+    tune_round_proposals(plan, work, *proposals, threads, options.cancel);
+    compute = cached_block_compute(proposals);
+  }
   const auto workers = std::min<std::int64_t>(threads, static_cast<std::int64_t>(tasks));
   parallel_for(
       workers, threads,

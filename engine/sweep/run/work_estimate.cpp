@@ -67,9 +67,14 @@ double cached_rate(const BlockStore& store, const SweepJob& job) {
   return samples > 0 && seconds > 0 ? static_cast<double>(samples) / seconds : 0;
 }
 
-//! The job's one-thread rate from a timed run of its first D0.
+//! The job's one-thread rate from a timed run of its first D0. A cross_entropy proposal is timed
+//! with the true pmf instead (the same kernel): every timed run would otherwise tune its pilot
+//! again, and the estimate would be the pilots' (2e5 s for rare_events' 35 min).
 double calibrated_rate(const SweepJob& job, const std::atomic<bool>* cancel, double& spent_s) {
-  const Experiment& e = job.experiment;
+  Experiment e = job.experiment;
+  if (e.scenario.sampling.importance() &&
+      e.scenario.sampling.proposal == ProposalKind::cross_entropy)
+    e.scenario.sampling = SamplingSpec{};
   RunControl control;
   control.threads = 1;
   control.cancel = cancel;
