@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -13,6 +14,7 @@
 #include "sweep/cache/block_store.h"
 #include "sweep/cache/cache_layout.h"
 #include "sweep/cache/regular_file.h"
+#include "sweep/run/stopwatch.h"
 #include "sweep/sweep_log.h"
 
 namespace platoon {
@@ -157,7 +159,12 @@ Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, dou
       if (why != "missing")
         sweep_log().warn("{} cannot be used ({}): the proposal is tuned again and written over it",
                          file(unit_id, D0_mps2).string(), why);
+      const auto t0 = std::chrono::steady_clock::now();
       r = tune_cross_entropy(s, D0_mps2, seed, threads, cancel);
+      // A pilot can take minutes (15 rounds of 4000 reference platoons), so each one says so.
+      sweep_log().info("job {} D0 = {}: proposal tuned, {} pilot round(s), {} platoons in {:.1f} s{}",
+                       unit_id, D0_mps2, r->levels.size(), r->pilot_samples, seconds_since(t0),
+                       r->reached ? "" : " (no round reached the event)");
       {
         std::lock_guard<std::mutex> lock(state_->mutex);
         ++state_->tunings;
