@@ -48,13 +48,7 @@ void BlockSums::add(const Tally& t) {
     return;
   }
   weighted = true;
-  for (auto [a, b] : {std::pair{&event, &w.event},
-                      {&event_sq, &w.event_sq},
-                      {&weighted_collisions, &w.collisions},
-                      {&weighted_collisions_sq, &w.collisions_sq},
-                      {&weighted_severity, &w.severity},
-                      {&weighted_severity_sq, &w.severity_sq}})
-    a->merge(*b);
+  each_weighted_sum([&](auto member, auto of) { (this->*member).merge(*of(w)); });
 }
 
 BlockCounts& BlockCounts::operator+=(const BlockCounts& o) {

@@ -37,6 +37,18 @@ struct BlockSums {
   WideSum weighted_severity, weighted_severity_sq;      //!< sum of w severity(j) and its square
   //! Adds a tally of samples inside this block.
   void add(const Tally& t);
+  //! Calls f(member, of) for each of the six weighted sums above: `member` points to it in a
+  //! BlockSums, `of(w)` points to the same sum of a WeightedTally or a WeightedSums (p_sequence.h),
+  //! which name them alike. The one list of them, for add and weighted_sums.
+  template <class F>
+  static void each_weighted_sum(F&& f) {
+    f(&BlockSums::event, [](auto& w) { return &w.event; });
+    f(&BlockSums::event_sq, [](auto& w) { return &w.event_sq; });
+    f(&BlockSums::weighted_collisions, [](auto& w) { return &w.collisions; });
+    f(&BlockSums::weighted_collisions_sq, [](auto& w) { return &w.collisions_sq; });
+    f(&BlockSums::weighted_severity, [](auto& w) { return &w.severity; });
+    f(&BlockSums::weighted_severity_sq, [](auto& w) { return &w.severity_sq; });
+  }
   //! The successes of P's Bernoulli sequence: samples in the event (collided for any collision).
   std::int64_t p_successes() const { return narrow_event ? event_samples : collided; }
   bool operator==(const BlockSums& o) const = default;

@@ -30,12 +30,7 @@ WeightedSums weighted_sums(const std::vector<BlockSums>& blocks) {
   for (const BlockSums& b : blocks) {
     s.samples += b.samples;
     s.event_samples += b.event_samples;
-    s.event.merge(b.event);
-    s.event_sq.merge(b.event_sq);
-    s.collisions.merge(b.weighted_collisions);
-    s.collisions_sq.merge(b.weighted_collisions_sq);
-    s.severity.merge(b.weighted_severity);
-    s.severity_sq.merge(b.weighted_severity_sq);
+    BlockSums::each_weighted_sum([&](auto member, auto of) { of(s)->merge(b.*member); });
   }
   return s;
 }

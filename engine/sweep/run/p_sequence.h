@@ -36,7 +36,8 @@ PSequence p_sequence_of(const std::vector<BlockSums>& blocks);
 //! 1e7 (at 95%).
 double weighted_tuned_n(std::int64_t max_samples);
 
-//! The weighted sums of `blocks`, merged exactly in sample order.
+//! The weighted sums of `blocks`, merged exactly in sample order; named as WeightedTally names
+//! them (BlockSums::each_weighted_sum reads both alike).
 struct WeightedSums {
   std::int64_t samples = 0, event_samples = 0;
   WideSum event, event_sq, collisions, collisions_sq, severity, severity_sq;
