@@ -51,6 +51,20 @@ void BlockSums::add(const Tally& t) {
   each_weighted_sum([&](auto member, auto of) { (this->*member).merge(*of(w)); });
 }
 
+void BlockSums::add(const BlockSums& o) {
+  add_count_sums(*this, o);
+  event_samples += o.event_samples;
+  weighted = weighted || o.weighted;
+  narrow_event = narrow_event || o.narrow_event;
+  each_weighted_sum([&](auto member, auto /*of*/) { (this->*member).merge(o.*member); });
+}
+
+BlockSums sum_blocks(const std::vector<BlockSums>& blocks) {
+  BlockSums total;
+  for (const BlockSums& b : blocks) total.add(b);
+  return total;
+}
+
 BlockCounts& BlockCounts::operator+=(const BlockCounts& o) {
   reused += o.reused;
   computed += o.computed;

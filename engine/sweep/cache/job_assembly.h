@@ -37,6 +37,9 @@ struct BlockSums {
   WideSum weighted_severity, weighted_severity_sq;      //!< sum of w severity(j) and its square
   //! Adds a tally of samples inside this block.
   void add(const Tally& t);
+  //! Adds the sums of another block of the same grid point (the same event and sampling method),
+  //! so that p_successes() of the sum is the blocks' summed.
+  void add(const BlockSums& o);
   //! Calls f(member, of) for each of the six weighted sums above: `member` points to it in a
   //! BlockSums, `of(w)` points to the same sum of a WeightedTally or a WeightedSums (p_sequence.h),
   //! which name them alike. The one list of them, for add and weighted_sums.
@@ -53,6 +56,10 @@ struct BlockSums {
   std::int64_t p_successes() const { return narrow_event ? event_samples : collided; }
   bool operator==(const BlockSums& o) const = default;
 };
+
+//! The sums of one grid point's `blocks`, merged exactly in sample order: what its P, N and S and
+//! their sequences' sample counts are read from.
+BlockSums sum_blocks(const std::vector<BlockSums>& blocks);
 
 //! One (job, D0)'s tally, from ranges arriving in any order: each merged once the ranges before it
 //! are in (early ones wait), so memory holds only what is out of order. It also keeps the sums of

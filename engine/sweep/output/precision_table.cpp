@@ -94,8 +94,7 @@ CsvTable sequence_table(const PrecisionSpec& view, const Experiment& e,
   for (std::size_t j = 0; j < tallies.size(); ++j) {
     const double D0 = e.D0_mps2.at(j);
     std::vector<std::string> row = plain.rows().at(j);
-    std::int64_t in_blocks = 0;
-    for (const BlockSums& b : blocks[j]) in_blocks += b.samples;
+    const std::int64_t in_blocks = sum_blocks(blocks[j]).samples;
     if (in_blocks != tallies[j].samples)
       throw std::logic_error(fmt::format("{}: blocks of {} samples for a tally of {} at D0 = {}",
                                          caller, in_blocks, tallies[j].samples, D0));

@@ -26,12 +26,11 @@ double weighted_tuned_n(std::int64_t max_samples) {
 }
 
 WeightedSums weighted_sums(const std::vector<BlockSums>& blocks) {
+  const BlockSums total = sum_blocks(blocks);
   WeightedSums s;
-  for (const BlockSums& b : blocks) {
-    s.samples += b.samples;
-    s.event_samples += b.event_samples;
-    BlockSums::each_weighted_sum([&](auto member, auto of) { of(s)->merge(b.*member); });
-  }
+  s.samples = total.samples;
+  s.event_samples = total.event_samples;
+  BlockSums::each_weighted_sum([&](auto member, auto of) { *of(s) = total.*member; });
   return s;
 }
 

@@ -92,10 +92,7 @@ MetricSequences metric_sequences(const PrecisionSpec& target, const Experiment& 
   const Interval s_range = metric_value_range(PrecisionMetric::severity, e, D0_mps2);
   BoundedMeanCs n_seq(n_range.lo, n_range.hi), s_seq(s_range.lo, s_range.hi),
       given_seq(s_range.lo, s_range.hi);
-  std::int64_t samples = 0, collided = 0;
   for (const BlockSums& b : blocks) {
-    samples += b.samples;
-    collided += b.p_successes();
     n_seq.add_block(b.samples, static_cast<double>(b.collisions),
                     static_cast<double>(b.collisions_sq));
     s_seq.add_block(b.samples, b.severity.value(), b.severity_sq.value());
@@ -104,7 +101,8 @@ MetricSequences metric_sequences(const PrecisionSpec& target, const Experiment& 
   const double tuned_n =
       target.metric == PrecisionMetric::p_collision ? precision_tuned_n(target) : 0.0;
   MetricSequences out;
-  out.p_collision = bernoulli_cs(collided, samples, target.confidence, tuned_n);
+  const BlockSums total = sum_blocks(blocks);
+  out.p_collision = bernoulli_cs(total.p_successes(), total.samples, target.confidence, tuned_n);
   out.expected_collisions = n_seq.interval(target.confidence);
   out.severity = s_seq.interval(target.confidence);
   out.severity_given_collision = given_seq.interval(target.confidence);
@@ -114,27 +112,27 @@ MetricSequences metric_sequences(const PrecisionSpec& target, const Experiment& 
 PrecisionPoint precision_point(const PrecisionSpec& target, const Experiment& e, double D0_mps2,
                                const std::vector<BlockSums>& blocks) {
   PrecisionPoint out;
-  Tally total(e.scenario.followers);
-  for (const BlockSums& b : blocks) {
-    add_count_sums(total, b);
-    total.collided += b.p_successes() - b.collided;  // P is the event's (event.at_or_behind)
-  }
+  const BlockSums total = sum_blocks(blocks);
+  Tally counts(e.scenario.followers);
+  add_count_sums(counts, total);
   out.samples = total.samples;
   out.sequence = p_sequence_of(blocks);
-  const Metrics m = summarize(total, target.confidence);
+  const Metrics m = summarize(counts, target.confidence);  // N and S; P is the event's, below
   const MetricSequences seq = metric_sequences(target, e, D0_mps2, blocks);
   double estimate = 0;  // the target metric's point estimate, for a relative target
   switch (target.metric) {
-    case PrecisionMetric::p_collision:
+    case PrecisionMetric::p_collision: {
       out.cs = seq.p_collision;
-      out.fixed = {m.p_collision.lo, m.p_collision.hi};
-      estimate = m.p_collision.mean;
+      const Estimate p = wilson(total.p_successes(), total.samples, target.confidence);
+      out.fixed = {p.lo, p.hi};
+      estimate = p.mean;
       if (out.sequence == PSequence::asymptotic_weighted) {
         const WeightedSums w = weighted_sums(blocks);
         out.fixed = weighted_fixed_p(w, target.confidence);
         estimate = w.samples > 0 ? w.event.value() / static_cast<double>(w.samples) : 0;
       }
       break;
+    }
     case PrecisionMetric::expected_collisions:
       out.cs = seq.expected_collisions;
       out.fixed = {m.expected_collisions.lo, m.expected_collisions.hi};

@@ -40,11 +40,9 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, std::int64_t success
 }
 
 ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<BlockSums>& blocks) {
-  std::int64_t n = 0, collided = 0;
-  for (const BlockSums& b : blocks) {
-    n += b.samples;
-    collided += b.p_successes();  // the event's (event.at_or_behind), any collision by default
-  }
+  const BlockSums total = sum_blocks(blocks);
+  const std::int64_t n = total.samples;
+  const std::int64_t collided = total.p_successes();  // the event's (event.at_or_behind)
   if (p_sequence_of(blocks) == PSequence::beta_binomial)
     return threshold_point(target, collided, n);
   ThresholdPoint out;

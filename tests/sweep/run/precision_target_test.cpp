@@ -10,6 +10,8 @@
 
 #include "model/validate.h"
 #include "stats/confidence_sequence.h"
+#include "stats/metrics.h"
+#include "sweep/cache/shard_merge.h"
 #include "sweep/output/aggregator.h"
 #include "sweep/plan/sweep_plan.h"
 #include "sweep/run/sweep_runner.h"
@@ -80,6 +82,78 @@ TEST_CASE("a precision target asks for one block at a time until the sequence is
   const Interval s = metric_value_range(PrecisionMetric::severity, e, 9.75);
   CHECK(s.hi == Approx(2 * (e.scenario.v0_mps + 9.75 * e.scenario.T_s)));
   CHECK(s.lo == -s.hi);
+}
+
+TEST_CASE(
+    "a precision target on a narrower event reads P off that event's samples, merged "
+    "shards too",
+    "[sweep][precision]") {
+  // Crude sampling with event.at_or_behind 2 (r = 1, d = 2 and 2.5, D0 = 6.75): P is a
+  // collision of follower 2 or behind, well below any collision's P (threshold_target_test).
+  // Both the sequence and the fixed-n Wilson interval count the event's samples; N keeps every
+  // collision; two shards merged give the blocks, and so the points, of one run.
+  sweep_test::TempDir dir("precision-event");
+  for (int from : {1, 2}) {
+    json j = json::parse(R"({"name": "event",
+      "base": {"coordination": "cacc", "followers": 4, "T": 6, "h": 0.02, "r": 1, "D0": 6.75},
+      "axes": [{"field": "d", "values": [2, 2.5]}],
+      "precision": {"halfwidth": 0.05, "max_samples": 4000}, "seed": 3})");
+    j["base"]["event"] = {{"at_or_behind", from}};
+    const SweepPlan plan = plan_sweep(sweep_from_json(j, "event.json"));
+    REQUIRE(plan.jobs.size() == 2);
+    const fs::path at = dir.path() / ("from" + std::to_string(from));
+    const SweepRunSummary whole = run(plan, at / "whole", 2);
+    std::vector<fs::path> shards;
+    for (std::size_t k : {0, 1}) {
+      SweepRunOptions o;
+      o.results_dir = at / ("shard" + std::to_string(k));
+      o.threads = 2;
+      o.only = {k};
+      run_sweep(plan, o);
+      shards.push_back(o.results_dir);
+    }
+    const ShardMergeResult merged =
+        merge_shard_outputs(plan, shards, ResultLayout{at / "merged", "event"});
+    REQUIRE(merged.missing.empty());
+    REQUIRE(whole.records.size() == 2);
+    REQUIRE(merged.summary.records.size() == 2);
+    const PrecisionSpec& t = *plan.spec.precision;
+    PrecisionSpec on_n = t;
+    on_n.metric = PrecisionMetric::expected_collisions;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const JobRecord& rec = whole.records[k];
+      const SweepJob& job = plan.jobs.at(rec.index);
+      const Tally& tally = rec.tallies.at(0);
+      const std::vector<BlockSums>& blocks = rec.block_sums.at(0);
+      const std::int64_t successes = from == 1 ? tally.collided : tally.weighted.event_samples;
+      INFO("event from follower " << from << ", job " << rec.index << ": n " << tally.samples
+                                  << ", successes " << successes << " of " << tally.collided);
+      REQUIRE(successes > 0);
+      if (from == 2) CHECK(successes < tally.collided);
+      CHECK(sum_blocks(blocks).p_successes() == successes);
+      const PrecisionPoint pp = precision_point(t, job.experiment, 6.75, blocks);
+      CHECK(pp.samples == tally.samples);
+      const Interval cs =
+          bernoulli_cs(successes, tally.samples, t.confidence, precision_tuned_n(t));
+      CHECK(pp.cs.lo == cs.lo);
+      CHECK(pp.cs.hi == cs.hi);
+      const Metrics m = summarize(tally, t.confidence);  // Wilson on the event's count
+      CHECK(pp.fixed.lo == m.p_collision.lo);
+      CHECK(pp.fixed.hi == m.p_collision.hi);
+      const PrecisionPoint pn = precision_point(on_n, job.experiment, 6.75, blocks);
+      CHECK(pn.fixed.lo == m.expected_collisions.lo);
+      CHECK(pn.fixed.hi == m.expected_collisions.hi);
+      // The merged shards: the same blocks, so the same point.
+      const JobRecord& again = merged.summary.records[k];
+      REQUIRE(again.index == rec.index);
+      CHECK(again.tallies == rec.tallies);
+      CHECK(again.block_sums == rec.block_sums);
+      const PrecisionPoint pm = precision_point(t, job.experiment, 6.75, again.block_sums.at(0));
+      CHECK(pm.cs.lo == pp.cs.lo);
+      CHECK(pm.cs.hi == pp.cs.hi);
+      CHECK(pm.fixed.lo == pp.fixed.lo);
+    }
+  }
 }
 
 TEST_CASE("a precision sweep at half-width 0.01 meets it everywhere with fewer samples",
