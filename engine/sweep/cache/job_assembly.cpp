@@ -48,13 +48,21 @@ void BlockSums::add(const Tally& t) {
     return;
   }
   weighted = true;
-  for (auto [a, b] : {std::pair{&event, &w.event},
-                      {&event_sq, &w.event_sq},
-                      {&weighted_collisions, &w.collisions},
-                      {&weighted_collisions_sq, &w.collisions_sq},
-                      {&weighted_severity, &w.severity},
-                      {&weighted_severity_sq, &w.severity_sq}})
-    a->merge(*b);
+  each_weighted_sum([&](auto member, auto of) { (this->*member).merge(*of(w)); });
+}
+
+void BlockSums::add(const BlockSums& o) {
+  add_count_sums(*this, o);
+  event_samples += o.event_samples;
+  weighted = weighted || o.weighted;
+  narrow_event = narrow_event || o.narrow_event;
+  each_weighted_sum([&](auto member, auto /*of*/) { (this->*member).merge(o.*member); });
+}
+
+BlockSums sum_blocks(const std::vector<BlockSums>& blocks) {
+  BlockSums total;
+  for (const BlockSums& b : blocks) total.add(b);
+  return total;
 }
 
 BlockCounts& BlockCounts::operator+=(const BlockCounts& o) {

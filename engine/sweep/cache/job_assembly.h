@@ -37,10 +37,29 @@ struct BlockSums {
   WideSum weighted_severity, weighted_severity_sq;      //!< sum of w severity(j) and its square
   //! Adds a tally of samples inside this block.
   void add(const Tally& t);
+  //! Adds the sums of another block of the same grid point (the same event and sampling method),
+  //! so that p_successes() of the sum is the blocks' summed.
+  void add(const BlockSums& o);
+  //! Calls f(member, of) for each of the six weighted sums above: `member` points to it in a
+  //! BlockSums, `of(w)` points to the same sum of a WeightedTally or a WeightedSums (p_sequence.h),
+  //! which name them alike. The one list of them, for add and weighted_sums.
+  template <class F>
+  static void each_weighted_sum(F&& f) {
+    f(&BlockSums::event, [](auto& w) { return &w.event; });
+    f(&BlockSums::event_sq, [](auto& w) { return &w.event_sq; });
+    f(&BlockSums::weighted_collisions, [](auto& w) { return &w.collisions; });
+    f(&BlockSums::weighted_collisions_sq, [](auto& w) { return &w.collisions_sq; });
+    f(&BlockSums::weighted_severity, [](auto& w) { return &w.severity; });
+    f(&BlockSums::weighted_severity_sq, [](auto& w) { return &w.severity_sq; });
+  }
   //! The successes of P's Bernoulli sequence: samples in the event (collided for any collision).
   std::int64_t p_successes() const { return narrow_event ? event_samples : collided; }
   bool operator==(const BlockSums& o) const = default;
 };
+
+//! The sums of one grid point's `blocks`, merged exactly in sample order: what its P, N and S and
+//! their sequences' sample counts are read from.
+BlockSums sum_blocks(const std::vector<BlockSums>& blocks);
 
 //! One (job, D0)'s tally, from ranges arriving in any order: each merged once the ranges before it
 //! are in (early ones wait), so memory holds only what is out of order. It also keeps the sums of

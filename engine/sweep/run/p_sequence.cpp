@@ -26,17 +26,11 @@ double weighted_tuned_n(std::int64_t max_samples) {
 }
 
 WeightedSums weighted_sums(const std::vector<BlockSums>& blocks) {
+  const BlockSums total = sum_blocks(blocks);
   WeightedSums s;
-  for (const BlockSums& b : blocks) {
-    s.samples += b.samples;
-    s.event_samples += b.event_samples;
-    s.event.merge(b.event);
-    s.event_sq.merge(b.event_sq);
-    s.collisions.merge(b.weighted_collisions);
-    s.collisions_sq.merge(b.weighted_collisions_sq);
-    s.severity.merge(b.weighted_severity);
-    s.severity_sq.merge(b.weighted_severity_sq);
-  }
+  s.samples = total.samples;
+  s.event_samples = total.event_samples;
+  BlockSums::each_weighted_sum([&](auto member, auto of) { *of(s) = total.*member; });
   return s;
 }
 
