@@ -92,7 +92,7 @@ TEST_CASE("the published rare_events table is reproduced: an importance row and 
   // importance cells are read with their defaults for the blank ones (crude, event 1).
   const auto rows =
       read_table(std::string(PLATOON_SOURCE_DIR) + "/results/published/rare_events/table.csv");
-  REQUIRE(rows.size() == 120);
+  REQUIRE(rows.size() == 180);
   const auto find = [&](const char* sigma, const char* event, int r, int d, const char* method) {
     for (const auto& row : rows) {
       const std::string m = row.at("sampling_method").empty() ? "crude" : row.at("sampling_method");
@@ -120,8 +120,8 @@ TEST_CASE("the published rare_events table is reproduced: an importance row and 
     e.scenario.event.at_or_behind = std::stoi(c.event);
     if (std::string(c.method) == "importance") {
       e.scenario.sampling.method = SamplingMethod::importance;
-      e.scenario.sampling.pilot_samples = 500;
-      e.scenario.sampling.pilot_rounds = 6;
+      e.scenario.sampling.pilot_samples = 1000;
+      e.scenario.sampling.pilot_rounds = 15;
     }
     e.samples = 20000;
     e.seed = 1;
@@ -134,8 +134,8 @@ TEST_CASE("the published rare_events table is reproduced: an importance row and 
     CHECK(m.colliding_samples == std::stoll(row.at("colliding_samples")));
     CHECK(m.p_collision.mean > 0);
     if (e.scenario.sampling.importance()) {
-      CHECK(number(row.at("is_pilot_samples")) == 500);
-      CHECK(m.importance.pilot_samples == 500);
+      CHECK(number(row.at("is_pilot_samples")) == 1000);
+      CHECK(m.importance.pilot_samples == 1000);
       CHECK(m.importance.effective_samples == number(row.at("is_effective_samples")));
     }
   }
