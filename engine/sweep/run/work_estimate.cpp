@@ -9,10 +9,12 @@
 #include <memory>
 
 #include "core/parallel.h"
+#include "core/pmf.h"
 #include "io/provenance.h"
 #include "kernel/simulate.h"
 #include "sweep/cache/block_store.h"
 #include "sweep/cache/cache_layout.h"
+#include "sweep/cache/proposal_store.h"
 #include "sweep/run/block_task.h"
 #include "sweep/run/precision_target.h"
 #include "sweep/run/work_list.h"
@@ -114,6 +116,18 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
   w.blocks_to_compute = tasks - q.extensions;
   w.samples_left = q.samples;
   w.samples_cached = work.merged_samples();
+  const ProposalStore proposals = ProposalStore::of_results(results_dir);
+  for (const WorkList::QueuedPoint& qp : work.queued_points()) {
+    const SweepJob& job = plan.jobs.at(qp.job);
+    const Scenario& s = job.experiment.scenario;
+    if (!s.sampling.importance() || s.sampling.proposal != ProposalKind::cross_entropy) continue;
+    std::string why;
+    const int count = static_cast<int>(Pmf(s.decel).values().size());
+    if (proposals.find(job.id, job.experiment.D0_mps2.at(qp.point), s.followers, count, &why))
+      continue;
+    ++w.proposals_to_tune;
+    w.pilot_platoons_at_most += s.sampling.pilot_samples * s.sampling.pilot_rounds;
+  }
   std::map<std::size_t, std::int64_t> left;  // plan index -> samples
   while (const std::optional<BlockTask> t = work.take()) left[t->job] += t->samples();
 
@@ -210,6 +224,11 @@ std::string describe_work(const WorkEstimate& w) {
   else
     out += fmt::format("estimated time: {} at {} thread(s); kernel rates: {}\n", seconds, w.threads,
                        sources);
+  if (w.proposals_to_tune > 0)
+    out += fmt::format(
+        "not in that time: {} cross-entropy proposal(s) to tune first, at most {} pilot platoons "
+        "on the scalar reference (each tuning is logged as it ends)\n",
+        w.proposals_to_tune, w.pilot_platoons_at_most);
   return out;
 }
 

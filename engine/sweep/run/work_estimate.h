@@ -45,6 +45,10 @@ struct WorkEstimate {
   int threads = 1;
   bool precision_target = false;
   double calibration_s = 0;   //!< time spent timing the kernel
+  //! Cross-entropy proposals the queued blocks need and the cache lacks: each is tuned by pilot
+  //! rounds on the scalar reference before the blocks, which the time above leaves out.
+  std::size_t proposals_to_tune = 0;
+  std::int64_t pilot_platoons_at_most = 0;  //!< their pilot_samples x pilot_rounds, summed
   std::vector<JobWork> jobs;  //!< the jobs with samples left, in plan order
 };
 

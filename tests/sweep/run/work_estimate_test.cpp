@@ -134,3 +134,34 @@ TEST_CASE("dry run: under a precision target the first round and the most it can
   const std::string text = describe_work(w);
   CHECK_THAT(text, Catch::Contains("at most 24000 samples") && Catch::Contains("at least"));
 }
+
+TEST_CASE("dry run: cross-entropy pilots are counted apart, and a calibration tunes none",
+          "[sweep][dry-run][importance]") {
+  TempDir dir("dry-pilots");
+  json j = small_sweep(1000);
+  j["base"]["sampling"] = {{"method", "importance"}, {"pilot_samples", 300}, {"pilot_rounds", 4}};
+  const SweepPlan plan = plan_sweep(sweep_from_json(j, "left.json"));
+  const WorkEstimate w = estimate_work(plan, {0, 1}, dir.path() / "none", false, 2);
+  // 2 jobs x 2 D0, none in the cache: each needs its proposal, at most 4 rounds of 300.
+  CHECK(w.proposals_to_tune == 4);
+  CHECK(w.pilot_platoons_at_most == 4 * 300 * 4);
+  CHECK_THAT(describe_work(w), Catch::Contains("4 cross-entropy proposal(s) to tune first") &&
+                                   Catch::Contains("at most 4800 pilot platoons"));
+  // The kernel's rate is the samples' rate, not that of a pilot run inside each timing: the
+  // same jobs sampled crude are timed within a factor of a few of it, not hundreds.
+  json crude = small_sweep(1000);
+  const WorkEstimate c = estimate_work(plan_sweep(sweep_from_json(crude, "left.json")), {0, 1},
+                                       dir.path() / "none", false, 2);
+  REQUIRE(c.seconds_left > 0);
+  CHECK(c.proposals_to_tune == 0);
+  CHECK(w.seconds_left < 20 * c.seconds_left);
+
+  // Once the sweep ran, its proposals are stored: a second estimate has none to tune.
+  write_file(dir.path() / "left.json", j.dump());
+  REQUIRE(run_platoon({"sweep", (dir.path() / "left.json").string(), "--results",
+                       (dir.path() / "out").string(), "--threads", "2"},
+                      dir.path() / "run.txt") == 0);
+  const WorkEstimate again = estimate_work(plan, {0, 1}, dir.path() / "out", false, 2);
+  CHECK(again.proposals_to_tune == 0);
+  CHECK_THAT(read_file(dir.path() / "run.txt"), Catch::Contains("proposal tuned"));
+}
