@@ -58,7 +58,14 @@ void tune_round_proposals(const SweepPlan& plan, const WorkList& work, ProposalS
   for (const WorkList::QueuedPoint& q : work.queued_points()) {
     const SweepJob& job = plan.jobs.at(q.job);
     const Experiment& e = job.experiment;
-    proposals.tuned(job.id, e.scenario, e.D0_mps2.at(q.point), e.seed, threads, cancel);
+    try {
+      proposals.tuned(job.id, e.scenario, e.D0_mps2.at(q.point), e.seed, threads, cancel);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception&) {
+      // Left to the job's blocks: they tune again, and a failure there fails this job only,
+      // with its message, as it did before this phase.
+    }
   }
 }
 
