@@ -57,6 +57,14 @@ inline std::int64_t floor_mod(std::int64_t a, std::int64_t b) {
   return a - floor_div(a, b) * b;
 }
 
+//! The lane count of a row of stride `stride`, which BatchState::resize makes a multiple of
+//! kLanePadding (16: a vector of floats at AVX-512, so of every vector length): the lane loops run
+//! to it, written so that GCC sees its low bits are 0 and emits no remainder loops (scalar and
+//! vectorised epilogues, which never ran: 30 % of this file's code, 17 % of its compile time).
+inline int whole_vectors(int stride) {
+  return stride & -kLanePadding;
+}
+
 //! The rows the step loop moves, in its value type T (double: BatchState's and InformedRows';
 //! float: InformedSingleRows). Row-major as BatchState: [row * stride + lane]. Empty rows are null.
 template <class T>
@@ -219,7 +227,7 @@ inline NoiseRows noise_row(const KernelConfig& k, BatchState& s, std::uint32_t w
   const std::uint32_t* __restrict wa = w.angle;
   float* __restrict gap = s.info.noise_gap.data();
   float* __restrict rel = s.info.noise_rel.data();
-  const int L = s.stride;
+  const int L = whole_vectors(s.stride);
 #pragma omp simd
   for (int j = 0; j < L; ++j) box_muller(wr[j], wa[j], gap[j], rel[j]);
   return {gap, rel};
@@ -412,7 +420,7 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
                int i) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
-  const int L = w.L;
+  const int L = whole_vectors(w.L);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
   constexpr bool draws = Noise && R != RadarRead::held;
   const NoiseRows noise = draws ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
@@ -503,7 +511,7 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
 template <class T, Integrator I, bool LeaderLag>
 T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   constexpr bool G = InformedView<T>::gap_form;
-  const int L = w.L;
+  const int L = whole_vectors(w.L);
   const StepConstants& sc = k.step;
   const T h = static_cast<T>(sc.h), half_h2 = static_cast<T>(sc.half_h2);
   const T g0 = static_cast<T>(I == Integrator::paper ? sc.rk4_gain : sc.decay);
@@ -544,7 +552,7 @@ T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
 //! and CT were 0 until then, so adding is setting.
 __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<double>&,
                                            double step1) {
-  const int L = s.stride, N = s.followers;
+  const int L = whole_vectors(s.stride), N = s.followers;
   for (int l = 1; l <= N; ++l) {
     double* __restrict cs = s.row(s.cs, l);
     double* __restrict rv = s.row(s.rv, l);
@@ -586,7 +594,7 @@ __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<flo
 //! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
 template <class T>
 void broadcast(const KernelConfig& k, const InformedView<T>& w, std::int64_t slot) {
-  const int L = w.L, N = k.followers;
+  const int L = whole_vectors(w.L), N = k.followers;
   for (int j = 0; j < N; ++j) {
     const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + j) * L;
     const T* __restrict x = w.row(w.x, j);
@@ -799,7 +807,7 @@ void run_informed(const KernelConfig& k, BatchState& s, const InformedView<T>& w
 template <DrawFloor W>
 double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
-  const int L = s.stride, N = k.followers;
+  const int L = whole_vectors(s.stride), N = k.followers;
   double sum = 0;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     const auto index = static_cast<std::uint64_t>(step);
