@@ -10,15 +10,19 @@ target_link_libraries(platoon_core
   PUBLIC OpenMP::OpenMP_CXX Random123::Random123 fmt::fmt platoon_fp
   PRIVATE platoon_warnings)
 
-# Build-time version stamp (git commit), regenerated on every build, rewritten only on change.
+# Build-time version stamp (git commit), regenerated on every build, rewritten only on change. It
+# is a library of its own so that the core has no generated source: a library that has one keeps
+# every target that links it waiting for it (see OPTIMIZE_DEPENDENCIES below).
 set(version_cpp ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp)
-add_custom_target(platoon_version
+add_custom_target(platoon_version_stamp
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${version_cpp}
           -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
   BYPRODUCTS ${version_cpp}
   COMMENT "Stamping the git commit")
-target_sources(platoon_core PRIVATE ${version_cpp})
-add_dependencies(platoon_core platoon_version)
+add_library(platoon_version STATIC ${version_cpp})
+target_include_directories(platoon_version PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(platoon_version platoon_version_stamp)
+target_link_libraries(platoon_core PUBLIC platoon_version)
 
 foreach(dir core model kernel stats stability)
   add_subdirectory(${dir})
@@ -53,6 +57,14 @@ endif()
 
 add_subdirectory(cli)
 
+# Static and object libraries link nothing, so they need not wait for the libraries they use: with
+# OPTIMIZE_DEPENDENCIES the files of io, sweep and cli compile beside the core's (only the binary's
+# link waits for all). Without it make builds the layers one after the other, and each layer's
+# last file (the io batch, the second cli batch) ran with one core idle: about 30 s of the first
+# build's wall time on two cores (docs/BENCHMARKS.md, 2026-12-21 "the first run in under 3 min").
+set_target_properties(platoon_core platoon_io platoon_sweep platoon_cli PROPERTIES
+                      OPTIMIZE_DEPENDENCIES ON)
+
 # Unity builds (issue 18's build time): the io, sweep and cli files compiled in batches of 16, so
 # that the standard library, nlohmann-json, spdlog, fmt and CLI11 are parsed once per batch instead
 # of once per file: 2.3x less compile CPU for the binary (docs/BENCHMARKS.md, 2026-12-21). The
@@ -61,6 +73,6 @@ add_subdirectory(cli)
 # with).
 option(PLATOON_UNITY "Compile the io, sweep and cli targets as unity batches" ON)
 if(PLATOON_UNITY)
-  set_target_properties(platoon_io platoon_sweep platoon PROPERTIES UNITY_BUILD ON
+  set_target_properties(platoon_io platoon_sweep platoon_cli PROPERTIES UNITY_BUILD ON
                         UNITY_BUILD_BATCH_SIZE 16)
 endif()
