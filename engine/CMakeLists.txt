@@ -24,7 +24,7 @@ target_include_directories(platoon_version PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(platoon_version platoon_version_stamp)
 target_link_libraries(platoon_core PUBLIC platoon_version)
 
-foreach(dir core model kernel stats stability)
+foreach(dir kernel core model stats stability)  # kernel/ first: see kernel/CMakeLists.txt
   add_subdirectory(${dir})
 endforeach()
 
