@@ -60,8 +60,8 @@ add_subdirectory(cli)
 # Static and object libraries link nothing, so they need not wait for the libraries they use: with
 # OPTIMIZE_DEPENDENCIES the files of io, sweep and cli compile beside the core's (only the binary's
 # link waits for all). Without it make builds the layers one after the other, and each layer's
-# last file (the io batch, the second cli batch) ran with one core idle: about 30 s of the first
-# build's wall time on two cores (docs/BENCHMARKS.md, 2026-12-21 "the first run in under 3 min").
+# last file (the io batch, the second cli batch) ran with one core idle: the first build used 152 %
+# of two cores, 189 % with this (docs/BENCHMARKS.md, 2026-12-21 (night)).
 set_target_properties(platoon_core platoon_io platoon_sweep platoon_cli PROPERTIES
                       OPTIMIZE_DEPENDENCIES ON)
 
