@@ -31,7 +31,7 @@ constexpr double kUniformShare = 0.05;
 CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
                                       int threads, const std::atomic<bool>* cancel) {
   const SamplingSpec& sp = s.sampling;
-  if (!sp.importance() || sp.proposal != ProposalKind::cross_entropy)
+  if (!sp.tunes_proposal())
     throw std::logic_error("tune_cross_entropy: not a cross_entropy proposal");
   const Pmf p(s.decel);
   const int N = s.followers, J = static_cast<int>(p.values().size());
@@ -46,30 +46,34 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
     const Proposal q(p, g, sp.alpha, N);
     // Each platoon writes only its own score, weight and draws (by index i), so the threads
     // that simulate them change no bit of what follows.
-    parallel_for(n, threads, [&](std::int64_t i) {
-      std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
-      double w = 1;
-      for (int l = 1; l <= N; ++l) {
-        const double u =
-            uniform01(seed, static_cast<std::uint64_t>(i), static_cast<std::uint32_t>(l),
-                      Stream::pilot, static_cast<std::uint64_t>(round));
-        const int j = q.index(l, u);
-        index[static_cast<std::size_t>(i * N + l - 1)] = j;
-        f[static_cast<std::size_t>(l - 1)].max_decel_mps2 = p.values()[static_cast<std::size_t>(j)];
-        w *= q.ratio(l, j);
-      }
-      double worst = -std::numeric_limits<double>::infinity();
-      ReferenceHooks hooks;
-      hooks.observer = [&](std::int64_t, const std::vector<double>& x, const std::vector<double>&,
-                           const std::vector<double>&) {
-        for (int l = from; l <= N; ++l)
-          worst =
-              std::max(worst, x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
-      };
-      reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
-      score[static_cast<std::size_t>(i)] = worst;
-      weight[static_cast<std::size_t>(i)] = w;
-    }, cancel);
+    parallel_for(
+        n, threads,
+        [&](std::int64_t i) {
+          std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
+          double w = 1;
+          for (int l = 1; l <= N; ++l) {
+            const double u =
+                uniform01(seed, static_cast<std::uint64_t>(i), static_cast<std::uint32_t>(l),
+                          Stream::pilot, static_cast<std::uint64_t>(round));
+            const int j = q.index(l, u);
+            index[static_cast<std::size_t>(i * N + l - 1)] = j;
+            f[static_cast<std::size_t>(l - 1)].max_decel_mps2 =
+                p.values()[static_cast<std::size_t>(j)];
+            w *= q.ratio(l, j);
+          }
+          double worst = -std::numeric_limits<double>::infinity();
+          ReferenceHooks hooks;
+          hooks.observer = [&](std::int64_t, const std::vector<double>& x,
+                               const std::vector<double>&, const std::vector<double>&) {
+            for (int l = from; l <= N; ++l)
+              worst = std::max(worst,
+                               x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
+          };
+          reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
+          score[static_cast<std::size_t>(i)] = worst;
+          weight[static_cast<std::size_t>(i)] = w;
+        },
+        cancel);
     if (cancel && cancel->load()) throw Cancelled();
     out.pilot_samples += n;
     std::vector<double> sorted = score;
@@ -116,8 +120,16 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
 
 Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed, int threads,
                         const std::atomic<bool>* cancel) {
-  if (!s.sampling.importance() || s.sampling.proposal != ProposalKind::cross_entropy) return s;
+  if (!s.sampling.tunes_proposal()) return s;
   return with_tuned_table(s, tune_cross_entropy(s, D0_mps2, seed, threads, cancel));
+}
+
+std::vector<Scenario> tuned_scenarios(const Experiment& e, int threads,
+                                      const std::atomic<bool>* cancel) {
+  std::vector<Scenario> out;
+  for (double D0 : e.D0_mps2)
+    out.push_back(tuned_scenario(e.scenario, D0, e.seed, threads, cancel));
+  return out;
 }
 
 Scenario with_tuned_table(const Scenario& s, const CrossEntropyResult& r) {
@@ -130,7 +142,7 @@ Scenario with_tuned_table(const Scenario& s, const CrossEntropyResult& r) {
 
 Scenario tuned_scenario_cached(const std::string& key, const Scenario& s, double D0_mps2,
                                std::uint64_t seed) {
-  if (!s.sampling.importance() || s.sampling.proposal != ProposalKind::cross_entropy) return s;
+  if (!s.sampling.tunes_proposal()) return s;
   static std::mutex mutex;
   static std::map<std::pair<std::string, double>, Scenario> cache;
   {

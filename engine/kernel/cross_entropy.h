@@ -43,6 +43,10 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
 Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed, int threads = 1,
                         const std::atomic<bool>* cancel = nullptr);
 
+//! tuned_scenario of the experiment's scenario at each of its D0 values, in order.
+std::vector<Scenario> tuned_scenarios(const Experiment& e, int threads = 1,
+                                      const std::atomic<bool>* cancel = nullptr);
+
 //! The scenario with the tuned table in place of its cross_entropy proposal (proposal = table,
 //! pilot_samples_used = r.pilot_samples): tuned_scenario's result for the tuning r.
 Scenario with_tuned_table(const Scenario& s, const CrossEntropyResult& r);

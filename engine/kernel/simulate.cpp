@@ -15,7 +15,7 @@ BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t see
   const int lanes = std::max(1, control.lanes);
   // A cross_entropy proposal is tuned here when the caller has not (simulate_range, a sweep's
   // blocks): the same proposal either way, only the pilot's time differs.
-  const bool tune = s.sampling.importance() && s.sampling.proposal == ProposalKind::cross_entropy;
+  const bool tune = s.sampling.tunes_proposal();
   const Scenario tuned = tune ? tuned_scenario(s, D0_mps2, seed) : Scenario{};
   BatchKernel kernel(tune ? tuned : s, D0_mps2, seed, lanes);
   kernel.set_cancel(control.cancel);
@@ -39,9 +39,7 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
   std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
   std::mutex merge_mutex;
   // Every D0's proposal tuned once, before its chunks (kernel/cross_entropy.h).
-  std::vector<Scenario> tuned;
-  for (double D0 : e.D0_mps2)
-    tuned.push_back(tuned_scenario(s, D0, e.seed, control.threads, control.cancel));
+  const std::vector<Scenario> tuned = tuned_scenarios(e, control.threads, control.cancel);
 
   // One pool of (D0, chunk) tasks. Each task tallies its chunk, then adds it to its D0's total:
   // tallies are exact sums, so neither the split nor the order in which tasks finish changes a
@@ -54,7 +52,9 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
         const std::int64_t end = std::min(first + count, begin + chunk);
         Tally t;
         try {
-          t = simulate_block(tuned[static_cast<std::size_t>(point)], e.D0_mps2[point], e.seed, begin, end - begin, control, false).tally;
+          t = simulate_block(tuned[static_cast<std::size_t>(point)], e.D0_mps2[point], e.seed,
+                             begin, end - begin, control, false)
+                  .tally;
         } catch (const Cancelled&) {
           return;  // seen after the loop
         }

@@ -35,6 +35,9 @@ struct SamplingSpec {
   std::int64_t pilot_samples_used = 0;
 
   bool importance() const { return method == SamplingMethod::importance; }
+  //! Importance sampling whose proposal is still to be tuned by cross-entropy pilot rounds
+  //! (kernel/cross_entropy.h): a tuned scenario's proposal is a table.
+  bool tunes_proposal() const { return importance() && proposal == ProposalKind::cross_entropy; }
   bool operator==(const SamplingSpec&) const = default;
 };
 

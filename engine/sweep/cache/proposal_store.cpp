@@ -27,7 +27,7 @@ namespace {
 constexpr const char* kProposalFormat = "platoon-proposal";
 
 bool uses_cross_entropy(const Scenario& s) {
-  return s.sampling.importance() && s.sampling.proposal == ProposalKind::cross_entropy;
+  return s.sampling.tunes_proposal();
 }
 
 }  // namespace

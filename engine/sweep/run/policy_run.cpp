@@ -33,9 +33,7 @@ PolicyRun run_under_policy(const Experiment& e, const SamplePolicy& policy,
   // A cross_entropy proposal is tuned once per D0 here, before the rounds, its pilot on every
   // thread: simulate_block would otherwise run the pilot again in every block (the same
   // proposal, 40 pilots for 20,000 samples).
-  std::vector<Scenario> tuned;
-  for (double D0 : e.D0_mps2)
-    tuned.push_back(tuned_scenario(e.scenario, D0, e.seed, control.threads, control.cancel));
+  const std::vector<Scenario> tuned = tuned_scenarios(e, control.threads, control.cancel);
   for (;;) {
     std::vector<Ask> asks;
     std::vector<std::int64_t> ends;  // pieces of asks [0, i] together

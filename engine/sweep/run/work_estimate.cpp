@@ -1,4 +1,3 @@
-#include "sweep/run/stopwatch.h"
 #include "sweep/run/work_estimate.h"
 
 #include <fmt/format.h>
@@ -17,6 +16,7 @@
 #include "sweep/cache/proposal_store.h"
 #include "sweep/run/block_task.h"
 #include "sweep/run/precision_target.h"
+#include "sweep/run/stopwatch.h"
 #include "sweep/run/work_list.h"
 
 namespace platoon {
@@ -74,9 +74,7 @@ double cached_rate(const BlockStore& store, const SweepJob& job) {
 //! again, and the estimate would be the pilots' (2e5 s for rare_events' 35 min).
 double calibrated_rate(const SweepJob& job, const std::atomic<bool>* cancel, double& spent_s) {
   Experiment e = job.experiment;
-  if (e.scenario.sampling.importance() &&
-      e.scenario.sampling.proposal == ProposalKind::cross_entropy)
-    e.scenario.sampling = SamplingSpec{};
+  if (e.scenario.sampling.tunes_proposal()) e.scenario.sampling = SamplingSpec{};
   RunControl control;
   control.threads = 1;
   control.cancel = cancel;
@@ -120,7 +118,7 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
   for (const WorkList::QueuedPoint& qp : work.queued_points()) {
     const SweepJob& job = plan.jobs.at(qp.job);
     const Scenario& s = job.experiment.scenario;
-    if (!s.sampling.importance() || s.sampling.proposal != ProposalKind::cross_entropy) continue;
+    if (!s.sampling.tunes_proposal()) continue;
     std::string why;
     const int count = static_cast<int>(Pmf(s.decel).values().size());
     if (proposals.find(job.id, job.experiment.D0_mps2.at(qp.point), s.followers, count, &why))
