@@ -6,11 +6,11 @@
 // Why not core/philox.h inside the `omp simd` lane loops, as before: its 32 x 32 -> 64-bit
 // products travel in 64-bit lanes, and without AVX-512DQ's vpmullq GCC turns a 64-bit product by
 // a constant into shifts and adds (about 14 instructions where one vpmuludq does), so AVX2 drew
-// at a fifth of AVX-512's rate per lane. Here the product is one _mm*_mul_epu32 per vector (vpmullq
-// on AVX-512, as GCC chose there), and 32 lanes go through the rounds together, so that the
-// rounds of independent vectors overlap. Same words as core/philox.h bit for bit (integer
-// arithmetic; tests/kernel/informed_kernel_test.cpp compares every ISA's draws with the
-// reference's).
+// at a fifth of AVX-512's rate per lane. Here the product is one _mm*_mul_epu32 (vpmuludq) per
+// vector on every ISA, the words' high halves are never cleared (nothing reads them), and 32 lanes
+// go through the rounds together, so that the rounds of independent vectors overlap. Same words as
+// core/philox.h bit for bit (integer arithmetic; tests/kernel/informed_kernel_test.cpp compares
+// every ISA's draws with the reference's).
 #pragma once
 
 #include <immintrin.h>
@@ -37,10 +37,11 @@ typedef std::uint64_t PhiloxLanes __attribute__((vector_size(PLATOON_KERNEL_VECT
 typedef std::uint32_t PhiloxHalf __attribute__((vector_size(PLATOON_KERNEL_VECTOR_BYTES / 2)));
 inline constexpr int kPhiloxLanes = PLATOON_KERNEL_VECTOR_BYTES / 8;
 
-//! The 64-bit products of the low 32 bits of a and b, lane by lane.
+//! The 64-bit products of the low 32 bits of a and b, lane by lane (the high halves are ignored:
+//! vpmuludq, one micro-op on every ISA, where AVX-512's vpmullq takes three and a longer latency).
 PLATOON_INLINE PhiloxLanes mul_low32(PhiloxLanes a, PhiloxLanes b) {
 #if PLATOON_KERNEL_VECTOR_BYTES == 64
-  return (PhiloxLanes)_mm512_mullo_epi64((__m512i)a, (__m512i)b);  // high halves are 0
+  return (PhiloxLanes)_mm512_mul_epu32((__m512i)a, (__m512i)b);
 #elif PLATOON_KERNEL_VECTOR_BYTES == 32
   return (PhiloxLanes)_mm256_mul_epu32((__m256i)a, (__m256i)b);
 #else
@@ -64,11 +65,10 @@ PLATOON_INLINE void store_words(std::uint32_t* p, PhiloxLanes v) {
 //! philox_rows for the Lanes lanes from j: Lanes / kPhiloxLanes vectors go through the rounds
 //! together, so that the rounds of independent vectors overlap.
 template <int Lanes>
-PLATOON_INLINE void philox_block(const std::uint32_t* lo, const std::uint32_t* hi,
-                                 std::uint32_t c1, std::uint32_t c2, std::uint32_t c3,
-                                 std::uint32_t k0, std::uint32_t k1, int j, const WordRows& out) {
+PLATOON_INLINE void philox_block(const std::uint32_t* lo, const std::uint32_t* hi, std::uint32_t c1,
+                                 std::uint32_t c2, std::uint32_t c3, std::uint32_t k0,
+                                 std::uint32_t k1, int j, const WordRows& out) {
   constexpr int G = Lanes / kPhiloxLanes;
-  const PhiloxLanes low = PhiloxLanes{} + 0xffffffffULL;
   const PhiloxLanes m0 = PhiloxLanes{} + kPhiloxM0, m1 = PhiloxLanes{} + kPhiloxM1;
   PhiloxLanes w0[G], w1[G], w2[G], w3[G];
   for (int g = 0; g < G; ++g) {
@@ -82,11 +82,14 @@ PLATOON_INLINE void philox_block(const std::uint32_t* lo, const std::uint32_t* h
   for (int round = 0; round < 10; ++round) {
 #pragma GCC unroll 16
     for (int g = 0; g < G; ++g) {  // core/philox.h's round
+      // Only each lane's low half is a word: the high halves of w1 and w3 (the products' high
+      // words) and so of w0 and w2 are left as they come, since mul_low32 and store_words read
+      // the low halves only, and the XOR keeps the halves apart.
       const PhiloxLanes p0 = mul_low32(w0[g], m0), p1 = mul_low32(w2[g], m1);
       const PhiloxLanes n0 = (p1 >> 32) ^ w1[g] ^ key0;
       const PhiloxLanes n2 = (p0 >> 32) ^ w3[g] ^ key1;
-      w1[g] = p1 & low;
-      w3[g] = p0 & low;
+      w1[g] = p1;
+      w3[g] = p0;
       w0[g] = n0;
       w2[g] = n2;
     }
@@ -106,8 +109,8 @@ PLATOON_INLINE void philox_block(const std::uint32_t* lo, const std::uint32_t* h
 //! which BatchState's stride is): 32 lanes at a time (measured faster than 16 with AVX2 and
 //! AVX-512), then 16.
 void philox_rows(const std::uint32_t* lo, const std::uint32_t* hi, std::uint32_t c1,
-                 std::uint32_t c2, std::uint32_t c3, std::uint32_t k0, std::uint32_t k1,
-                 int lanes, const WordRows& out) {
+                 std::uint32_t c2, std::uint32_t c3, std::uint32_t k0, std::uint32_t k1, int lanes,
+                 const WordRows& out) {
   int j = 0;
   for (; j + 32 <= lanes; j += 32) philox_block<32>(lo, hi, c1, c2, c3, k0, k1, j, out);
   if (j < lanes) philox_block<16>(lo, hi, c1, c2, c3, k0, k1, j, out);
