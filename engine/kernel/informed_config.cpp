@@ -51,6 +51,8 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   const std::size_t ring =
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
   for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);
+  const bool advanced = c.feed == Feed::delayed && c.stages.compensation.kinematic;
+  for (AlignedDoubles* m : {&advanced_x, &advanced_v}) m->assign(advanced ? rows * L : 0, 0.0);
   const std::size_t held = c.feed == Feed::lossy ? links * L : 0;
   for (AlignedDoubles* m : {&held_x, &held_v, &held_a, &held_sent, &chain_bad})
     m->assign(held, 0.0);
@@ -62,6 +64,7 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   const auto twin = [](AlignedFloats& m, const AlignedDoubles& d) { m.assign(d.size(), 0.0f); };
   twin(f.gain0, gain0), twin(f.gain1, gain1), twin(f.gain2, gain2), twin(f.connected, connected);
   twin(f.ring_x, ring_x), twin(f.ring_v, ring_v), twin(f.ring_a, ring_a);
+  twin(f.advanced_x, advanced_x), twin(f.advanced_v, advanced_v);
   twin(f.held_x, held_x), twin(f.held_v, held_v), twin(f.held_a, held_a);
   twin(f.held_sent, held_sent), twin(f.chain_bad, chain_bad);
   twin(f.zeros, zeros), twin(f.radar_gap, radar_gap), twin(f.radar_rel, radar_rel);

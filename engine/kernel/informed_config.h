@@ -53,7 +53,7 @@ using AlignedWords = std::vector<std::uint32_t, CacheAligned<std::uint32_t>>;
 struct InformedSingleRows {
   AlignedFloats x, v, a, D, cs, gap, dx;  //!< [vehicle]
   AlignedFloats gain0, gain1, gain2, connected;
-  AlignedFloats ring_x, ring_v, ring_a;
+  AlignedFloats ring_x, ring_v, ring_a, advanced_x, advanced_v;
   AlignedFloats held_x, held_v, held_a, held_sent, chain_bad;
   AlignedFloats zeros, radar_gap, radar_rel, u;
   AlignedDoubles origin;  //!< [vehicle]: its position at t = 0, the frame of its travel x
@@ -65,6 +65,9 @@ struct InformedRows {
   AlignedDoubles gain0, gain1, gain2;  //!< [vehicle]: paper: rk4_gain; exact: decay, v_gain, x_gain
   AlignedWords sample_lo, sample_hi;   //!< [lane]: the sample's counter bits 0..31 and 32..39
   AlignedDoubles ring_x, ring_v, ring_a;  //!< [slot * (N + 1) + sender]: the last broadcasts
+  //! [sender] (delayed feed, kinematic compensation): the message every link holds at this step,
+  //! advanced by its age once per sender (kernel/informed_steps.inc, advance_messages)
+  AlignedDoubles advanced_x, advanced_v;
   AlignedDoubles held_x, held_v, held_a,
       held_sent;             //!< [link]: the newest message received (lossy)
   AlignedDoubles chain_bad;  //!< [link]: the Gilbert-Elliott chain is in Bad (1) or Good (0)

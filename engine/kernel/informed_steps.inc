@@ -74,7 +74,8 @@ struct InformedView {
   T *x, *v, *a, *D, *cs, *u;
   T *gap, *dx;  //!< gap form only
   T *gain0, *gain1, *gain2, *connected;
-  T *ring_x, *ring_v, *ring_a, *held_x, *held_v, *held_a, *held_sent, *chain_bad;
+  T *ring_x, *ring_v, *ring_a, *advanced_x, *advanced_v, *held_x, *held_v, *held_a, *held_sent,
+      *chain_bad;
   T *zeros, *radar_gap, *radar_rel;
   const double* origin;  //!< gap form only
 
@@ -104,6 +105,8 @@ InformedView<double> double_view(BatchState& s) {
           data_or_null(r.ring_x),
           data_or_null(r.ring_v),
           data_or_null(r.ring_a),
+          data_or_null(r.advanced_x),
+          data_or_null(r.advanced_v),
           data_or_null(r.held_x),
           data_or_null(r.held_v),
           data_or_null(r.held_a),
@@ -133,6 +136,8 @@ InformedView<float> single_view(BatchState& s) {
           data_or_null(f.ring_x),
           data_or_null(f.ring_v),
           data_or_null(f.ring_a),
+          data_or_null(f.advanced_x),
+          data_or_null(f.advanced_v),
           data_or_null(f.held_x),
           data_or_null(f.held_v),
           data_or_null(f.held_a),
@@ -270,8 +275,10 @@ TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w, const
     t.a = w.row(w.a, sender);
   } else if constexpr (F == Feed::delayed) {
     const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
-    t.x = w.ring_x + at;
-    t.v = w.ring_v + at;
+    // Terms q >= 2 read the message advanced by its age (advance_messages), or as received.
+    const bool advanced = q >= 2 && w.advanced_x;
+    t.x = advanced ? w.row(w.advanced_x, sender) : w.ring_x + at;
+    t.v = advanced ? w.row(w.advanced_v, sender) : w.ring_v + at;
     // A stale message (degrade) leaves q = 1 its radar part only: ka times a zero acceleration,
     // the masked term's own arithmetic (and the step loop drops the terms q >= 2).
     t.a = view.fresh ? w.ring_a + at : w.zeros;
@@ -307,7 +314,6 @@ struct LaneConstants {
   T ka, kv, kp, h;
   T step_d;     //!< the step, for ages of held messages (lossy)
   T max_age;    //!< in steps
-  T age_s;      //!< delayed: the age of the message every link holds
   T age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
   bool degrade;
   T gap_noise_m, rel_speed_noise_mps;
@@ -322,7 +328,6 @@ struct LaneConstants {
     l.h = static_cast<T>(k.step.h);
     l.step_d = static_cast<T>(view.step_d);
     l.max_age = static_cast<T>(c.stages.hold.max_age_steps);
-    l.age_s = static_cast<T>(view.age_s);
     l.age_scale = static_cast<T>(c.stages.compensation.age_scale());
     l.degrade = c.stages.hold.degrade;
     l.gap_noise_m = static_cast<T>(c.stages.radar.spec.gap_noise_m);
@@ -395,10 +400,10 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
                           T x, T v) {
   T xm = t.x[j], vm = t.v[j];
   const T am = t.a[j];
-  if constexpr (F != Feed::direct) {  // direct: age 0, compensation changes nothing
+  if constexpr (F == Feed::lossy) {  // direct: age 0; delayed: advanced once per sender
     // Without compensation the age is taken as 0, which leaves the message as it is (x + 0 + 0,
     // v + 0): a product instead of a select on a flag the same in every lane (see message_fresh).
-    const T age_s = F == Feed::delayed ? c.age_s : (c.step_d - t.sent[j]) * c.h;
+    const T age_s = (c.step_d - t.sent[j]) * c.h;
     CompensationStage::advance(c.age_scale, age_s, xm, vm, am);
   }
   bool ok = message_fresh<T, F>(c, t, j);
@@ -612,6 +617,33 @@ void broadcast(const KernelConfig& k, const InformedView<T>& w, std::int64_t slo
   }
 }
 
+//! Delayed feed with kinematic compensation: every link holds the same message of each sender at
+//! a step (ring slot view.slot, age view.age_s), so it is advanced once per sender here, into
+//! advanced_x and advanced_v, which the terms q >= 2 read (term_source), rather than once per
+//! link in the lane loops: the same operations on the same values (CompensationStage::advance),
+//! so the same bits. Without compensation the terms read the ring as received.
+template <class T>
+void advance_messages(const KernelConfig& k, const InformedView<T>& w, const StepView& view) {
+  const int L = w.L, n = whole_vectors(w.L), N = k.followers;
+  const T age_scale = static_cast<T>(k.info.stages.compensation.age_scale());
+  const T age_s = static_cast<T>(view.age_s);
+  for (int sender = 0; sender < N; ++sender) {
+    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
+    const T* __restrict rx = w.ring_x + at;
+    const T* __restrict rv = w.ring_v + at;
+    const T* __restrict ra = w.ring_a + at;
+    T* __restrict ax = w.row(w.advanced_x, sender);
+    T* __restrict av = w.row(w.advanced_v, sender);
+#pragma omp simd
+    for (int j = 0; j < n; ++j) {
+      T x = rx[j], v = rv[j];
+      CompensationStage::advance(age_scale, age_s, x, v, ra[j]);
+      ax[j] = x;
+      av[j] = v;
+    }
+  }
+}
+
 //! The loss process's probabilities in the lanes' value type (LossStage's lane code reads them).
 template <class T>
 struct LaneLoss {
@@ -762,6 +794,7 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       const std::int64_t age = step - m * B;
       view.age_s = static_cast<double>(age) * k.step.h;
       view.fresh = HoldStage::usable(hold.degrade, age, hold.max_age_steps);
+      if (w.advanced_x && view.fresh && k.r >= 2) advance_messages(k, w, view);
     }
     if constexpr (F == Feed::lossy) {
       if ((step - Lat) % B == 0) {

@@ -88,6 +88,12 @@ std::vector<Mode> informed_modes() {
     s.comms.max_age_s = 0.1;
     s.comms.compensation = Compensation::kinematic;
   });
+  // Fresh delayed messages advanced by their age: once per sender and step (advance_messages).
+  add("beacon 0.05 latency 0.08 kinematic", [](Scenario& s) {
+    s.comms.beacon_s = 0.05;
+    s.comms.latency_s = 0.08;
+    s.comms.compensation = Compensation::kinematic;
+  });
   add("bernoulli 0.3 hold", [](Scenario& s) {
     s.comms.loss = LossModel::bernoulli;
     s.comms.loss_p = 0.3;
