@@ -52,8 +52,10 @@ struct BlockSums {
     f(&BlockSums::weighted_severity, [](auto& w) { return &w.severity; });
     f(&BlockSums::weighted_severity_sq, [](auto& w) { return &w.severity_sq; });
   }
-  //! The successes of P's Bernoulli sequence: samples in the event (collided for any collision).
-  std::int64_t p_successes() const { return narrow_event ? event_samples : collided; }
+  //! The samples in P's event: event_samples wherever it is counted (importance sampling, or a
+  //! narrower event), else collided (crude sampling of any collision). A Bernoulli sequence's
+  //! successes, and the `collided` a threshold point reports.
+  std::int64_t p_successes() const { return narrow_event || weighted ? event_samples : collided; }
   bool operator==(const BlockSums& o) const = default;
 };
 

@@ -278,3 +278,38 @@ TEST_CASE("a threshold target on a narrower event decides on that event's sample
     if (from == 2) CHECK(tp.collided < t.collided);
   }
 }
+
+TEST_CASE("under importance sampling a threshold point's collided counts the event's samples",
+          "[sweep][threshold][importance]") {
+  // The same proposal for both events (tilt 3, d = 2 so that follower 2 and behind collide too);
+  // with event.at_or_behind 2 the point's `collided` is the samples in that event, which are
+  // fewer than the colliding samples, and for any collision it is every colliding sample.
+  sweep_test::TempDir dir("weighted-event");
+  for (int from : {1, 2}) {
+    json j = json::parse(R"({"name": "rare-event",
+      "base": {"followers": 4, "r": 1, "d": 2, "T": 6, "h": 0.02, "pmf": {"sigma": 0.6},
+               "sampling": {"method": "importance", "proposal": "tilt", "tilt": 2,
+                            "alpha": 0.2}},
+      "axes": [{"field": "D0", "values": [7.25]}],
+      "threshold": {"at_most": 0.5, "max_samples": 4000}, "seed": 5})");
+    j["base"]["event"] = {{"at_or_behind", from}};
+    const SweepPlan plan = plan_sweep(sweep_from_json(j, "rare-event.json"));
+    const SweepRunSummary s = run(plan, dir.path() / ("e" + std::to_string(from)), 2);
+    REQUIRE(s.records.size() == 1);
+    const ThresholdPoint tp = threshold_point(*plan.spec.threshold, s.records[0].block_sums[0]);
+    CHECK(tp.sequence == PSequence::asymptotic_weighted);
+    std::int64_t colliding = 0, in_event = 0;
+    for (const Tally& t : s.records[0].tallies) {
+      colliding += t.collided;
+      in_event += t.weighted.event_samples;
+    }
+    INFO("event from follower " << from << ": n " << tp.samples << ", collided " << tp.collided
+                                << ", colliding samples " << colliding);
+    CHECK(tp.collided == in_event);
+    if (from == 1) CHECK(tp.collided == colliding);
+    if (from == 2) {
+      CHECK(tp.collided > 0);
+      CHECK(tp.collided < colliding);
+    }
+  }
+}
