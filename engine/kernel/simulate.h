@@ -15,9 +15,13 @@ namespace platoon {
 
 //! How to run (never what is computed: results do not depend on any of these).
 struct RunControl {
-  int threads = 0;                  //!< 0 = all cores
-  int lanes = 256;                  //!< samples per batch, run through the SIMD lanes
+  int threads = 0;                    //!< 0 = all cores
+  int lanes = 256;                    //!< samples per batch, run through the SIMD lanes
   std::int64_t chunk_samples = 1024;  //!< samples per task handed to a thread
+  //! Threads for a cross-entropy pilot that a block must tune before it runs (the same proposal
+  //! on any number: kernel/cross_entropy.h). A block on one thread of a pool whose other threads
+  //! wait for that proposal (an MPI rank's first blocks) lends them to the pilot this way.
+  int pilot_threads = 1;
   const std::atomic<bool>* cancel = nullptr;  //!< set it to stop; simulate then throws Cancelled
   //! Called from worker threads (serialised by simulate) with the samples just finished.
   std::function<void(std::int64_t)> on_samples_done;
@@ -28,7 +32,8 @@ struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("cancelled") {}
 };
 
-//! What a range of samples at one D0 ends with: the tally and, in sample order, one record per sample.
+//! What a range of samples at one D0 ends with: the tally and, in sample order, one record per
+//! sample.
 struct BlockOutcome {
   Tally tally;
   std::vector<SampleRecord> samples;  //!< empty unless asked for
@@ -49,7 +54,8 @@ Tally simulate(const Scenario& s, double D0_mps2, std::uint64_t seed, std::int64
 //! D0 values and chunks form one pool of tasks, so all threads stay busy.
 std::vector<Tally> simulate(const Experiment& e, const RunControl& control = {});
 
-//! Tallies of samples [first, first + count) of every D0 value: the unit of work of a shard or rank.
+//! Tallies of samples [first, first + count) of every D0 value: the unit of work of a shard or
+//! rank.
 std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::int64_t count,
                                   const RunControl& control = {});
 

@@ -21,6 +21,10 @@ if(PLATOON_HAVE_MPI)
   add_test(NAME mpi/interrupt_and_resume
            COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh interrupt $<TARGET_FILE:platoon>
                    ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
+  add_test(NAME mpi/importance_sampling
+           COMMAND ${PLATOON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh importance $<TARGET_FILE:platoon>
+                   ${PROJECT_SOURCE_DIR} ${PLATOON_MPIEXEC})
   # several ranks on 2 cores: not beside other tests
-  set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(mpi/ranks_1_2_3 mpi/interrupt_and_resume mpi/importance_sampling
+                       PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

@@ -6,7 +6,8 @@
 #           alone, and the sweep exits 1 with the other jobs in the table
 #   shards: --shard i/3 into three folders, then `platoon merge`; a missing shard is an error
 #   interrupt: SIGTERM to mpirun -np 2 once a block is stored, then resumed by mpirun -np 3
-# Usage: mpi_sweep_test.sh ranks|shards|interrupt PLATOON SOURCE_DIR [MPIRUN]
+#   importance: a cross-entropy sweep under mpirun -np 1 and 2, two threads per rank
+# Usage: mpi_sweep_test.sh ranks|shards|interrupt|importance PLATOON SOURCE_DIR [MPIRUN]
 set -euo pipefail
 
 mode=$1
@@ -58,6 +59,9 @@ same_table() { # results_dir label
 if [[ $mode == interrupt ]]; then
   sweep=$src/tests/mpi/mpi_interrupt.json
   name=mpi_interrupt
+elif [[ $mode == importance ]]; then
+  sweep=$src/tests/mpi/mpi_rare.json
+  name=mpi_rare
 fi
 
 count_blocks() { # results_dir
@@ -65,7 +69,8 @@ count_blocks() { # results_dir
 }
 
 sweep_plain "$work/plain"
-[[ $mode == interrupt || $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] || fail "expected 4 jobs x 2 D0 rows"
+[[ $mode == interrupt || $mode == importance || $(wc -l <"$work/plain/$name/table.csv") -eq 9 ]] ||
+  fail "expected 4 jobs x 2 D0 rows"
 
 case $mode in
 ranks)
@@ -129,6 +134,17 @@ interrupt)
     fail "the resumed run did not reuse the stored blocks: $(cat "$work/log")"
   if find "$work/cut" -name "*.tmp.*" | grep -q .; then fail "temporary files left behind: $(find "$work/cut" -name "*.tmp.*")"; fi
   same_table "$work/cut" "resumed by mpirun -np 3"
+  ;;
+importance)
+  # Each rank tunes the cross-entropy proposals its blocks need, the pilot on the rank's two
+  # threads (RunControl::pilot_threads): the same proposals, so the same table, as one process.
+  [[ $(wc -l <"$work/plain/$name/table.csv") -eq 3 ]] || fail "expected 2 jobs x 1 D0 rows"
+  for k in 1 2; do
+    sweep_mpi "$k" "$work/np$k" --threads 2
+    same_table "$work/np$k" "importance sampling, mpirun -np $k, 2 threads per rank"
+    [[ $(find "$work/np$k/.cache" -name proposal.json | wc -l) -eq 2 ]] ||
+      fail "mpirun -np $k: expected 2 tuned proposals in the cache"
+  done
   ;;
 *) fail "unknown mode $mode" ;;
 esac

@@ -61,6 +61,7 @@ class Coordinator {
     if (distributed_.root_computes && !error_) {
       const int threads = options_.threads > 0 ? options_.threads : hardware_threads();
       control_.threads = 1;
+      control_.pilot_threads = threads;  // a pilot's other threads wait for its proposal
       control_.cancel = options_.cancel;
       const BlockCompute compute =
           options_.compute ? options_.compute : cached_block_compute(options_.results_dir);

@@ -17,6 +17,7 @@ void run_mpi_worker(const SweepPlan& plan, const SweepRunOptions& options, MPI_C
   const int threads = options.threads > 0 ? options.threads : hardware_threads();
   RunControl control;
   control.threads = 1;
+  control.pilot_threads = threads;  // a pilot's other threads wait for its proposal
   control.cancel = options.cancel;
   const BlockCompute compute =
       options.compute ? options.compute : cached_block_compute(options.results_dir);
