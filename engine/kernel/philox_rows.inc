@@ -41,7 +41,9 @@ inline constexpr int kPhiloxLanes = PLATOON_KERNEL_VECTOR_BYTES / 8;
 //! vpmuludq, one micro-op on every ISA, where AVX-512's vpmullq takes three and a longer latency).
 PLATOON_INLINE PhiloxLanes mul_low32(PhiloxLanes a, PhiloxLanes b) {
 #if PLATOON_KERNEL_VECTOR_BYTES == 64
-  return (PhiloxLanes)_mm512_mul_epu32((__m512i)a, (__m512i)b);
+  // maskz with every lane set: vpmuludq, without GCC 12's false "may be used uninitialized"
+  // warning from _mm512_mul_epu32's undefined pass-through operand.
+  return (PhiloxLanes)_mm512_maskz_mul_epu32(static_cast<__mmask8>(0xff), (__m512i)a, (__m512i)b);
 #elif PLATOON_KERNEL_VECTOR_BYTES == 32
   return (PhiloxLanes)_mm256_mul_epu32((__m256i)a, (__m256i)b);
 #else
