@@ -52,7 +52,8 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;
   for (AlignedDoubles* m : {&ring_x, &ring_v, &ring_a}) m->assign(ring, 0.0);
   const bool advanced = c.feed == Feed::delayed && c.stages.compensation.kinematic;
-  for (AlignedDoubles* m : {&advanced_x, &advanced_v}) m->assign(advanced ? rows * L : 0, 0.0);
+  const auto senders = static_cast<std::size_t>(followers > 1 ? followers - 1 : 0);  // 0..N-2
+  for (AlignedDoubles* m : {&advanced_x, &advanced_v}) m->assign(advanced ? senders * L : 0, 0.0);
   const std::size_t held = c.feed == Feed::lossy ? links * L : 0;
   for (AlignedDoubles* m : {&held_x, &held_v, &held_a, &held_sent, &chain_bad})
     m->assign(held, 0.0);

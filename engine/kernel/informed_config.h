@@ -65,7 +65,7 @@ struct InformedRows {
   AlignedDoubles gain0, gain1, gain2;  //!< [vehicle]: paper: rk4_gain; exact: decay, v_gain, x_gain
   AlignedWords sample_lo, sample_hi;   //!< [lane]: the sample's counter bits 0..31 and 32..39
   AlignedDoubles ring_x, ring_v, ring_a;  //!< [slot * (N + 1) + sender]: the last broadcasts
-  //! [sender] (delayed feed, kinematic compensation): the message every link holds at this step,
+  //! [sender 0..N-2] (delayed feed, kinematic compensation): the message every link holds now,
   //! advanced by its age once per sender (kernel/informed_steps.inc, advance_messages)
   AlignedDoubles advanced_x, advanced_v;
   AlignedDoubles held_x, held_v, held_a,

@@ -627,7 +627,7 @@ void advance_messages(const KernelConfig& k, const InformedView<T>& w, const Ste
   const int L = w.L, n = whole_vectors(w.L), N = k.followers;
   const T age_scale = static_cast<T>(k.info.stages.compensation.age_scale());
   const T age_s = static_cast<T>(view.age_s);
-  for (int sender = 0; sender < N; ++sender) {
+  for (int sender = 0; sender + 2 <= N; ++sender) {  // a q >= 2 term's sender is at most N - 2
     const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
     const T* __restrict rx = w.ring_x + at;
     const T* __restrict rv = w.ring_v + at;
