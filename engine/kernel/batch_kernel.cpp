@@ -119,10 +119,11 @@ KernelConfig KernelConfig::make(const Scenario& s, double D0_mps2) {
   return k;
 }
 
-void BatchState::resize(int n_followers, int n_lanes) {
+void BatchState::resize(int n_followers, int n_lanes, int min_stride) {
   followers = n_followers;
   lanes = n_lanes;
-  stride = (n_lanes + kLanePadding - 1) / kLanePadding * kLanePadding;
+  padded = (n_lanes + kLanePadding - 1) / kLanePadding * kLanePadding;
+  stride = padded < min_stride ? min_stride : padded;
   const std::size_t size = static_cast<std::size_t>(n_followers + 2) * stride;
   for (AlignedDoubles* m : {&x, &v, &a, &D, &cs, &rv, &ct}) m->assign(size, 0.0);
   u.assign(stride, 0.0);
@@ -158,7 +159,7 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
     for (const auto& row : Proposal::from_spec(Pmf(s.decel), s.sampling, s.followers).rows())
       proposal_.insert(proposal_.end(), row.begin(), row.end());
   cfg_.info = InformedConfig::make(s, seed);
-  state_.resize(s.followers, lanes);
+  state_.resize(s.followers, lanes, cfg_.info.on ? kInformedStride : 0);
   // Single precision runs the fast path's float loop on the ideal channel, the informed loop's
   // float twin (kernel/informed_steps.inc) otherwise.
   single_ = s.precision == Precision::single_precision;
@@ -178,7 +179,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   BatchState& st = state_;
   st.count = count;
   cfg_.horizon = horizon_.applies() && !g_full_horizon ? &horizon_ : nullptr;
-  const int L = st.stride, N = cfg_.followers;  // the padding lanes too: a step loop may run them
+  const int L = st.padded, N = cfg_.followers;  // the padding lanes too: a step loop may run them
   const InformedConfig& info = cfg_.info;
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
   for (int i = 0; i <= N + 1; ++i) {

@@ -67,6 +67,12 @@ inline constexpr std::int64_t kCancelCheckSteps = 1024;
 //! loop may run whole vectors; the padding lanes repeat the last sample.
 inline constexpr int kLanePadding = 16;
 
+//! The informed path's row stride for a batch of at most this many lanes (RunControl's batch): a
+//! constant of the build, so that its lane loops reach a vehicle's predecessors in a row as fixed
+//! offsets from one register (kernel/informed_steps.inc, informed_row) rather than one register
+//! per row, which spilled. Larger batches keep their own stride (and run the generic row).
+inline constexpr int kInformedStride = 256;
+
 //! Floats per vehicle and lane in BatchState::single_block: gap, speed, acceleration, D, CS.
 inline constexpr int kSingleFields = 5;
 
@@ -75,7 +81,8 @@ inline constexpr int kSingleFields = 5;
 //! after which the hit was seen (time = ct h), 0 until then.
 struct BatchState {
   int lanes = 0;
-  int stride = 0;  //!< row length: lanes rounded up to a multiple of kLanePadding
+  int padded = 0;  //!< lanes rounded up to a multiple of kLanePadding: the lanes a step loop runs
+  int stride = 0;  //!< row length: padded, or kInformedStride for the informed path (resize)
   int count = 0;   //!< samples of the current run, in lanes 0..count-1
   std::int64_t sample_steps = 0;  //!< steps the current run simulated, summed over its samples
   int followers = 0;
@@ -91,7 +98,8 @@ struct BatchState {
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
   InformedRows info;       //!< the informed path's rows (empty on the fast path)
 
-  void resize(int followers, int lanes);
+  //! min_stride: rows at least this long (the informed path's kInformedStride).
+  void resize(int followers, int lanes, int min_stride = 0);
   //! Sizes single_block (after resize).
   void resize_single();
   double* row(AlignedDoubles& m, int vehicle) { return m.data() + static_cast<std::size_t>(vehicle) * stride; }

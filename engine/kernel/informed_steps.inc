@@ -70,7 +70,8 @@ inline int whole_vectors(int stride) {
 template <class T>
 struct InformedView {
   static constexpr bool gap_form = std::is_same_v<T, float>;  //!< float: gaps, travels
-  int L = 0;                                                  //!< the stride
+  int L = 0;  //!< the stride: kInformedStride, or longer for a batch of more lanes
+  int n = 0;  //!< the lanes the loops run: BatchState::padded (whole vectors)
   T *x, *v, *a, *D, *cs, *u;
   T *gap, *dx;  //!< gap form only
   T *gain0, *gain1, *gain2, *connected;
@@ -80,6 +81,10 @@ struct InformedView {
   const double* origin;  //!< gap form only
 
   T* row(T* m, int vehicle) const { return m + static_cast<std::size_t>(vehicle) * L; }
+  //! The same with the stride given: informed_row's, a constant where it is kInformedStride.
+  T* row(T* m, int vehicle, std::size_t stride) const {
+    return m + static_cast<std::size_t>(vehicle) * stride;
+  }
 };
 
 template <class Vec>
@@ -90,6 +95,7 @@ auto* data_or_null(Vec& m) {
 InformedView<double> double_view(BatchState& s) {
   InformedRows& r = s.info;
   return {s.stride,
+          whole_vectors(s.padded),
           s.x.data(),
           s.v.data(),
           s.a.data(),
@@ -121,6 +127,7 @@ InformedView<double> double_view(BatchState& s) {
 InformedView<float> single_view(BatchState& s) {
   InformedSingleRows& f = s.info.single;
   return {s.stride,
+          whole_vectors(s.padded),
           f.x.data(),
           f.v.data(),
           f.a.data(),
@@ -199,7 +206,7 @@ inline WordRows draw_row(const KernelConfig& k, BatchState& s, std::uint32_t w1,
   const WordRows out{s.info.words0.data(), s.info.words1.data(), s.info.words2.data(),
                      s.info.words3.data()};
   philox_rows(s.info.sample_lo.data(), s.info.sample_hi.data(), w1,
-              static_cast<std::uint32_t>(vehicle), w3, k.info.key0, k.info.key1, s.stride, out);
+              static_cast<std::uint32_t>(vehicle), w3, k.info.key0, k.info.key1, s.padded, out);
   return out;
 }
 
@@ -232,7 +239,7 @@ inline NoiseRows noise_row(const KernelConfig& k, BatchState& s, std::uint32_t w
   const std::uint32_t* __restrict wa = w.angle;
   float* __restrict gap = s.info.noise_gap.data();
   float* __restrict rel = s.info.noise_rel.data();
-  const int L = whole_vectors(s.stride);
+  const int L = whole_vectors(s.padded);
 #pragma omp simd
   for (int j = 0; j < L; ++j) box_muller(wr[j], wa[j], gap[j], rel[j]);
   return {gap, rel};
@@ -263,22 +270,23 @@ struct TermSource {
   T origin_gap;  //!< gap form: origin of the sender - origin of the receiver (see x_to)
 };
 
+//! L: the rows' stride (w.L, or the same as a constant: informed_row).
 template <class T, Feed F>
-TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w, const StepView& view,
-                          int i, int q) {
-  const int L = w.L, N = k.followers;
+PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w,
+                                         const StepView& view, int i, int q, std::size_t L) {
+  const int N = k.followers;
   const int sender = i - q;
   TermSource<T> t{};
   if constexpr (F == Feed::direct) {
-    t.x = w.row(w.x, sender);
-    t.v = w.row(w.v, sender);
-    t.a = w.row(w.a, sender);
+    t.x = w.row(w.x, sender, L);
+    t.v = w.row(w.v, sender, L);
+    t.a = w.row(w.a, sender, L);
   } else if constexpr (F == Feed::delayed) {
     const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
     // Terms q >= 2 read the message advanced by its age (advance_messages), or as received.
     const bool advanced = q >= 2 && w.advanced_x;
-    t.x = advanced ? w.row(w.advanced_x, sender) : w.ring_x + at;
-    t.v = advanced ? w.row(w.advanced_v, sender) : w.ring_v + at;
+    t.x = advanced ? w.row(w.advanced_x, sender, L) : w.ring_x + at;
+    t.v = advanced ? w.row(w.advanced_v, sender, L) : w.ring_v + at;
     // A stale message (degrade) leaves q = 1 its radar part only: ka times a zero acceleration,
     // the masked term's own arithmetic (and the step loop drops the terms q >= 2).
     t.a = view.fresh ? w.ring_a + at : w.zeros;
@@ -289,7 +297,7 @@ TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w, const
     t.a = w.held_a + at;
     t.sent = w.held_sent + at;
   }
-  t.connected = w.connected ? w.row(w.connected, sender) : nullptr;
+  t.connected = w.connected ? w.row(w.connected, sender, L) : nullptr;
   t.dq = static_cast<T>(k.spacing_m[q]);
   t.qhw = static_cast<T>(k.headway_s[q]);
   if constexpr (InformedView<T>::gap_form)
@@ -412,8 +420,15 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
                                     ok, ok);
 }
 
-//! Moves follower i one step. M = 1..3: M terms in one lane loop; M = -1: any number, summed into
-//! w.u first (the same sum in the same order).
+//! Moves follower i one step. Two kinds of row:
+//!  - M = 1..3, the fixed rows: M terms in one lane loop, the stride the constant kInformedStride
+//!    (so that every row of the vehicle and its predecessors is an immediate offset from one base
+//!    register per array: with a stride in a register, the 17 row pointers of M = 3 spilled) and
+//!    no followers_stop_at_rest (its selects on a flag the same in every lane cost 7 mask
+//!    operations of the loop's 92 instructions);
+//!  - M = -1, the generic row: any number of terms, summed into w.u first (the same sum in the
+//!    same order), any stride, followers_stop_at_rest or not.
+//! informed_row_of picks: the fixed row where it applies, the generic one otherwise.
 //! Returns the number of lanes where the pair (i + 1, i) hit. Hits are rare, so CS, RV and CT are
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
@@ -422,52 +437,54 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! and read g_{i+1} before), and the pair (i + 1, i) hits when it reaches 0.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
 T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, const StepView& view,
-               int i) {
+               int i, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
-  const int L = whole_vectors(w.L);
+  constexpr bool fixed = M > 0;
+  // The stride: a constant in the fixed rows (informed_row_of checks that it is the batch's).
+  const std::size_t S = fixed ? static_cast<std::size_t>(kInformedStride) : w.L;
+  const int L = whole_vectors(w.n);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
   constexpr bool draws = Noise && R != RadarRead::held;
   const NoiseRows noise = draws ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
   const RadarRows<T> kept = R == RadarRead::live
                                 ? RadarRows<T>{nullptr, nullptr}
-                                : RadarRows<T>{w.row(w.radar_gap, i), w.row(w.radar_rel, i)};
+                                : RadarRows<T>{w.row(w.radar_gap, i, S), w.row(w.radar_rel, i, S)};
   const LaneConstants<T> c = LaneConstants<T>::make(k, view, noise);
   const T h = static_cast<T>(k.step.h), half_h2 = static_cast<T>(k.step.half_h2);
-  const bool stop = k.options.followers_stop_at_rest;
-  T* __restrict xi = w.row(w.x, i);
-  T* __restrict vi = w.row(w.v, i);
-  T* __restrict ai = w.row(w.a, i);
-  const T* __restrict Di = w.row(w.D, i);
-  const T* __restrict g0 = w.row(w.gain0, i);
-  const T* __restrict g1 = I == Integrator::exact ? w.row(w.gain1, i) : g0;
-  const T* __restrict g2 = I == Integrator::exact ? w.row(w.gain2, i) : g0;
-  const T* __restrict csi = w.row(w.cs, i);
-  const T* __restrict csb = w.row(w.cs, i + 1);
-  const T* __restrict xb = w.row(w.x, i + 1);
-  const T* __restrict xr = w.row(w.x, i - 1);  // the radar's target, at step k
-  const T* __restrict vr = w.row(w.v, i - 1);
-  const T* __restrict conn_i = Mixed ? w.row(w.connected, i) : nullptr;
+  T* __restrict xi = w.row(w.x, i, S);
+  T* __restrict vi = w.row(w.v, i, S);
+  T* __restrict ai = w.row(w.a, i, S);
+  const T* __restrict Di = w.row(w.D, i, S);
+  const T* __restrict g0 = w.row(w.gain0, i, S);
+  const T* __restrict g1 = I == Integrator::exact ? w.row(w.gain1, i, S) : g0;
+  const T* __restrict g2 = I == Integrator::exact ? w.row(w.gain2, i, S) : g0;
+  const T* __restrict csi = w.row(w.cs, i, S);
+  const T* __restrict csb = w.row(w.cs, i + 1, S);
+  const T* __restrict xb = w.row(w.x, i + 1, S);
+  const T* __restrict xr = w.row(w.x, i - 1, S);  // the radar's target, at step k
+  const T* __restrict vr = w.row(w.v, i - 1, S);
+  const T* __restrict conn_i = Mixed ? w.row(w.connected, i, S) : nullptr;
   // The gap form: the follower's gap (the radar's, read here, closed by row i - 1 later), the
   // gap behind and the displacements.
-  const T* __restrict gi = G ? w.row(w.gap, i) : nullptr;
-  T* __restrict gb = G ? w.row(w.gap, i + 1) : nullptr;
-  T* __restrict dxi = G ? w.row(w.dx, i) : nullptr;
-  const T* __restrict dxb = G ? w.row(w.dx, i + 1) : nullptr;
+  const T* __restrict gi = G ? w.row(w.gap, i, S) : nullptr;
+  T* __restrict gb = G ? w.row(w.gap, i + 1, S) : nullptr;
+  T* __restrict dxi = G ? w.row(w.dx, i, S) : nullptr;
+  const T* __restrict dxb = G ? w.row(w.dx, i + 1, S) : nullptr;
   T* __restrict u = w.u;
 
   // Three sources as separate values (not an array), so that their pointers stay in registers.
-  const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1);
-  const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2) : t1;
-  const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3) : t1;
+  const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S);
+  const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S) : t1;
+  const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S) : t1;
   if constexpr (M < 0) {
-    const int m = k.r < i ? k.r : i;
+    const int m = terms;
 #pragma omp simd
     for (int j = 0; j < L; ++j)
       u[j] =
           T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, xi[j], vi[j]);
     for (int q = 2; q <= m; ++q) {
-      const TermSource<T> t = term_source<T, F>(k, w, view, i, q);
+      const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S);
 #pragma omp simd
       for (int j = 0; j < L; ++j) u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
     }
@@ -491,8 +508,10 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
     const T x_moved = G ? T{} : x;
     T xn, vn, an;
     lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
-    // followers_stop_at_rest: the fast path's selects, switched by a flag the same in every lane.
-    lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
+    // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a flag
+    // the same in every lane.
+    if constexpr (!fixed)
+      lane::stop_follower(k.options.followers_stop_at_rest, x_moved, v, ub, xn, vn, an);
     lane::freeze(frozen, x_moved, xn, vn, an);
     vi[j] = vn;
     ai[j] = an;
@@ -516,7 +535,7 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
 template <class T, Integrator I, bool LeaderLag>
 T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   constexpr bool G = InformedView<T>::gap_form;
-  const int L = whole_vectors(w.L);
+  const int L = whole_vectors(w.n);
   const StepConstants& sc = k.step;
   const T h = static_cast<T>(sc.h), half_h2 = static_cast<T>(sc.half_h2);
   const T g0 = static_cast<T>(I == Integrator::paper ? sc.rk4_gain : sc.decay);
@@ -557,7 +576,7 @@ T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
 //! and CT were 0 until then, so adding is setting.
 __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<double>&,
                                            double step1) {
-  const int L = whole_vectors(s.stride), N = s.followers;
+  const int L = whole_vectors(s.padded), N = s.followers;
   for (int l = 1; l <= N; ++l) {
     double* __restrict cs = s.row(s.cs, l);
     double* __restrict rv = s.row(s.rv, l);
@@ -577,7 +596,7 @@ __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<dou
 //! path's single loop). Rare, so scalar.
 __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<float>& w,
                                            double step1) {
-  const int L = s.stride, N = s.followers;
+  const int L = s.padded, N = s.followers;
   for (int l = 1; l <= N; ++l) {
     float* cs_f = w.row(w.cs, l);
     const float* gap = w.row(w.gap, l);
@@ -599,7 +618,7 @@ __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<flo
 //! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
 template <class T>
 void broadcast(const KernelConfig& k, const InformedView<T>& w, std::int64_t slot) {
-  const int L = whole_vectors(w.L), N = k.followers;
+  const int L = w.L, n = whole_vectors(w.n), N = k.followers;
   for (int j = 0; j < N; ++j) {
     const std::size_t at = (static_cast<std::size_t>(slot) * (N + 1) + j) * L;
     const T* __restrict x = w.row(w.x, j);
@@ -609,7 +628,7 @@ void broadcast(const KernelConfig& k, const InformedView<T>& w, std::int64_t slo
     T* __restrict rv = w.ring_v + at;
     T* __restrict ra = w.ring_a + at;
 #pragma omp simd
-    for (int l = 0; l < L; ++l) {
+    for (int l = 0; l < n; ++l) {
       rx[l] = x[l];
       rv[l] = v[l];
       ra[l] = a[l];
@@ -624,7 +643,7 @@ void broadcast(const KernelConfig& k, const InformedView<T>& w, std::int64_t slo
 //! so the same bits. Without compensation the terms read the ring as received.
 template <class T>
 void advance_messages(const KernelConfig& k, const InformedView<T>& w, const StepView& view) {
-  const int L = w.L, n = whole_vectors(w.L), N = k.followers;
+  const int L = w.L, n = whole_vectors(w.n), N = k.followers;
   const T age_scale = static_cast<T>(k.info.stages.compensation.age_scale());
   const T age_s = static_cast<T>(view.age_s);
   for (int sender = 0; sender + 2 <= N; ++sender) {  // a q >= 2 term's sender is at most N - 2
@@ -674,7 +693,7 @@ template <class T, LossModel LM, bool First>
 void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, std::int64_t m) {
   const InformedConfig& c = k.info;
   const LaneLoss<T> p = LaneLoss<T>::make(c.loss());
-  const int L = w.L, N = k.followers;
+  const int L = w.L, n = whole_vectors(w.n), N = k.followers;
   const bool from_ring = c.ring_slots > 0;
   const std::int64_t slot = from_ring ? floor_mod(m, c.ring_slots) : 0;
   const T sent_step = static_cast<T>(m * c.beacon_steps());
@@ -703,7 +722,7 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
       T* __restrict bad_row = w.chain_bad + at;
       if (m < 0) {  // sent before t = 0: never lost
 #pragma omp simd
-        for (int j = 0; j < L; ++j) {
+        for (int j = 0; j < n; ++j) {
           hx[j] = mx[j];
           hv[j] = mv[j];
           ha[j] = ma[j];
@@ -716,7 +735,7 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
                           w3 = rng_counter_word3(Stream::loss, index);
       const WordRows u = draw_row(k, s, w1, i, w3);
 #pragma omp simd
-      for (int j = 0; j < L; ++j) {
+      for (int j = 0; j < n; ++j) {
         const T u_chain = lane_uniform<T>(u.w0[j], u.w1[j]);
         bool lost;
         if constexpr (LM == LossModel::bernoulli) {
@@ -737,19 +756,22 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
   }
 }
 
-//! Moves follower i one step with its number of terms as a template argument (informed_row).
+//! Moves follower i one step: the fixed row of its number of terms where it has at most 3, the
+//! stride is kInformedStride and followers do not stop at rest, else the generic row (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 T informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                   const StepView& view, int i, int terms) {
+  if (w.L != kInformedStride || k.options.followers_stop_at_rest)
+    return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   switch (terms) {
     case 1:
-      return informed_row<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, i);
+      return informed_row<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, i, terms);
     case 2:
-      return informed_row<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, i);
+      return informed_row<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, i, terms);
     case 3:
-      return informed_row<T, F, Noise, Mixed, I, R, 3>(k, s, w, view, i);
+      return informed_row<T, F, Noise, Mixed, I, R, 3>(k, s, w, view, i, terms);
     default:
-      return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i);
+      return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   }
 }
 
@@ -840,7 +862,7 @@ void run_informed(const KernelConfig& k, BatchState& s, const InformedView<T>& w
 template <DrawFloor W>
 double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
-  const int L = whole_vectors(s.stride), N = k.followers;
+  const int L = whole_vectors(s.padded), N = k.followers;
   double sum = 0;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     const auto index = static_cast<std::uint64_t>(step);

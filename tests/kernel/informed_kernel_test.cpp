@@ -255,6 +255,47 @@ TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][
   }
 }
 
+TEST_CASE("a batch wider than kInformedStride runs the generic row and matches the reference",
+          "[kernel][informed]") {
+  // Rows longer than kInformedStride take the generic row (informed_row, M = -1: a stride in a
+  // register) for every number of terms; the fixed rows run every batch of at most that many
+  // lanes. Both against the reference in each mode at r = 2 and 3, and the float twin's lanes
+  // the same bits in both batches.
+  const int wide = kInformedStride + 2 * kLanePadding, narrow = 64;
+  int checked = 0;
+  for (const Mode& m : informed_modes()) {
+    if (m.scenario.r != 2 && m.scenario.r != 3) continue;
+    if (checked++ % 3) continue;  // every third such mode: each feature at least once
+    INFO(m.name);
+    const Pmf pmf(m.scenario.decel);
+    BatchKernel kernel(m.scenario, 8.25, 7, wide);
+    REQUIRE(kernel.run(0, wide));
+    for (int j = 0; j < wide; ++j) {
+      INFO("sample " << j);
+      const SampleOutcome ref =
+          reference_sample(m.scenario, pmf, 8.25, 7, static_cast<std::uint64_t>(j));
+      const SampleOutcome got = kernel.outcome(j);
+      REQUIRE(got.collided == ref.collided);
+      REQUIRE(got.collision_step == ref.collision_step);
+      for (std::size_t l = 0; l < ref.rv_mps.size(); ++l)
+        REQUIRE(std::abs(got.rv_mps[l] - ref.rv_mps[l]) <= 1e-9);
+    }
+    Scenario single = m.scenario;
+    single.precision = Precision::single_precision;
+    BatchKernel wide_single(single, 8.25, 7, wide), narrow_single(single, 8.25, 7, narrow);
+    REQUIRE(wide_single.run(0, wide));
+    REQUIRE(narrow_single.run(0, narrow));
+    for (int j = 0; j < narrow; ++j) {
+      INFO("single, sample " << j);
+      const SampleOutcome a = wide_single.outcome(j), b = narrow_single.outcome(j);
+      REQUIRE(a.collided == b.collided);
+      REQUIRE(a.rv_mps == b.rv_mps);  // bit for bit
+      REQUIRE(a.collision_step == b.collision_step);
+    }
+  }
+  CHECK(checked > 20);
+}
+
 TEST_CASE("every ISA's informed kernel gives the same bits, in double and in single",
           "[kernel][informed][isa][single]") {
   const auto isas = available_kernel_isas();

@@ -81,7 +81,9 @@ TEST_CASE(
   e.scenario.sensors.gap_noise_m = 0.2;
   e.scenario.vehicles.connected = Connectivity::penetration;
   e.scenario.vehicles.penetration = 0.7;
-  const std::vector<Tally> expected = same_for_any_split(e, {1, 2, 3}, {1, 8, 100}, {64, 333});
+  // 300 lanes: rows longer than kInformedStride, the generic row (kernel/informed_steps.inc).
+  const std::vector<Tally> expected =
+      same_for_any_split(e, {1, 2, 3}, {1, 8, 100, 300}, {64, 333});
   std::vector<Tally> parts = simulate_range(e, 0, 77);
   const std::vector<Tally> rest = simulate_range(e, 77, e.samples - 77);
   for (std::size_t p = 0; p < parts.size(); ++p) parts[p].merge(rest[p]);
@@ -187,5 +189,6 @@ TEST_CASE("informed tallies are bit-identical for any thread count, batch size a
   e.scenario.vehicles.connected = platoon::Connectivity::penetration;
   e.scenario.vehicles.penetration = 0.8;
   e.samples = 150;
-  same_for_any_split(e, {1, 2}, {1, 7, 64}, {50, 1000});
+  // 300 lanes: rows longer than kInformedStride, the generic row (kernel/informed_steps.inc).
+  same_for_any_split(e, {1, 2}, {1, 7, 64, 300}, {50, 1000});
 }
