@@ -436,7 +436,7 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! The gap form also closes the gap behind: g_{i+1} += dx_i - dx_{i+1} (row i + 1 stored dx_{i+1}
 //! and read g_{i+1} before), and the pair (i + 1, i) hits when it reaches 0.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
-T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, const StepView& view,
+int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, const StepView& view,
                int i, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
@@ -490,7 +490,7 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
     }
   }
 
-  T hits = 0;
+  int hits = 0;  // an int: its reduction is a tree of vector adds (a T sum's is lane by lane)
 #pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
     const T x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
@@ -520,10 +520,10 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
       dxi[j] = xn;
       const T gap_behind = gb[j] + (xn - dxb[j]);
       gb[j] = gap_behind;
-      hits += lane::hits(cs_behind, T{}, gap_behind) ? T{1} : T{};
+      hits += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
     } else {
       xi[j] = xn;
-      hits += lane::hits(cs_behind, xb[j], xn) ? 1.0 : 0.0;
+      hits += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
     }
   }
   return hits;
@@ -533,7 +533,7 @@ T informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, c
 //! Returns the number of lanes where the pair (1, 0) hit (the gap form: closing g_1 as
 //! informed_row closes the gap behind).
 template <class T, Integrator I, bool LeaderLag>
-T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
+int informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   constexpr bool G = InformedView<T>::gap_form;
   const int L = whole_vectors(w.n);
   const StepConstants& sc = k.step;
@@ -548,7 +548,7 @@ T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   const T* __restrict xb = w.row(w.x, 1);
   T* __restrict gb = G ? w.row(w.gap, 1) : nullptr;
   const T* __restrict dxb = G ? w.row(w.dx, 1) : nullptr;
-  T hits = 0;
+  int hits = 0;  // an int: its reduction is a tree of vector adds (a T sum's is lane by lane)
 #pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
     const T x = xi[j], v = vi[j], cs_behind = csb[j];
@@ -562,10 +562,10 @@ T informed_leader(const KernelConfig& k, const InformedView<T>& w) {
       xi[j] = x + xn;
       const T gap_behind = gb[j] + (xn - dxb[j]);
       gb[j] = gap_behind;
-      hits += lane::hits(cs_behind, T{}, gap_behind) ? T{1} : T{};
+      hits += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
     } else {
       xi[j] = xn;
-      hits += lane::hits(cs_behind, xb[j], xn) ? 1.0 : 0.0;
+      hits += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
     }
   }
   return hits;
@@ -759,7 +759,7 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
 //! Moves follower i one step: the fixed row of its number of terms where it has at most 3, the
 //! stride is kInformedStride and followers do not stop at rest, else the generic row (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-T informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                   const StepView& view, int i, int terms) {
   if (w.L != kInformedStride || k.options.followers_stop_at_rest)
     return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
@@ -779,10 +779,10 @@ T informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w
 //! state in place. A stale delayed message (degrade) leaves every row one term, the same for the
 //! whole step.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-T informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+int informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                      const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
-  T hits = 0;
+  int hits = 0;
   for (int i = k.followers; i >= 1; --i)
     hits +=
         informed_row_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, max_terms < i ? max_terms : i);
@@ -829,7 +829,7 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
           arrivals<T, LossModel::gilbert_elliott, false>(k, s, w, m);
       }
     }
-    T hits;
+    int hits;
     if constexpr (!Sampled)
       hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
     else if (RadarStage::measures_at(c.stages.radar, step))
