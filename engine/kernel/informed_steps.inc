@@ -277,12 +277,15 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
   const int N = k.followers;
   const int sender = i - q;
   TermSource<T> t{};
+  // Every row as the receiver's less q rows: in the fixed rows, one base per array and constant
+  // offsets (GCC keeps a register per distinct base).
+  const std::ptrdiff_t back = static_cast<std::ptrdiff_t>(q) * static_cast<std::ptrdiff_t>(L);
   if constexpr (F == Feed::direct) {
-    t.x = w.row(w.x, sender, L);
-    t.v = w.row(w.v, sender, L);
-    t.a = w.row(w.a, sender, L);
+    t.x = w.row(w.x, i, L) - back;
+    t.v = w.row(w.v, i, L) - back;
+    t.a = w.row(w.a, i, L) - back;
   } else if constexpr (F == Feed::delayed) {
-    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
+    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + i) * L - back;
     // Terms q >= 2 read the message advanced by its age (advance_messages), or as received.
     const bool advanced = q >= 2 && w.advanced_x;
     t.x = advanced ? w.row(w.advanced_x, sender, L) : w.ring_x + at;
@@ -297,7 +300,7 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
     t.a = w.held_a + at;
     t.sent = w.held_sent + at;
   }
-  t.connected = w.connected ? w.row(w.connected, sender, L) : nullptr;
+  t.connected = w.connected ? w.row(w.connected, i, L) - back : nullptr;
   t.dq = static_cast<T>(k.spacing_m[q]);
   t.qhw = static_cast<T>(k.headway_s[q]);
   if constexpr (InformedView<T>::gap_form)
@@ -459,18 +462,20 @@ int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
   const T* __restrict g0 = w.row(w.gain0, i, S);
   const T* __restrict g1 = I == Integrator::exact ? w.row(w.gain1, i, S) : g0;
   const T* __restrict g2 = I == Integrator::exact ? w.row(w.gain2, i, S) : g0;
+  // The rows of the vehicles ahead and behind as offsets from the vehicle's own.
+  const auto S_ = static_cast<std::ptrdiff_t>(S);
   const T* __restrict csi = w.row(w.cs, i, S);
-  const T* __restrict csb = w.row(w.cs, i + 1, S);
-  const T* __restrict xb = w.row(w.x, i + 1, S);
-  const T* __restrict xr = w.row(w.x, i - 1, S);  // the radar's target, at step k
-  const T* __restrict vr = w.row(w.v, i - 1, S);
+  const T* __restrict csb = csi + S_;
+  const T* __restrict xb = xi + S_;
+  const T* __restrict xr = xi - S_;  // the radar's target, at step k
+  const T* __restrict vr = vi - S_;
   const T* __restrict conn_i = Mixed ? w.row(w.connected, i, S) : nullptr;
   // The gap form: the follower's gap (the radar's, read here, closed by row i - 1 later), the
   // gap behind and the displacements.
-  const T* __restrict gi = G ? w.row(w.gap, i, S) : nullptr;
-  T* __restrict gb = G ? w.row(w.gap, i + 1, S) : nullptr;
+  T* __restrict gi = G ? w.row(w.gap, i, S) : nullptr;
+  T* __restrict gb = G ? gi + S_ : nullptr;
   T* __restrict dxi = G ? w.row(w.dx, i, S) : nullptr;
-  const T* __restrict dxb = G ? w.row(w.dx, i + 1, S) : nullptr;
+  const T* __restrict dxb = G ? dxi + S_ : nullptr;
   T* __restrict u = w.u;
 
   // Three sources as separate values (not an array), so that their pointers stay in registers.
