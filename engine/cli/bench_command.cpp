@@ -215,6 +215,13 @@ const InformedMode kInformedModes[] = {
        s.vehicles.tau_min_s = 0.2;
        s.vehicles.tau_max_s = 0.5;
      }},
+    {"tau uniform, stop at rest",  // the generic row (kernel/informed_steps.inc)
+     [](Scenario& s) {
+       s.vehicles.lag = LagModel::uniform;
+       s.vehicles.tau_min_s = 0.2;
+       s.vehicles.tau_max_s = 0.5;
+       s.options.followers_stop_at_rest = true;
+     }},
     {"penetration 0.7",
      [](Scenario& s) {
        s.vehicles.connected = Connectivity::penetration;

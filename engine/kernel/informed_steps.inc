@@ -495,6 +495,9 @@ int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
     }
   }
 
+  // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
+  // from vectorising it.
+  const bool stop = !fixed && k.options.followers_stop_at_rest;
   int hits = 0;  // an int: its reduction is a tree of vector adds (a T sum's is lane by lane)
 #pragma omp simd reduction(+ : hits)
   for (int j = 0; j < L; ++j) {
@@ -515,8 +518,7 @@ int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
     lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
     // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a flag
     // the same in every lane.
-    if constexpr (!fixed)
-      lane::stop_follower(k.options.followers_stop_at_rest, x_moved, v, ub, xn, vn, an);
+    if constexpr (!fixed) lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
     lane::freeze(frozen, x_moved, xn, vn, an);
     vi[j] = vn;
     ai[j] = an;
