@@ -439,8 +439,8 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! The gap form also closes the gap behind: g_{i+1} += dx_i - dx_{i+1} (row i + 1 stored dx_{i+1}
 //! and read g_{i+1} before), and the pair (i + 1, i) hits when it reaches 0.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
-int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w, const StepView& view,
-               int i, int terms) {
+int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                 const StepView& view, int i, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
@@ -764,10 +764,11 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
 }
 
 //! Moves follower i one step: the fixed row of its number of terms where it has at most 3, the
-//! stride is kInformedStride and followers do not stop at rest, else the generic row (informed_row).
+//! stride is kInformedStride and followers do not stop at rest, else the generic row
+//! (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                  const StepView& view, int i, int terms) {
+                    const StepView& view, int i, int terms) {
   if (w.L != kInformedStride || k.options.followers_stop_at_rest)
     return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   switch (terms) {
@@ -787,7 +788,7 @@ int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>&
 //! whole step.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 int informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                     const StepView& view) {
+                       const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
   int hits = 0;
   for (int i = k.followers; i >= 1; --i)

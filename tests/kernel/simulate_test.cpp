@@ -82,8 +82,7 @@ TEST_CASE(
   e.scenario.vehicles.connected = Connectivity::penetration;
   e.scenario.vehicles.penetration = 0.7;
   // 300 lanes: rows longer than kInformedStride, the generic row (kernel/informed_steps.inc).
-  const std::vector<Tally> expected =
-      same_for_any_split(e, {1, 2, 3}, {1, 8, 100, 300}, {64, 333});
+  const std::vector<Tally> expected = same_for_any_split(e, {1, 2, 3}, {1, 8, 100, 300}, {64, 333});
   std::vector<Tally> parts = simulate_range(e, 0, 77);
   const std::vector<Tally> rest = simulate_range(e, 77, e.samples - 77);
   for (std::size_t p = 0; p < parts.size(); ++p) parts[p].merge(rest[p]);
