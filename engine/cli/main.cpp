@@ -88,8 +88,11 @@ int main(int argc, char** argv) {
   try {
     return action();
   } catch (const ValidationError& e) {
-    // Under mpirun every rank reads the same input and finds the same error: rank 0 says it.
-    if (!is_secondary_mpi_rank()) spdlog::get(cli::kLoggerName)->error("{}", e.what());
+    // Under mpirun every rank reads the same input and finds the same error: rank 0 says it and
+    // gives the launcher the status. The others end quietly with 0: one that ended with 2 first
+    // made mpirun stop rank 0 before it had said why (seen under load: the error printed 0 times).
+    if (is_secondary_mpi_rank()) return 0;
+    spdlog::get(cli::kLoggerName)->error("{}", e.what());
     return 2;
   } catch (const Cancelled&) {
     spdlog::get(cli::kLoggerName)->warn("interrupted: stopped cleanly");
