@@ -159,7 +159,7 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
     for (const auto& row : Proposal::from_spec(Pmf(s.decel), s.sampling, s.followers).rows())
       proposal_.insert(proposal_.end(), row.begin(), row.end());
   cfg_.info = InformedConfig::make(s, seed);
-  state_.resize(s.followers, lanes, cfg_.info.on ? kInformedStride : 0);
+  state_.resize(s.followers, lanes);
   // Single precision runs the fast path's float loop on the ideal channel, the informed loop's
   // float twin (kernel/informed_steps.inc) otherwise.
   single_ = s.precision == Precision::single_precision;
@@ -167,8 +167,11 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
     state_.resize_single();
   else if (!single_)
     horizon_ = HorizonBound::make(s);
-  // Rows as long as BatchState's.
-  state_.info.resize(cfg_.info, s.followers, cfg_.r, state_.stride, single_ && cfg_.info.on);
+  if (cfg_.info.on) {  // one tile's lanes, in rows exactly one tile long
+    const int tile = informed_tile_lanes(single_, s.options.followers_stop_at_rest);
+    tile_.resize(s.followers, std::min(lanes, tile), tile);
+    tile_.info.resize(cfg_.info, s.followers, cfg_.r, tile_.stride, single_);
+  }
   if (cfg_.info.on && horizon_.applies())
     throw std::logic_error("BatchKernel: the horizon bound holds only on the fast path");
 }
@@ -176,9 +179,28 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
 bool BatchKernel::run(std::uint64_t first, int count) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
-  BatchState& st = state_;
-  st.count = count;
   cfg_.horizon = horizon_.applies() && !g_full_horizon ? &horizon_ : nullptr;
+  std::fill(weight_.begin(), weight_.end(), 1.0);
+  if (!cfg_.info.on) return run_lanes(state_, first, count, 0);
+  // The informed path: tile after tile, each tile's outcome rows into the batch's.
+  state_.count = count;
+  state_.cancelled = false;
+  for (int lane0 = 0; lane0 < count; lane0 += tile_.lanes) {
+    const int n = std::min(tile_.lanes, count - lane0);
+    if (!run_lanes(tile_, first + static_cast<std::uint64_t>(lane0), n, lane0)) {
+      state_.cancelled = true;
+      return false;
+    }
+    for (int i = 0; i <= cfg_.followers + 1; ++i)
+      for (AlignedDoubles BatchState::*m : {&BatchState::cs, &BatchState::rv, &BatchState::ct})
+        std::copy_n(tile_.row(tile_.*m, i), n, state_.row(state_.*m, i) + lane0);
+  }
+  state_.sample_steps = cfg_.steps * count;
+  return true;
+}
+
+bool BatchKernel::run_lanes(BatchState& st, std::uint64_t first, int count, int lane0) {
+  st.count = count;
   const int L = st.padded, N = cfg_.followers;  // the padding lanes too: a step loop may run them
   const InformedConfig& info = cfg_.info;
   const double a0 = cfg_.options.leader_lag ? 0.0 : (v0_mps_ > 0 ? -cfg_.D0_mps2 : 0.0);
@@ -198,8 +220,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   // Every follower's parameters from the one draw (model/vehicle_draw.h): D_i always, tau_i and
   // connectivity for the informed path. Lanes past count repeat the last sample.
   // Under importance sampling each lane's weight is the product of its followers' likelihood
-  // ratios, in follower order 1..N.
-  std::fill(weight_.begin(), weight_.end(), 1.0);
+  // ratios, in follower order 1..N (run set them to 1).
   for (int i = 1; i <= N; ++i) {
     double* D = st.row(st.D, i);
     for (int j = 0; j < L; ++j) {
@@ -207,12 +228,12 @@ bool BatchKernel::run(std::uint64_t first, int count) {
       if (!info.on) {
         const FollowerParams p = draw_.draw(sample, i);
         D[j] = p.max_decel_mps2;
-        if (j < count) weight_[static_cast<std::size_t>(j)] *= p.weight;
+        if (j < count) weight_[static_cast<std::size_t>(lane0 + j)] *= p.weight;
         continue;
       }
       const FollowerParams p = draw_.draw(sample, i);
       D[j] = p.max_decel_mps2;
-      if (j < count) weight_[static_cast<std::size_t>(j)] *= p.weight;
+      if (j < count) weight_[static_cast<std::size_t>(lane0 + j)] *= p.weight;
       const StepConstants c =
           p.tau_s == cfg_.tau_s ? cfg_.step : StepConstants::make(cfg_.step.h, p.tau_s);
       const bool exact = cfg_.options.integrator == Integrator::exact;
@@ -222,7 +243,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
       if (info.mixed()) st.row(st.info.connected, i)[j] = p.connected ? 1.0 : 0.0;
     }
   }
-  if (info.on) init_informed(first, count);
+  if (info.on) init_informed(st, first, count);
   std::fill(st.cs.begin(), st.cs.end(), 0.0);
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);
@@ -241,12 +262,16 @@ double BatchKernel::draw_floor(std::uint64_t first, int count, DrawFloor which) 
   if (count < 1 || count > state_.lanes)
     throw std::invalid_argument("BatchKernel::draw_floor: bad count");
   if (!cfg_.info.on) throw std::logic_error("BatchKernel::draw_floor: not the informed path");
-  init_informed(first, count);  // the lanes' sample words
-  return best_isa().draws(cfg_, state_, which);
+  double sum = 0;
+  for (int lane0 = 0; lane0 < count; lane0 += tile_.lanes) {  // run's tiles
+    init_informed(tile_, first + static_cast<std::uint64_t>(lane0),
+                  std::min(tile_.lanes, count - lane0));  // the lanes' sample words
+    sum += best_isa().draws(cfg_, tile_, which);
+  }
+  return sum;
 }
 
-void BatchKernel::init_informed(std::uint64_t first, int count) {
-  BatchState& st = state_;
+void BatchKernel::init_informed(BatchState& st, std::uint64_t first, int count) {
   InformedRows& rows = st.info;
   const InformedConfig& info = cfg_.info;
   const int L = st.stride, N = cfg_.followers;

@@ -67,11 +67,25 @@ inline constexpr std::int64_t kCancelCheckSteps = 1024;
 //! loop may run whole vectors; the padding lanes repeat the last sample.
 inline constexpr int kLanePadding = 16;
 
-//! The informed path's row stride for a batch of at most this many lanes (RunControl's batch): a
-//! constant of the build, so that its lane loops reach a vehicle's predecessors in a row as fixed
-//! offsets from one register (kernel/informed_steps.inc, informed_row) rather than one register
-//! per row, which spilled. Larger batches keep their own stride (and run the generic row).
-inline constexpr int kInformedStride = 256;
+//! The informed path runs a batch as tiles of this many lanes (double; precision single: float
+//! lanes), one tile after another through every step (BatchKernel::run). A tile's rows are
+//! exactly this long: a constant of the build, so that its lane loops reach a vehicle's
+//! predecessors in a row as fixed offsets from one register (kernel/informed_steps.inc,
+//! informed_row) rather than one register per row, which spilled; and short, so that a step's
+//! rows stay close to the core (with 256-lane rows each step streamed them from L2). Measured
+//! best (docs/BENCHMARKS.md, 2026-12-24): 64 double lanes, 128 float lanes.
+inline constexpr int kInformedTileLanes = 64;
+inline constexpr int kInformedSingleTileLanes = 128;
+//! The tile where every row is the generic one (followers_stop_at_rest), which keeps its stride
+//! in a register anyway: it ran faster in 256-lane tiles (1.07x in double at r = 1, 1.08-1.18x in
+//! single) and no slower elsewhere.
+inline constexpr int kInformedGenericTileLanes = 256;
+//! The informed path's tile in double or in single precision, with followers_stop_at_rest or not.
+inline constexpr int informed_tile_lanes(bool single, bool stop_at_rest = false) {
+  return stop_at_rest ? kInformedGenericTileLanes
+         : single     ? kInformedSingleTileLanes
+                      : kInformedTileLanes;
+}
 
 //! Floats per vehicle and lane in BatchState::single_block: gap, speed, acceleration, D, CS.
 inline constexpr int kSingleFields = 5;
@@ -82,7 +96,7 @@ inline constexpr int kSingleFields = 5;
 struct BatchState {
   int lanes = 0;
   int padded = 0;  //!< lanes rounded up to a multiple of kLanePadding: the lanes a step loop runs
-  int stride = 0;  //!< row length: padded, or kInformedStride for the informed path (resize)
+  int stride = 0;  //!< row length: padded, or the informed path's tile (resize)
   int count = 0;   //!< samples of the current run, in lanes 0..count-1
   std::int64_t sample_steps = 0;  //!< steps the current run simulated, summed over its samples
   int followers = 0;
@@ -98,7 +112,7 @@ struct BatchState {
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
   InformedRows info;       //!< the informed path's rows (empty on the fast path)
 
-  //! min_stride: rows at least this long (the informed path's kInformedStride).
+  //! min_stride: rows at least this long (the informed path's tile, informed_tile_lanes).
   void resize(int followers, int lanes, int min_stride = 0);
   //! Sizes single_block (after resize).
   void resize_single();
@@ -157,7 +171,10 @@ class BatchKernel {
   double draw_floor(std::uint64_t first, int count, DrawFloor which);
 
  private:
-  void init_informed(std::uint64_t first, int count);
+  //! Simulates samples first .. first + count - 1 in the lanes of st (state_, or on the informed
+  //! path tile_), their weights into weight_ from lane lane0.
+  bool run_lanes(BatchState& st, std::uint64_t first, int count, int lane0);
+  void init_informed(BatchState& st, std::uint64_t first, int count);
 
   KernelConfig cfg_;
   HorizonBound horizon_;
@@ -170,7 +187,11 @@ class BatchKernel {
   std::int64_t pilot_samples_ = 0;
   std::uint64_t seed_;
   double v0_mps_, gap0_m_;
+  //! The outcome rows (cs, rv, ct) of the whole batch; on the fast path also the lanes it steps.
   BatchState state_;
+  //! The informed path: the lanes of one tile (informed_tile_lanes), whose outcomes run copies
+  //! into state_.
+  BatchState tile_;
   bool single_ = false;
   int count_ = 0;
 };

@@ -65,12 +65,16 @@ inline int whole_vectors(int stride) {
   return stride & -kLanePadding;
 }
 
+//! The lanes of a tile in value type T (kernel/batch_kernel.h): the stride of every row.
+template <class T>
+inline constexpr int kTile = informed_tile_lanes(std::is_same_v<T, float>);
+
 //! The rows the step loop moves, in its value type T (double: BatchState's and InformedRows';
 //! float: InformedSingleRows). Row-major as BatchState: [row * stride + lane]. Empty rows are null.
 template <class T>
 struct InformedView {
   static constexpr bool gap_form = std::is_same_v<T, float>;  //!< float: gaps, travels
-  int L = 0;  //!< the stride: kInformedStride, or longer for a batch of more lanes
+  int L = 0;  //!< the stride: the tile, kTile<T> (BatchKernel::run)
   int n = 0;  //!< the lanes the loops run: BatchState::padded (whole vectors)
   T *x, *v, *a, *D, *cs, *u;
   T *gap, *dx;  //!< gap form only
@@ -81,7 +85,7 @@ struct InformedView {
   const double* origin;  //!< gap form only
 
   T* row(T* m, int vehicle) const { return m + static_cast<std::size_t>(vehicle) * L; }
-  //! The same with the stride given: informed_row's, a constant where it is kInformedStride.
+  //! The same with the stride given: informed_row's, a constant in the fixed rows (kTile<T>).
   T* row(T* m, int vehicle, std::size_t stride) const {
     return m + static_cast<std::size_t>(vehicle) * stride;
   }
@@ -424,7 +428,7 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 }
 
 //! Moves follower i one step. Two kinds of row:
-//!  - M = 1..3, the fixed rows: M terms in one lane loop, the stride the constant kInformedStride
+//!  - M = 1..3, the fixed rows: M terms in one lane loop, the stride the constant kTile<T>
 //!    (so that every row of the vehicle and its predecessors is an immediate offset from one base
 //!    register per array: with a stride in a register, the 17 row pointers of M = 3 spilled) and
 //!    no followers_stop_at_rest (its selects on a flag the same in every lane cost 7 mask
@@ -445,7 +449,7 @@ int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
   // The stride: a constant in the fixed rows (informed_row_of checks that it is the batch's).
-  const std::size_t S = fixed ? static_cast<std::size_t>(kInformedStride) : w.L;
+  const std::size_t S = fixed ? static_cast<std::size_t>(kTile<T>) : w.L;
   const int L = whole_vectors(w.n);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
   constexpr bool draws = Noise && R != RadarRead::held;
@@ -764,12 +768,12 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
 }
 
 //! Moves follower i one step: the fixed row of its number of terms where it has at most 3, the
-//! stride is kInformedStride and followers do not stop at rest, else the generic row
+//! stride is the tile's, kTile<T>, and followers do not stop at rest, else the generic row
 //! (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                     const StepView& view, int i, int terms) {
-  if (w.L != kInformedStride || k.options.followers_stop_at_rest)
+  if (w.L != kTile<T> || k.options.followers_stop_at_rest)
     return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   switch (terms) {
     case 1:

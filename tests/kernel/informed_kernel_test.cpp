@@ -1,6 +1,7 @@
 // The informed path of the kernel (kernel/informed_config.h) against the scalar reference in every
 // feature and in combinations, r = 1..4; every ISA the same bits; the ideal channel keeps the
 // fast path and, through the informed path, the same outcomes.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -255,13 +256,15 @@ TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][
   }
 }
 
-TEST_CASE("a batch wider than kInformedStride runs the generic row and matches the reference",
+TEST_CASE("a batch of several tiles, the last one partial, matches the reference",
           "[kernel][informed]") {
-  // Rows longer than kInformedStride take the generic row (informed_row, M = -1: a stride in a
-  // register) for every number of terms; the fixed rows run every batch of at most that many
-  // lanes. Both against the reference in each mode at r = 2 and 3, and the float twin's lanes
-  // the same bits in both batches.
-  const int wide = kInformedStride + 2 * kLanePadding, narrow = 64;
+  // The informed path runs a batch tile after tile (kInformedTileLanes lanes in double,
+  // kInformedSingleTileLanes in single), each tile's outcomes into the batch's lanes. A batch of
+  // several tiles and 40 lanes (a partial tile, not a whole number of vectors either) against the
+  // reference in each mode at r = 2 and 3, and the float twin's lanes the same bits there as in
+  // batches of 64 lanes.
+  static_assert(kInformedSingleTileLanes % kInformedTileLanes == 0);
+  const int wide = 3 * kInformedSingleTileLanes + 40, narrow = 64;
   int checked = 0;
   for (const Mode& m : informed_modes()) {
     if (m.scenario.r != 2 && m.scenario.r != 3) continue;
@@ -284,13 +287,16 @@ TEST_CASE("a batch wider than kInformedStride runs the generic row and matches t
     single.precision = Precision::single_precision;
     BatchKernel wide_single(single, 8.25, 7, wide), narrow_single(single, 8.25, 7, narrow);
     REQUIRE(wide_single.run(0, wide));
-    REQUIRE(narrow_single.run(0, narrow));
-    for (int j = 0; j < narrow; ++j) {
-      INFO("single, sample " << j);
-      const SampleOutcome a = wide_single.outcome(j), b = narrow_single.outcome(j);
-      REQUIRE(a.collided == b.collided);
-      REQUIRE(a.rv_mps == b.rv_mps);  // bit for bit
-      REQUIRE(a.collision_step == b.collision_step);
+    for (int first = 0; first < wide; first += narrow) {
+      const int count = std::min(narrow, wide - first);
+      REQUIRE(narrow_single.run(static_cast<std::uint64_t>(first), count));
+      for (int j = 0; j < count; ++j) {
+        INFO("single, sample " << first + j);
+        const SampleOutcome a = wide_single.outcome(first + j), b = narrow_single.outcome(j);
+        REQUIRE(a.collided == b.collided);
+        REQUIRE(a.rv_mps == b.rv_mps);  // bit for bit
+        REQUIRE(a.collision_step == b.collision_step);
+      }
     }
   }
   CHECK(checked > 20);
