@@ -84,11 +84,11 @@ struct InformedView {
   T *zeros, *radar_gap, *radar_rel;
   const double* origin;  //!< gap form only
 
-  T* row(T* m, int vehicle) const { return m + static_cast<std::size_t>(vehicle) * L; }
-  //! The same with the stride given: informed_row's, a constant in the fixed rows (kTile<T>).
+  //! Row `vehicle` of m, the stride given: informed_row's, a constant in the fixed rows (kTile<T>).
   T* row(T* m, int vehicle, std::size_t stride) const {
     return m + static_cast<std::size_t>(vehicle) * stride;
   }
+  T* row(T* m, int vehicle) const { return row(m, vehicle, static_cast<std::size_t>(L)); }
 };
 
 template <class Vec>
