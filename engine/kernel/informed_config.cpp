@@ -46,7 +46,8 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
   sample_lo.assign(L, 0u);
   sample_hi.assign(L, 0u);
   for (AlignedWords* m : {&words0, &words1, &words2, &words3}) m->assign(L, 0u);
-  for (AlignedFloats* m : {&noise_gap, &noise_rel}) m->assign(c.noise() ? L : 0, 0.0f);
+  for (AlignedWords* m : {&noise_radius, &noise_angle}) m->assign(c.noise() ? rows * L : 0, 0u);
+  for (AlignedFloats* m : {&noise_gap, &noise_rel}) m->assign(c.noise() ? rows * L : 0, 0.0f);
   for (AlignedDoubles* m : {&radar_gap, &radar_rel}) m->assign(c.sampled() ? rows * L : 0, 0.0);
   const std::size_t ring =
       static_cast<std::size_t>(c.ring_slots) * static_cast<std::size_t>(followers + 1) * L;

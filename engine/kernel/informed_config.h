@@ -75,7 +75,9 @@ struct InformedRows {
   //! [lane]: the words of one Philox draw per lane, the scratch of a row's per-step draws (radar
   //! noise, message loss: kernel/philox_rows.inc)
   AlignedWords words0, words1, words2, words3;
-  //! [lane] (noise only): one follower's radar-noise normals at a step, gap and relative speed
+  //! [follower] (noise only): the radar-noise words of a measuring step (radius, angle) and the
+  //! normals made from them (gap, relative speed); row N + 1 is spare
+  AlignedWords noise_radius, noise_angle;
   AlignedFloats noise_gap, noise_rel;
   //! [follower] (a radar period only): the last radar reading, gap and relative speed
   AlignedDoubles radar_gap, radar_rel;

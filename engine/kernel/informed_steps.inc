@@ -26,7 +26,7 @@
 //   5. on the rare steps where some pair hit, CS, RV and CT of the hit pairs (record_hits).
 // The per-step Philox draws of a row (noise, loss) are made first, for the whole row, by
 // philox_rows (kernel/philox_rows.inc); the lane loops read their words, or (noise) the normals
-// noise_row made from them.
+// noise_normals made from them for every follower at the step's start.
 // Lane loops have no lane-dependent branches; what is on (feed, noise, a radar period, mixed
 // platoon, integrator, number of terms) is a template parameter, the rest (degrade, kinematic,
 // followers_stop_at_rest, leader_lag) is the same for every lane and step and costs a select.
@@ -214,39 +214,58 @@ inline WordRows draw_row(const KernelConfig& k, BatchState& s, std::uint32_t w1,
   return out;
 }
 
-//! Follower i's two radar-noise words per lane at a step (counter words w1, w3), the radius's and
-//! the angle's. Followers 2p - 1 and 2p share one Philox draw (model/radar_noise.h): the step loop
-//! reaches 2p first (back to front), or N when N is odd, and draws there; 2p - 1 then reads the
-//! other half of the same words (nothing draws in between).
-struct NoiseWords {
-  const std::uint32_t* radius;
-  const std::uint32_t* angle;
-};
-inline NoiseWords noise_words(const KernelConfig& k, BatchState& s, std::uint32_t w1,
-                              std::uint32_t w3, int i) {
-  const bool high = radar_noise_high_words(i);
-  if (high || i == k.followers) draw_row(k, s, w1, static_cast<int>(radar_noise_draw(i)), w3);
-  return high ? NoiseWords{s.info.words2.data(), s.info.words3.data()}
-              : NoiseWords{s.info.words0.data(), s.info.words1.data()};
+//! Step 0 of a radar measurement: every follower's radar-noise words per lane at the step (counter
+//! words w1, w3), the radius's and the angle's, into row i of noise_radius and noise_angle.
+//! Followers 2p - 1 and 2p share one Philox draw p (model/radar_noise.h), the odd one taking
+//! words 0 and 1, the even one 2 and 3 (when N is odd, the last draw's words 2 and 3 go to the
+//! spare row N + 1, which nobody reads).
+inline void noise_words(const KernelConfig& k, BatchState& s, std::uint32_t w1, std::uint32_t w3) {
+  InformedRows& r = s.info;
+  const std::size_t S = static_cast<std::size_t>(s.stride);
+  for (int odd = 1; odd <= k.followers; odd += 2) {
+    const std::size_t at = odd * S;
+    const WordRows out{r.noise_radius.data() + at, r.noise_angle.data() + at,
+                       r.noise_radius.data() + at + S, r.noise_angle.data() + at + S};
+    philox_rows(r.sample_lo.data(), r.sample_hi.data(), w1, radar_noise_draw(odd), w3,
+                k.info.key0, k.info.key1, s.padded, out);
+  }
 }
 
-//! Follower i's radar-noise normals per lane at a step, into the batch's scratch rows, which it
-//! returns (gap, relative speed).
+//! Box-Muller of n lanes of words (model/radar_noise.h).
+inline void box_muller_lanes(const std::uint32_t* __restrict wr, const std::uint32_t* __restrict wa,
+                             float* __restrict gap, float* __restrict rel, std::size_t n) {
+#pragma omp simd
+  for (std::size_t j = 0; j < n; ++j) box_muller(wr[j], wa[j], gap[j], rel[j]);
+}
+
+//! The radar-noise normals of every follower at a measuring step, into row i of noise_gap and
+//! noise_rel: the words (noise_words), then Box-Muller over all the rows in one lane loop where
+//! the rows are whole (a loop per row spent much of its time on its set-up: a tile's row is 4 to 8
+//! vectors). The rows' padding lanes and the spare row are transformed too, and never read.
+inline void noise_normals(const KernelConfig& k, BatchState& s, std::uint32_t w1, std::uint32_t w3) {
+  noise_words(k, s, w1, w3);
+  InformedRows& r = s.info;
+  const std::size_t S = static_cast<std::size_t>(s.stride), N = static_cast<std::size_t>(k.followers);
+  const auto L = static_cast<std::size_t>(whole_vectors(s.padded));
+  if (L == S) {
+    box_muller_lanes(r.noise_radius.data() + S, r.noise_angle.data() + S, r.noise_gap.data() + S,
+                     r.noise_rel.data() + S, N * S);
+    return;
+  }
+  for (std::size_t i = 1; i <= N; ++i)
+    box_muller_lanes(r.noise_radius.data() + i * S, r.noise_angle.data() + i * S,
+                     r.noise_gap.data() + i * S, r.noise_rel.data() + i * S, L);
+}
+
+//! Follower i's radar-noise normals per lane at a measuring step (noise_normals made them), gap
+//! and relative speed.
 struct NoiseRows {
   const float* gap;
   const float* rel;
 };
-inline NoiseRows noise_row(const KernelConfig& k, BatchState& s, std::uint32_t w1, std::uint32_t w3,
-                           int i) {
-  const NoiseWords w = noise_words(k, s, w1, w3, i);
-  const std::uint32_t* __restrict wr = w.radius;
-  const std::uint32_t* __restrict wa = w.angle;
-  float* __restrict gap = s.info.noise_gap.data();
-  float* __restrict rel = s.info.noise_rel.data();
-  const int L = whole_vectors(s.padded);
-#pragma omp simd
-  for (int j = 0; j < L; ++j) box_muller(wr[j], wa[j], gap[j], rel[j]);
-  return {gap, rel};
+inline NoiseRows noise_row(const BatchState& s, int i) {
+  const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(s.stride);
+  return {s.info.noise_gap.data() + at, s.info.noise_rel.data() + at};
 }
 
 //! What is the same for every follower within one step.
@@ -453,7 +472,7 @@ int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
   const int L = whole_vectors(w.n);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
   constexpr bool draws = Noise && R != RadarRead::held;
-  const NoiseRows noise = draws ? noise_row(k, s, view.noise_w1, view.noise_w3, i) : NoiseRows{};
+  const NoiseRows noise = draws ? noise_row(s, i) : NoiseRows{};
   const RadarRows<T> kept = R == RadarRead::live
                                 ? RadarRows<T>{nullptr, nullptr}
                                 : RadarRows<T>{w.row(w.radar_gap, i, S), w.row(w.radar_rel, i, S)};
@@ -841,10 +860,14 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
           arrivals<T, LossModel::gilbert_elliott, false>(k, s, w, m);
       }
     }
+    const bool measures = !Sampled || RadarStage::measures_at(c.stages.radar, step);
+    if constexpr (Noise) {
+      if (measures) noise_normals(k, s, view.noise_w1, view.noise_w3);
+    }
     int hits;
     if constexpr (!Sampled)
       hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
-    else if (RadarStage::measures_at(c.stages.radar, step))
+    else if (measures)
       hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
     else
       hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
@@ -867,34 +890,39 @@ void run_informed(const KernelConfig& k, BatchState& s, const InformedView<T>& w
            integrator_choice(k.options.integrator));
 }
 
-//! The draws of informed_loop alone, for `platoon bench --informed`'s floor rows: for every step
-//! and follower, the radar noise of every lane (the counter words of informed_loop, noise_row's
-//! draws), as noise_row's normals or only the Philox words it reads (as two uniforms); no state
-//! moves. Returns their sum, so that nothing is optimised away.
+//! The draws of informed_loop alone, for `platoon bench --informed`'s floor rows: at every step,
+//! the radar noise of every follower and lane (the counter words of informed_loop), as
+//! noise_normals' normals or only the Philox words it reads (noise_words, as two uniforms); no
+//! state moves. Returns their sum, so that nothing is optimised away.
 template <DrawFloor W>
 double draw_floor(const KernelConfig& k, BatchState& s) {
   const InformedConfig& c = k.info;
   const int L = whole_vectors(s.padded), N = k.followers;
+  const auto S = static_cast<std::size_t>(s.stride);
+  const double gap_m = c.stages.radar.spec.gap_noise_m;
+  const double rel_mps = c.stages.radar.spec.rel_speed_noise_mps;
   double sum = 0;
   for (std::int64_t step = 0; step < k.steps; ++step) {
     const auto index = static_cast<std::uint64_t>(step);
     const std::uint32_t w1 = rng_counter_word1(0, index);
     const std::uint32_t w3 = rng_counter_word3(Stream::radar_noise, index);
+    if constexpr (W == DrawFloor::radar_noise)
+      noise_normals(k, s, w1, w3);
+    else
+      noise_words(k, s, w1, w3);
     for (int i = N; i >= 1; --i) {
       if constexpr (W == DrawFloor::radar_noise) {
-        const NoiseRows z = noise_row(k, s, w1, w3, i);
+        const NoiseRows z = noise_row(s, i);
 #pragma omp simd reduction(+ : sum)
         for (int j = 0; j < L; ++j)
-          sum += c.stages.radar.spec.gap_noise_m * static_cast<double>(z.gap[j]) +
-                 c.stages.radar.spec.rel_speed_noise_mps * static_cast<double>(z.rel[j]);
+          sum += gap_m * static_cast<double>(z.gap[j]) + rel_mps * static_cast<double>(z.rel[j]);
       } else {
-        const NoiseWords w = noise_words(k, s, w1, w3, i);
-        const std::uint32_t* __restrict wr = w.radius;
-        const std::uint32_t* __restrict wa = w.angle;
+        const std::uint32_t* __restrict wr = s.info.noise_radius.data() + i * S;
+        const std::uint32_t* __restrict wa = s.info.noise_angle.data() + i * S;
 #pragma omp simd reduction(+ : sum)
         for (int j = 0; j < L; ++j)
-          sum += c.stages.radar.spec.gap_noise_m * (exact_double_of_u32(wr[j]) * 0x1.0p-32) +
-                 c.stages.radar.spec.rel_speed_noise_mps * (exact_double_of_u32(wa[j]) * 0x1.0p-32);
+          sum += gap_m * (exact_double_of_u32(wr[j]) * 0x1.0p-32) +
+                 rel_mps * (exact_double_of_u32(wa[j]) * 0x1.0p-32);
       }
     }
   }
