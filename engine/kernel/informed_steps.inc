@@ -461,9 +461,11 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! the step: row i + 1 and row i read it before), as the fast path does.
 //! The gap form also closes the gap behind: g_{i+1} += dx_i - dx_{i+1} (row i + 1 stored dx_{i+1}
 //! and read g_{i+1} before), and the pair (i + 1, i) hits when it reaches 0.
+//! Kept out of line: inlined into informed_loop (as GCC chose once the noise draws moved out of
+//! the rows), the draw-free modes ran 6 % slower.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
-int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                 const StepView& view, int i, int terms) {
+PLATOON_NOINLINE int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                                  const StepView& view, int i, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
