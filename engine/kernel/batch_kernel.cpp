@@ -184,19 +184,15 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   if (!cfg_.info.on) return run_lanes(state_, first, count, 0);
   // The informed path: tile after tile, each tile's outcome rows into the batch's.
   state_.count = count;
-  state_.cancelled = false;
-  for (int lane0 = 0; lane0 < count; lane0 += tile_.lanes) {
-    const int n = std::min(tile_.lanes, count - lane0);
-    if (!run_lanes(tile_, first + static_cast<std::uint64_t>(lane0), n, lane0)) {
-      state_.cancelled = true;
-      return false;
-    }
+  state_.cancelled = !for_each_tile(count, [&](int lane0, int n) {
+    if (!run_lanes(tile_, first + static_cast<std::uint64_t>(lane0), n, lane0)) return false;
     for (int i = 0; i <= cfg_.followers + 1; ++i)
       for (AlignedDoubles BatchState::*m : {&BatchState::cs, &BatchState::rv, &BatchState::ct})
         std::copy_n(tile_.row(tile_.*m, i), n, state_.row(state_.*m, i) + lane0);
-  }
+    return true;
+  });
   state_.sample_steps = cfg_.steps * count;
-  return true;
+  return !state_.cancelled;
 }
 
 bool BatchKernel::run_lanes(BatchState& st, std::uint64_t first, int count, int lane0) {
@@ -263,11 +259,11 @@ double BatchKernel::draw_floor(std::uint64_t first, int count, DrawFloor which) 
     throw std::invalid_argument("BatchKernel::draw_floor: bad count");
   if (!cfg_.info.on) throw std::logic_error("BatchKernel::draw_floor: not the informed path");
   double sum = 0;
-  for (int lane0 = 0; lane0 < count; lane0 += tile_.lanes) {  // run's tiles
-    init_informed(tile_, first + static_cast<std::uint64_t>(lane0),
-                  std::min(tile_.lanes, count - lane0));  // the lanes' sample words
+  for_each_tile(count, [&](int lane0, int n) {                           // run's tiles
+    init_informed(tile_, first + static_cast<std::uint64_t>(lane0), n);  // the sample words
     sum += best_isa().draws(cfg_, tile_, which);
-  }
+    return true;
+  });
   return sum;
 }
 

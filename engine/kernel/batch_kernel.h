@@ -19,6 +19,7 @@
 //! connectivity, messages, losses and radar noise, over the full horizon; in double, or with
 //! precision single in float (gap form), validated statistically against double.
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -175,6 +176,14 @@ class BatchKernel {
   //! path tile_), their weights into weight_ from lane lane0.
   bool run_lanes(BatchState& st, std::uint64_t first, int count, int lane0);
   void init_informed(BatchState& st, std::uint64_t first, int count);
+  //! The informed path's tiles of lanes 0 .. count - 1: f(first lane, lanes) for each in turn,
+  //! while f returns true. Returns whether every tile ran.
+  template <class F>
+  bool for_each_tile(int count, F&& f) {
+    for (int lane0 = 0; lane0 < count; lane0 += tile_.lanes)
+      if (!f(lane0, std::min(tile_.lanes, count - lane0))) return false;
+    return true;
+  }
 
   KernelConfig cfg_;
   HorizonBound horizon_;
