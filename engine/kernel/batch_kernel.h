@@ -74,9 +74,10 @@ inline constexpr int kLanePadding = 16;
 //! predecessors in a row as fixed offsets from one register (kernel/informed_steps.inc,
 //! informed_row) rather than one register per row, which spilled; and short, so that a step's
 //! rows stay close to the core (with 256-lane rows each step streamed them from L2). Measured
-//! best (docs/BENCHMARKS.md, 2026-12-24): 64 double lanes, 128 float lanes.
+//! best (docs/BENCHMARKS.md, 2026-12-24): 64 lanes in double and, since the float rows went
+//! into a block per vehicle (kernel/informed_config.h, SingleRow), in single as well.
 inline constexpr int kInformedTileLanes = 64;
-inline constexpr int kInformedSingleTileLanes = 128;
+inline constexpr int kInformedSingleTileLanes = 64;
 //! The tile where every row is the generic one (followers_stop_at_rest), which keeps its stride
 //! in a register anyway: it ran faster in 256-lane tiles (1.07x in double at r = 1, 1.08-1.18x in
 //! single) and no slower elsewhere.

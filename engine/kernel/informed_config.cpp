@@ -60,16 +60,14 @@ void InformedRows::resize(const InformedConfig& c, int followers, int r, int lan
     m->assign(held, 0.0);
   single = InformedSingleRows{};
   if (!single_rows) return;
-  // The float twins, sized as the double rows above (the step loop's own: x, v, a, D, cs, u).
+  // The float twins: a block per vehicle, and the other rows sized as the double ones.
   InformedSingleRows& f = single;
-  for (AlignedFloats* m : {&f.x, &f.v, &f.a, &f.D, &f.cs, &f.gap, &f.dx}) m->assign(rows * L, 0.0f);
+  f.vehicles.assign(rows * static_cast<std::size_t>(kSingleRows) * L, 0.0f);
   const auto twin = [](AlignedFloats& m, const AlignedDoubles& d) { m.assign(d.size(), 0.0f); };
-  twin(f.gain0, gain0), twin(f.gain1, gain1), twin(f.gain2, gain2), twin(f.connected, connected);
   twin(f.ring_x, ring_x), twin(f.ring_v, ring_v), twin(f.ring_a, ring_a);
-  twin(f.advanced_x, advanced_x), twin(f.advanced_v, advanced_v);
   twin(f.held_x, held_x), twin(f.held_v, held_v), twin(f.held_a, held_a);
   twin(f.held_sent, held_sent), twin(f.chain_bad, chain_bad);
-  twin(f.zeros, zeros), twin(f.radar_gap, radar_gap), twin(f.radar_rel, radar_rel);
+  twin(f.zeros, zeros);
   f.u.assign(L, 0.0f);
   f.origin.assign(rows, 0.0);
 }

@@ -45,17 +45,35 @@ struct InformedConfig {
 
 using AlignedWords = std::vector<std::uint32_t, CacheAligned<std::uint32_t>>;
 
+//! precision single on the informed path: the rows of a vehicle's block (InformedSingleRows), in
+//! this order. Each is a row of the tile's lanes; the block of vehicle i is
+//! [i * kSingleRows + row][lane], so that every row of a vehicle and of its predecessors is a
+//! constant offset from one base (kernel/informed_steps.inc's fixed rows).
+//! The state: travel, speed, acceleration, D, CS, gap and displacement; the lag's gains;
+//! mixed: 1 or 0; a radar period: the last reading; delayed feed, kinematic: the sender's
+//! advanced message.
+// clang-format off
+enum class SingleRow : int {
+  x, v, a, D, cs, gap, dx,
+  gain0, gain1, gain2, connected,
+  radar_gap, radar_rel,
+  advanced_x, advanced_v,
+  count
+};
+// clang-format on
+inline constexpr int kSingleRows = static_cast<int>(SingleRow::count);
+
 //! precision single on the informed path: the float rows its step loop moves, in gap form
 //! (kernel/informed_steps.inc), filled from the double rows (BatchState's and InformedRows') when a
 //! batch starts. Positions are travels, x - origin (the vehicle's position at t = 0, the same in
 //! every lane), so that they stay small; gap holds x_{i-1} - x_i and dx the last step's
-//! displacement. Layouts as the double rows'.
+//! displacement. The rows per vehicle are one block per vehicle (SingleRow); the others are laid
+//! out as the double rows.
 struct InformedSingleRows {
-  AlignedFloats x, v, a, D, cs, gap, dx;  //!< [vehicle]
-  AlignedFloats gain0, gain1, gain2, connected;
-  AlignedFloats ring_x, ring_v, ring_a, advanced_x, advanced_v;
+  AlignedFloats vehicles;  //!< [vehicle * kSingleRows + SingleRow][lane]
+  AlignedFloats ring_x, ring_v, ring_a;
   AlignedFloats held_x, held_v, held_a, held_sent, chain_bad;
-  AlignedFloats zeros, radar_gap, radar_rel, u;
+  AlignedFloats zeros, u;
   AlignedDoubles origin;  //!< [vehicle]: its position at t = 0, the frame of its travel x
 };
 

@@ -32,7 +32,9 @@
 // followers_stop_at_rest, leader_lag) is the same for every lane and step and costs a select.
 // The per-lane pieces of each stage of what a follower knows (radar, hold or degrade,
 // compensation, loss, connectivity) are that stage's lane code (model/channel/*.h).
+#include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <type_traits>
 
 #include "kernel/batch_kernel.h"
@@ -65,17 +67,42 @@ inline int whole_vectors(int stride) {
   return stride & -kLanePadding;
 }
 
-//! The lanes of a tile in value type T (kernel/batch_kernel.h): the stride of every row.
+//! The lanes of a tile in value type T (kernel/batch_kernel.h): the length of every row.
 template <class T>
 inline constexpr int kTile = informed_tile_lanes(std::is_same_v<T, float>);
 
+//! informed_row's strip: the lanes of two vectors of T at this ISA, at most kLanePadding (16, a
+//! vector of floats at AVX-512), which it divides, so that whole_vectors() lanes are whole strips.
+template <class T>
+inline constexpr int kStrip =
+    2 * PLATOON_KERNEL_VECTOR_BYTES / static_cast<int>(sizeof(T)) < kLanePadding
+        ? 2 * PLATOON_KERNEL_VECTOR_BYTES / static_cast<int>(sizeof(T))
+        : kLanePadding;
+static_assert(kLanePadding % kStrip<float> == 0 && kLanePadding % kStrip<double> == 0);
+
+//! A strip's hit counter per lane: an integer as wide as T, so that its vector is T's (with a
+//! narrower one, GCC vectorised the double rows in half-width vectors).
+template <class T>
+using HitCount = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+
+//! The rows from one vehicle's to the next's in a tile of kTile<T> lanes: a row in double
+//! (BatchState's layout), a block of kSingleRows rows in float (InformedSingleRows).
+template <class T>
+inline constexpr std::size_t kVehicleStride = static_cast<std::size_t>(kTile<T>) *
+                                              (std::is_same_v<T, float> ? kSingleRows : 1);
+
 //! The rows the step loop moves, in its value type T (double: BatchState's and InformedRows';
-//! float: InformedSingleRows). Row-major as BatchState: [row * stride + lane]. Empty rows are null.
+//! float: InformedSingleRows). Each row is L lanes. A row per vehicle (x, v, a, D, cs, gap, dx,
+//! the gains, connected, the radar reading, the advanced message) is at [vehicle * VS] from its
+//! pointer: in double, row-major as BatchState (VS = L); in float, a block per vehicle
+//! (VS = kSingleRows L, the pointers into vehicle 0's block). The other rows (ring, held, zeros,
+//! u) are L lanes apiece. Empty rows are null.
 template <class T>
 struct InformedView {
   static constexpr bool gap_form = std::is_same_v<T, float>;  //!< float: gaps, travels
-  int L = 0;  //!< the stride: the tile, kTile<T> (BatchKernel::run)
-  int n = 0;  //!< the lanes the loops run: BatchState::padded (whole vectors)
+  int L = 0;           //!< the lanes of a row: the tile, kTile<T> (BatchKernel::run)
+  int n = 0;           //!< the lanes the loops run: BatchState::padded (whole vectors)
+  std::size_t VS = 0;  //!< the vehicle stride: L in double, kSingleRows L in float
   T *x, *v, *a, *D, *cs, *u;
   T *gap, *dx;  //!< gap form only
   T *gain0, *gain1, *gain2, *connected;
@@ -83,13 +110,32 @@ struct InformedView {
       *chain_bad;
   T *zeros, *radar_gap, *radar_rel;
   const double* origin;  //!< gap form only
+  //! The step's hit counts per lane of a strip (informed_loop's): the rows add theirs
+  HitCount<T>* hits = nullptr;
 
-  //! Row `vehicle` of m, the stride given: informed_row's, a constant in the fixed rows (kTile<T>).
+  //! Vehicle `vehicle`'s row of m, a row per vehicle, the vehicle stride given: informed_row's, a
+  //! constant in the fixed rows (kVehicleStride<T>).
   T* row(T* m, int vehicle, std::size_t stride) const {
     return m + static_cast<std::size_t>(vehicle) * stride;
   }
-  T* row(T* m, int vehicle) const { return row(m, vehicle, static_cast<std::size_t>(L)); }
+  T* row(T* m, int vehicle) const { return row(m, vehicle, VS); }
 };
+
+//! Vehicle `vehicle`'s row R (its pointer in the view: m), the vehicle stride vs and row length
+//! lanes given. In float, an offset from the block base x (the fixed rows pass constants, so that
+//! all a row's loads are immediate offsets from one register, where one base per row spilled); in
+//! double, m's row.
+template <SingleRow R, class T>
+PLATOON_INLINE T* vehicle_row(const InformedView<T>& w, T* m, int vehicle, std::size_t vs,
+                              std::size_t lanes) {
+  if constexpr (InformedView<T>::gap_form) {
+    (void)m;
+    return w.x + static_cast<std::size_t>(vehicle) * vs + static_cast<std::size_t>(R) * lanes;
+  } else {
+    (void)lanes;
+    return w.row(m, vehicle, vs);
+  }
+}
 
 template <class Vec>
 auto* data_or_null(Vec& m) {
@@ -100,6 +146,7 @@ InformedView<double> double_view(BatchState& s) {
   InformedRows& r = s.info;
   return {s.stride,
           whole_vectors(s.padded),
+          static_cast<std::size_t>(s.stride),
           s.x.data(),
           s.v.data(),
           s.a.data(),
@@ -129,63 +176,75 @@ InformedView<double> double_view(BatchState& s) {
 }
 
 InformedView<float> single_view(BatchState& s) {
-  InformedSingleRows& f = s.info.single;
+  InformedRows& r = s.info;
+  InformedSingleRows& f = r.single;
+  const auto L = static_cast<std::size_t>(s.stride);
+  // Vehicle 0's row R, or null where its double twin is empty.
+  const auto row = [&](SingleRow R, bool present = true) {
+    return present ? f.vehicles.data() + static_cast<std::size_t>(R) * L : nullptr;
+  };
   return {s.stride,
           whole_vectors(s.padded),
-          f.x.data(),
-          f.v.data(),
-          f.a.data(),
-          f.D.data(),
-          f.cs.data(),
+          static_cast<std::size_t>(kSingleRows) * L,
+          row(SingleRow::x),
+          row(SingleRow::v),
+          row(SingleRow::a),
+          row(SingleRow::D),
+          row(SingleRow::cs),
           f.u.data(),
-          f.gap.data(),
-          f.dx.data(),
-          data_or_null(f.gain0),
-          data_or_null(f.gain1),
-          data_or_null(f.gain2),
-          data_or_null(f.connected),
+          row(SingleRow::gap),
+          row(SingleRow::dx),
+          row(SingleRow::gain0, !r.gain0.empty()),
+          row(SingleRow::gain1, !r.gain1.empty()),
+          row(SingleRow::gain2, !r.gain2.empty()),
+          row(SingleRow::connected, !r.connected.empty()),
           data_or_null(f.ring_x),
           data_or_null(f.ring_v),
           data_or_null(f.ring_a),
-          data_or_null(f.advanced_x),
-          data_or_null(f.advanced_v),
+          row(SingleRow::advanced_x, !r.advanced_x.empty()),
+          row(SingleRow::advanced_v, !r.advanced_v.empty()),
           data_or_null(f.held_x),
           data_or_null(f.held_v),
           data_or_null(f.held_a),
           data_or_null(f.held_sent),
           data_or_null(f.chain_bad),
           data_or_null(f.zeros),
-          data_or_null(f.radar_gap),
-          data_or_null(f.radar_rel),
+          row(SingleRow::radar_gap, !r.radar_gap.empty()),
+          row(SingleRow::radar_rel, !r.radar_rel.empty()),
           f.origin.data()};
 }
 
 //! precision single: the float rows at the start of a batch, from the double ones that
 //! BatchKernel::run and init_informed filled: travels (x - origin: 0 for the vehicles, the steady
 //! past's v0 m B h for the messages), gaps (behind the last follower +inf: the sentinel's), and
-//! everything else as it is.
+//! everything else as it is (CS, dx, the radar reading and the advanced messages 0).
 void load_single(BatchState& s) {
   InformedRows& r = s.info;
   InformedSingleRows& f = r.single;
+  const InformedView<float> w = single_view(s);
   const int L = s.stride, N = s.followers;
   for (int i = 0; i <= N + 1; ++i) f.origin[i] = i <= N ? s.row(s.x, i)[0] : 0.0;
+  std::fill(f.vehicles.begin(), f.vehicles.end(), 0.0f);
+  // A row per vehicle, in double [vehicle * L + lane], into the vehicle blocks.
+  const auto to_block = [&](float* out, const AlignedDoubles& in) {
+    if (!out) return;
+    for (int i = 0; i <= N + 1; ++i)
+      for (int j = 0; j < L; ++j) w.row(out, i)[j] = static_cast<float>(s.row(in, i)[j]);
+  };
+  to_block(w.v, s.v), to_block(w.a, s.a), to_block(w.D, s.D);
+  to_block(w.gain0, r.gain0), to_block(w.gain1, r.gain1), to_block(w.gain2, r.gain2);
+  to_block(w.connected, r.connected);
+  for (int i = 1; i <= N + 1; ++i)
+    for (int j = 0; j < L; ++j)
+      w.row(w.gap, i)[j] = static_cast<float>(s.row(s.x, i - 1)[j] - s.row(s.x, i)[j]);
   const auto to_float = [](AlignedFloats& out, const AlignedDoubles& in) {
     for (std::size_t n = 0; n < in.size(); ++n) out[n] = static_cast<float>(in[n]);
   };
-  to_float(f.v, s.v), to_float(f.a, s.a), to_float(f.D, s.D);
-  to_float(f.gain0, r.gain0), to_float(f.gain1, r.gain1), to_float(f.gain2, r.gain2);
-  to_float(f.connected, r.connected), to_float(f.ring_v, r.ring_v), to_float(f.ring_a, r.ring_a);
+  to_float(f.ring_v, r.ring_v), to_float(f.ring_a, r.ring_a);
   to_float(f.held_v, r.held_v), to_float(f.held_a, r.held_a);
   to_float(f.held_sent, r.held_sent), to_float(f.chain_bad, r.chain_bad);
-  std::fill(f.x.begin(), f.x.end(), 0.0f);
-  std::fill(f.cs.begin(), f.cs.end(), 0.0f);
-  std::fill(f.dx.begin(), f.dx.end(), 0.0f);
-  for (AlignedFloats* m : {&f.zeros, &f.radar_gap, &f.radar_rel, &f.u})
-    std::fill(m->begin(), m->end(), 0.0f);
-  for (int i = 0; i <= N + 1; ++i)
-    for (int j = 0; j < L; ++j)
-      f.gap[static_cast<std::size_t>(i) * L + j] =
-          i == 0 ? 0.0f : static_cast<float>(s.row(s.x, i - 1)[j] - s.row(s.x, i)[j]);
+  std::fill(f.zeros.begin(), f.zeros.end(), 0.0f);
+  std::fill(f.u.begin(), f.u.end(), 0.0f);
   // Messages: the sender's travel. Ring [slot * (N + 1) + sender]; links [(i - 1) r + q - 1].
   const std::size_t ring_rows = r.ring_x.size() / static_cast<std::size_t>(L);
   for (std::size_t n = 0; n < ring_rows; ++n)
@@ -226,8 +285,8 @@ inline void noise_words(const KernelConfig& k, BatchState& s, std::uint32_t w1, 
     const std::size_t at = odd * S;
     const WordRows out{r.noise_radius.data() + at, r.noise_angle.data() + at,
                        r.noise_radius.data() + at + S, r.noise_angle.data() + at + S};
-    philox_rows(r.sample_lo.data(), r.sample_hi.data(), w1, radar_noise_draw(odd), w3,
-                k.info.key0, k.info.key1, s.padded, out);
+    philox_rows(r.sample_lo.data(), r.sample_hi.data(), w1, radar_noise_draw(odd), w3, k.info.key0,
+                k.info.key1, s.padded, out);
   }
 }
 
@@ -242,10 +301,12 @@ inline void box_muller_lanes(const std::uint32_t* __restrict wr, const std::uint
 //! noise_rel: the words (noise_words), then Box-Muller over all the rows in one lane loop where
 //! the rows are whole (a loop per row spent much of its time on its set-up: a tile's row is 4 to 8
 //! vectors). The rows' padding lanes and the spare row are transformed too, and never read.
-inline void noise_normals(const KernelConfig& k, BatchState& s, std::uint32_t w1, std::uint32_t w3) {
+inline void noise_normals(const KernelConfig& k, BatchState& s, std::uint32_t w1,
+                          std::uint32_t w3) {
   noise_words(k, s, w1, w3);
   InformedRows& r = s.info;
-  const std::size_t S = static_cast<std::size_t>(s.stride), N = static_cast<std::size_t>(k.followers);
+  const std::size_t S = static_cast<std::size_t>(s.stride),
+                    N = static_cast<std::size_t>(k.followers);
   const auto L = static_cast<std::size_t>(whole_vectors(s.padded));
   if (L == S) {
     box_muller_lanes(r.noise_radius.data() + S, r.noise_angle.data() + S, r.noise_gap.data() + S,
@@ -293,26 +354,31 @@ struct TermSource {
   T origin_gap;  //!< gap form: origin of the sender - origin of the receiver (see x_to)
 };
 
-//! L: the rows' stride (w.L, or the same as a constant: informed_row).
+//! VS, L: the vehicle stride and the row length (w.VS and w.L, or the same as constants:
+//! informed_row).
 template <class T, Feed F>
 PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w,
-                                         const StepView& view, int i, int q, std::size_t L) {
+                                         const StepView& view, int i, int q, std::size_t VS,
+                                         std::size_t L) {
   const int N = k.followers;
   const int sender = i - q;
   TermSource<T> t{};
-  // Every row as the receiver's less q rows: in the fixed rows, one base per array and constant
-  // offsets (GCC keeps a register per distinct base).
-  const std::ptrdiff_t back = static_cast<std::ptrdiff_t>(q) * static_cast<std::ptrdiff_t>(L);
+  // Every row as the receiver's less q vehicles (q rows of the ring): in the fixed rows, constant
+  // offsets from one base per array in double, from one base in float (GCC keeps a register per
+  // distinct base).
+  const auto back = static_cast<std::ptrdiff_t>(q) * static_cast<std::ptrdiff_t>(VS);
   if constexpr (F == Feed::direct) {
-    t.x = w.row(w.x, i, L) - back;
-    t.v = w.row(w.v, i, L) - back;
-    t.a = w.row(w.a, i, L) - back;
+    t.x = vehicle_row<SingleRow::x>(w, w.x, i, VS, L) - back;
+    t.v = vehicle_row<SingleRow::v>(w, w.v, i, VS, L) - back;
+    t.a = vehicle_row<SingleRow::a>(w, w.a, i, VS, L) - back;
   } else if constexpr (F == Feed::delayed) {
-    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + i) * L - back;
+    const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
     // Terms q >= 2 read the message advanced by its age (advance_messages), or as received.
     const bool advanced = q >= 2 && w.advanced_x;
-    t.x = advanced ? w.row(w.advanced_x, sender, L) : w.ring_x + at;
-    t.v = advanced ? w.row(w.advanced_v, sender, L) : w.ring_v + at;
+    t.x = advanced ? vehicle_row<SingleRow::advanced_x>(w, w.advanced_x, sender, VS, L)
+                   : w.ring_x + at;
+    t.v = advanced ? vehicle_row<SingleRow::advanced_v>(w, w.advanced_v, sender, VS, L)
+                   : w.ring_v + at;
     // A stale message (degrade) leaves q = 1 its radar part only: ka times a zero acceleration,
     // the masked term's own arithmetic (and the step loop drops the terms q >= 2).
     t.a = view.fresh ? w.ring_a + at : w.zeros;
@@ -323,7 +389,8 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
     t.a = w.held_a + at;
     t.sent = w.held_sent + at;
   }
-  t.connected = w.connected ? w.row(w.connected, i, L) - back : nullptr;
+  t.connected =
+      w.connected ? vehicle_row<SingleRow::connected>(w, w.connected, i, VS, L) - back : nullptr;
   t.dq = static_cast<T>(k.spacing_m[q]);
   t.qhw = static_cast<T>(k.headway_s[q]);
   if constexpr (InformedView<T>::gap_form)
@@ -447,15 +514,16 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 }
 
 //! Moves follower i one step. Two kinds of row:
-//!  - M = 1..3, the fixed rows: M terms in one lane loop, the stride the constant kTile<T>
-//!    (so that every row of the vehicle and its predecessors is an immediate offset from one base
-//!    register per array: with a stride in a register, the 17 row pointers of M = 3 spilled) and
+//!  - M = 1..3, the fixed rows: M terms in one lane loop, the strides the constants kTile<T> and
+//!    kVehicleStride<T> (so that every row of the vehicle and its predecessors is an immediate
+//!    offset from one base register per array in double, from one base in float: with a stride in
+//!    a register, the 17 row pointers of M = 3 spilled; in float, 23 bases did) and
 //!    no followers_stop_at_rest (its selects on a flag the same in every lane cost 7 mask
 //!    operations of the loop's 92 instructions);
 //!  - M = -1, the generic row: any number of terms, summed into w.u first (the same sum in the
 //!    same order), any stride, followers_stop_at_rest or not.
 //! informed_row_of picks: the fixed row where it applies, the generic one otherwise.
-//! Returns the number of lanes where the pair (i + 1, i) hit. Hits are rare, so CS, RV and CT are
+//! Adds the lanes where the pair (i + 1, i) hit to w.hits. Hits are rare, so CS, RV and CT are
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
 //! the step: row i + 1 and row i read it before), as the fast path does.
@@ -464,49 +532,56 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! Kept out of line: inlined into informed_loop (as GCC chose once the noise draws moved out of
 //! the rows), the draw-free modes ran 6 % slower.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
-PLATOON_NOINLINE int informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                                  const StepView& view, int i, int terms) {
+PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                                   const StepView& view, int i, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
-  // The stride: a constant in the fixed rows (informed_row_of checks that it is the batch's).
-  const std::size_t S = fixed ? static_cast<std::size_t>(kTile<T>) : w.L;
+  // The strides: constants in the fixed rows (informed_row_of checks that they are the batch's).
+  // S: from a vehicle's rows to the next's; LS: a row's length.
+  const std::size_t S = fixed ? kVehicleStride<T> : w.VS;
+  const std::size_t LS = fixed ? static_cast<std::size_t>(kTile<T>) : static_cast<std::size_t>(w.L);
   const int L = whole_vectors(w.n);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
   constexpr bool draws = Noise && R != RadarRead::held;
   const NoiseRows noise = draws ? noise_row(s, i) : NoiseRows{};
-  const RadarRows<T> kept = R == RadarRead::live
-                                ? RadarRows<T>{nullptr, nullptr}
-                                : RadarRows<T>{w.row(w.radar_gap, i, S), w.row(w.radar_rel, i, S)};
+  const RadarRows<T> kept =
+      R == RadarRead::live
+          ? RadarRows<T>{nullptr, nullptr}
+          : RadarRows<T>{vehicle_row<SingleRow::radar_gap>(w, w.radar_gap, i, S, LS),
+                         vehicle_row<SingleRow::radar_rel>(w, w.radar_rel, i, S, LS)};
   const LaneConstants<T> c = LaneConstants<T>::make(k, view, noise);
   const T h = static_cast<T>(k.step.h), half_h2 = static_cast<T>(k.step.half_h2);
-  T* __restrict xi = w.row(w.x, i, S);
-  T* __restrict vi = w.row(w.v, i, S);
-  T* __restrict ai = w.row(w.a, i, S);
-  const T* __restrict Di = w.row(w.D, i, S);
-  const T* __restrict g0 = w.row(w.gain0, i, S);
-  const T* __restrict g1 = I == Integrator::exact ? w.row(w.gain1, i, S) : g0;
-  const T* __restrict g2 = I == Integrator::exact ? w.row(w.gain2, i, S) : g0;
+  T* __restrict xi = vehicle_row<SingleRow::x>(w, w.x, i, S, LS);
+  T* __restrict vi = vehicle_row<SingleRow::v>(w, w.v, i, S, LS);
+  T* __restrict ai = vehicle_row<SingleRow::a>(w, w.a, i, S, LS);
+  const T* __restrict Di = vehicle_row<SingleRow::D>(w, w.D, i, S, LS);
+  const T* __restrict g0 = vehicle_row<SingleRow::gain0>(w, w.gain0, i, S, LS);
+  const T* __restrict g1 =
+      I == Integrator::exact ? vehicle_row<SingleRow::gain1>(w, w.gain1, i, S, LS) : g0;
+  const T* __restrict g2 =
+      I == Integrator::exact ? vehicle_row<SingleRow::gain2>(w, w.gain2, i, S, LS) : g0;
   // The rows of the vehicles ahead and behind as offsets from the vehicle's own.
   const auto S_ = static_cast<std::ptrdiff_t>(S);
-  const T* __restrict csi = w.row(w.cs, i, S);
+  const T* __restrict csi = vehicle_row<SingleRow::cs>(w, w.cs, i, S, LS);
   const T* __restrict csb = csi + S_;
   const T* __restrict xb = xi + S_;
   const T* __restrict xr = xi - S_;  // the radar's target, at step k
   const T* __restrict vr = vi - S_;
-  const T* __restrict conn_i = Mixed ? w.row(w.connected, i, S) : nullptr;
+  const T* __restrict conn_i =
+      Mixed ? vehicle_row<SingleRow::connected>(w, w.connected, i, S, LS) : nullptr;
   // The gap form: the follower's gap (the radar's, read here, closed by row i - 1 later), the
   // gap behind and the displacements.
-  T* __restrict gi = G ? w.row(w.gap, i, S) : nullptr;
+  T* __restrict gi = G ? vehicle_row<SingleRow::gap>(w, w.gap, i, S, LS) : nullptr;
   T* __restrict gb = G ? gi + S_ : nullptr;
-  T* __restrict dxi = G ? w.row(w.dx, i, S) : nullptr;
+  T* __restrict dxi = G ? vehicle_row<SingleRow::dx>(w, w.dx, i, S, LS) : nullptr;
   const T* __restrict dxb = G ? dxi + S_ : nullptr;
   T* __restrict u = w.u;
 
   // Three sources as separate values (not an array), so that their pointers stay in registers.
-  const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S);
-  const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S) : t1;
-  const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S) : t1;
+  const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
+  const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S, LS) : t1;
+  const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S, LS) : t1;
   if constexpr (M < 0) {
     const int m = terms;
 #pragma omp simd
@@ -514,7 +589,7 @@ PLATOON_NOINLINE int informed_row(const KernelConfig& k, BatchState& s, const In
       u[j] =
           T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, xi[j], vi[j]);
     for (int q = 2; q <= m; ++q) {
-      const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S);
+      const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S, LS);
 #pragma omp simd
       for (int j = 0; j < L; ++j) u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
     }
@@ -523,42 +598,52 @@ PLATOON_NOINLINE int informed_row(const KernelConfig& k, BatchState& s, const In
   // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
   // from vectorising it.
   const bool stop = !fixed && k.options.followers_stop_at_rest;
-  int hits = 0;  // an int: its reduction is a tree of vector adds (a T sum's is lane by lane)
-#pragma omp simd reduction(+ : hits)
-  for (int j = 0; j < L; ++j) {
-    const T x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
-    const bool frozen = (csi[j] != T{}) | (cs_behind != T{});
-    T command;
-    if constexpr (M > 0) {
-      command = T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, x, v);
-      if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v);
-      if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v);
-    } else {
-      command = u[j];
-    }
-    const T ub = lane::saturate(command, Di[j]);
-    // xn: the new position, or (the gap form) the displacement, whose "position" is 0.
-    const T x_moved = G ? T{} : x;
-    T xn, vn, an;
-    lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
-    // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a flag
-    // the same in every lane.
-    if constexpr (!fixed) lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
-    lane::freeze(frozen, x_moved, xn, vn, an);
-    vi[j] = vn;
-    ai[j] = an;
-    if constexpr (G) {
-      xi[j] = x + xn;
-      dxi[j] = xn;
-      const T gap_behind = gb[j] + (xn - dxb[j]);
-      gb[j] = gap_behind;
-      hits += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
-    } else {
-      xi[j] = xn;
-      hits += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+  // The lanes a strip (one vector) at a time: the loop over strips then reads every row as an
+  // immediate offset from one base register (a base per array in double, one in float), where
+  // one lane loop, vectorised, kept a pointer per row and spilled them. Hits are counted per lane
+  // of the strip (a vector of ints across the strips) and summed after.
+  HitCount<T> hit_lanes[kStrip<T>] = {};
+  for (int jb = 0; jb < L; jb += kStrip<T>) {
+#pragma omp simd
+    for (int jj = 0; jj < kStrip<T>; ++jj) {
+      const int j = jb + jj;
+      const T x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
+      const bool frozen = (csi[j] != T{}) | (cs_behind != T{});
+      T command;
+      if constexpr (M > 0) {
+        command = T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, x, v);
+        if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v);
+        if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v);
+      } else {
+        command = u[j];
+      }
+      const T ub = lane::saturate(command, Di[j]);
+      // xn: the new position, or (the gap form) the displacement, whose "position" is 0.
+      const T x_moved = G ? T{} : x;
+      T xn, vn, an;
+      lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
+      // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a flag
+      // the same in every lane.
+      if constexpr (!fixed) lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
+      lane::freeze(frozen, x_moved, xn, vn, an);
+      vi[j] = vn;
+      ai[j] = an;
+      if constexpr (G) {
+        xi[j] = x + xn;
+        dxi[j] = xn;
+        const T gap_behind = gb[j] + (xn - dxb[j]);
+        gb[j] = gap_behind;
+        hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
+      } else {
+        xi[j] = xn;
+        hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+      }
     }
   }
-  return hits;
+  // Into the step's counts, a vector add: a sum over the lanes here, once per row, went through
+  // the stack and cost up to a tenth of the row (a store forwarded to narrower loads).
+  HitCount<T>* __restrict step_hits = w.hits;
+  for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];
 }
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
@@ -792,9 +877,9 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
 //! stride is the tile's, kTile<T>, and followers do not stop at rest, else the generic row
 //! (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                    const StepView& view, int i, int terms) {
-  if (w.L != kTile<T> || k.options.followers_stop_at_rest)
+void informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                     const StepView& view, int i, int terms) {
+  if (w.L != kTile<T> || w.VS != kVehicleStride<T> || k.options.followers_stop_at_rest)
     return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   switch (terms) {
     case 1:
@@ -812,18 +897,19 @@ int informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>&
 //! state in place. A stale delayed message (degrade) leaves every row one term, the same for the
 //! whole step.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-int informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                       const StepView& view) {
+void informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                        const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
-  int hits = 0;
   for (int i = k.followers; i >= 1; --i)
-    hits +=
-        informed_row_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, max_terms < i ? max_terms : i);
-  return hits;
+    informed_row_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, max_terms < i ? max_terms : i);
 }
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
-void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& w) {
+void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
+  // The followers' hits of a step, per lane of a strip (informed_row adds its own).
+  HitCount<T> hit_lanes[kStrip<T>] = {};
+  InformedView<T> w = rows;
+  w.hits = hit_lanes;
   const InformedConfig& c = k.info;
   const std::int64_t B = c.beacon_steps(), Lat = c.latency_steps();
   const HoldStage::Params& hold = c.stages.hold;
@@ -866,18 +952,20 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
     if constexpr (Noise) {
       if (measures) noise_normals(k, s, view.noise_w1, view.noise_w3);
     }
-    int hits;
     if constexpr (!Sampled)
-      hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
+      informed_followers<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
     else if (measures)
-      hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
+      informed_followers<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
     else
-      hits = informed_followers<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
-    if (k.options.leader_lag)
-      hits += informed_leader<T, I, true>(k, w);
-    else
-      hits += informed_leader<T, I, false>(k, w);
-    if (hits > 0) record_hits(s, w, view.step1);
+      informed_followers<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
+    int hits = k.options.leader_lag ? informed_leader<T, I, true>(k, w)
+                                    : informed_leader<T, I, false>(k, w);
+    HitCount<T> row_hits = 0;
+    for (const HitCount<T> n : hit_lanes) row_hits |= n;
+    if (hits > 0 || row_hits != 0) {
+      record_hits(s, w, view.step1);
+      std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitCount<T>{0});
+    }
   }
 }
 

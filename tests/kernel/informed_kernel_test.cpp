@@ -262,9 +262,11 @@ TEST_CASE("a batch of several tiles, the last one partial, matches the reference
   // kInformedSingleTileLanes in single), each tile's outcomes into the batch's lanes. A batch of
   // several tiles and 40 lanes (a partial tile, not a whole number of vectors either) against the
   // reference in each mode at r = 2 and 3, and the float twin's lanes the same bits there as in
-  // batches of 64 lanes.
-  static_assert(kInformedSingleTileLanes % kInformedTileLanes == 0);
-  const int wide = 3 * kInformedSingleTileLanes + 40, narrow = 64;
+  // batches of 48 lanes (each a partial tile, starting at lanes of the wide batch's tiles that
+  // are not a tile's first).
+  const int tile = std::max(kInformedTileLanes, kInformedSingleTileLanes);
+  const int wide = 6 * tile + 40, narrow = 48;
+  static_assert(kInformedTileLanes > 48 && kInformedSingleTileLanes > 48);
   int checked = 0;
   for (const Mode& m : informed_modes()) {
     if (m.scenario.r != 2 && m.scenario.r != 3) continue;
