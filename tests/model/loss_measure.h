@@ -62,9 +62,11 @@ inline Measured measure(const CommsSpec& c, int links, int cut, int tail) {
   for (double r : rate) var += (r - mean) * (r - mean) / (links - 1);
   out.rate = mean;
   out.rate_se = std::sqrt(var / links);
-  out.burst = out.bursts ? static_cast<double>(burst_messages) / out.bursts : 0;
+  out.burst =
+      out.bursts ? static_cast<double>(burst_messages) / static_cast<double>(out.bursts) : 0;
   out.bad_fraction = static_cast<double>(bad_messages) / (static_cast<double>(links) * cut);
-  out.bad_sojourn = out.sojourns ? static_cast<double>(sojourn_messages) / out.sojourns : 0;
+  out.bad_sojourn =
+      out.sojourns ? static_cast<double>(sojourn_messages) / static_cast<double>(out.sojourns) : 0;
   return out;
 }
 
