@@ -598,10 +598,11 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
   // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
   // from vectorising it.
   const bool stop = !fixed && k.options.followers_stop_at_rest;
-  // The lanes a strip (one vector) at a time: the loop over strips then reads every row as an
-  // immediate offset from one base register (a base per array in double, one in float), where
-  // one lane loop, vectorised, kept a pointer per row and spilled them. Hits are counted per lane
-  // of the strip (a vector of ints across the strips) and summed after.
+  // The lanes a strip (kStrip<T>: two vectors, or one of floats at AVX-512) at a time: the loop
+  // over strips then reads every row as an immediate offset from one base register (one per
+  // array in double, one in float), where one lane loop, vectorised, kept a pointer per row and
+  // spilled them. Hits are counted per lane of the strip (a vector of integers as wide as T, held
+  // across the strips).
   HitCount<T> hit_lanes[kStrip<T>] = {};
   for (int jb = 0; jb < L; jb += kStrip<T>) {
 #pragma omp simd
@@ -641,16 +642,16 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
     }
   }
   // Into the step's counts, a vector add: a sum over the lanes here, once per row, went through
-  // the stack and cost up to a tenth of the row (a store forwarded to narrower loads).
+  // the stack (a vector stored, then read back in halves); the step loop reads the counts once.
   HitCount<T>* __restrict step_hits = w.hits;
   for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];
 }
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
-//! Returns the number of lanes where the pair (1, 0) hit (the gap form: closing g_1 as
-//! informed_row closes the gap behind).
+//! Adds the lanes where the pair (1, 0) hit to w.hits, in strips as informed_row (the gap form:
+//! closing g_1 as informed_row closes the gap behind).
 template <class T, Integrator I, bool LeaderLag>
-int informed_leader(const KernelConfig& k, const InformedView<T>& w) {
+void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   constexpr bool G = InformedView<T>::gap_form;
   const int L = whole_vectors(w.n);
   const StepConstants& sc = k.step;
@@ -665,27 +666,30 @@ int informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   const T* __restrict xb = w.row(w.x, 1);
   T* __restrict gb = G ? w.row(w.gap, 1) : nullptr;
   const T* __restrict dxb = G ? w.row(w.dx, 1) : nullptr;
-  int hits = 0;  // an int: its reduction is a tree of vector adds (a T sum's is lane by lane)
-#pragma omp simd reduction(+ : hits)
-  for (int j = 0; j < L; ++j) {
-    const T x = xi[j], v = vi[j], cs_behind = csb[j];
-    const T x_moved = G ? T{} : x;
-    T xn, vn, an;
-    lane::leader_step<I, LeaderLag, !G>(h, half_h2, g0, g1, g2, D0, x_moved, v, ai[j], xn, vn, an);
-    lane::freeze(cs_behind != T{}, x_moved, xn, vn, an);
-    vi[j] = vn;
-    ai[j] = an;
-    if constexpr (G) {
-      xi[j] = x + xn;
-      const T gap_behind = gb[j] + (xn - dxb[j]);
-      gb[j] = gap_behind;
-      hits += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
-    } else {
-      xi[j] = xn;
-      hits += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+  HitCount<T>* __restrict hit_lanes = w.hits;
+  for (int jb = 0; jb < L; jb += kStrip<T>) {
+#pragma omp simd
+    for (int jj = 0; jj < kStrip<T>; ++jj) {
+      const int j = jb + jj;
+      const T x = xi[j], v = vi[j], cs_behind = csb[j];
+      const T x_moved = G ? T{} : x;
+      T xn, vn, an;
+      lane::leader_step<I, LeaderLag, !G>(h, half_h2, g0, g1, g2, D0, x_moved, v, ai[j], xn, vn,
+                                          an);
+      lane::freeze(cs_behind != T{}, x_moved, xn, vn, an);
+      vi[j] = vn;
+      ai[j] = an;
+      if constexpr (G) {
+        xi[j] = x + xn;
+        const T gap_behind = gb[j] + (xn - dxb[j]);
+        gb[j] = gap_behind;
+        hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
+      } else {
+        xi[j] = xn;
+        hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+      }
     }
   }
-  return hits;
 }
 
 //! A first hit of pair l (follower l reaches vehicle l - 1) in the step that ends at step count
@@ -906,7 +910,7 @@ void informed_followers(const KernelConfig& k, BatchState& s, const InformedView
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
-  // The followers' hits of a step, per lane of a strip (informed_row adds its own).
+  // The hits of a step, per lane of a strip (every row and the leader add theirs).
   HitCount<T> hit_lanes[kStrip<T>] = {};
   InformedView<T> w = rows;
   w.hits = hit_lanes;
@@ -958,11 +962,13 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       informed_followers<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
     else
       informed_followers<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
-    int hits = k.options.leader_lag ? informed_leader<T, I, true>(k, w)
-                                    : informed_leader<T, I, false>(k, w);
-    HitCount<T> row_hits = 0;
-    for (const HitCount<T> n : hit_lanes) row_hits |= n;
-    if (hits > 0 || row_hits != 0) {
+    if (k.options.leader_lag)
+      informed_leader<T, I, true>(k, w);
+    else
+      informed_leader<T, I, false>(k, w);
+    HitCount<T> hits = 0;
+    for (const HitCount<T> n : hit_lanes) hits |= n;
+    if (hits != 0) {
       record_hits(s, w, view.step1);
       std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitCount<T>{0});
     }
