@@ -85,24 +85,27 @@ static_assert(kLanePadding % kStrip<float> == 0 && kLanePadding % kStrip<double>
 template <class T>
 using HitCount = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
 
-//! The rows from one vehicle's to the next's in a tile of kTile<T> lanes: a row in double
-//! (BatchState's layout), a block of kSingleRows rows in float (InformedSingleRows).
+//! The rows from one vehicle's to the next's: one in double (BatchState's layout), a block of
+//! kSingleRows in float (InformedSingleRows).
 template <class T>
-inline constexpr std::size_t kVehicleStride = static_cast<std::size_t>(kTile<T>) *
-                                              (std::is_same_v<T, float> ? kSingleRows : 1);
+inline constexpr std::size_t kRowsPerVehicle = std::is_same_v<T, float> ? kSingleRows : 1;
+
+//! The vehicle stride in a tile of kTile<T> lanes (the fixed rows').
+template <class T>
+inline constexpr std::size_t kVehicleStride =
+    static_cast<std::size_t>(kTile<T>) * kRowsPerVehicle<T>;
 
 //! The rows the step loop moves, in its value type T (double: BatchState's and InformedRows';
 //! float: InformedSingleRows). Each row is L lanes. A row per vehicle (x, v, a, D, cs, gap, dx,
 //! the gains, connected, the radar reading, the advanced message) is at [vehicle * VS] from its
-//! pointer: in double, row-major as BatchState (VS = L); in float, a block per vehicle
-//! (VS = kSingleRows L, the pointers into vehicle 0's block). The other rows (ring, held, zeros,
-//! u) are L lanes apiece. Empty rows are null.
+//! pointer, VS = vehicle_stride(): in double, row-major as BatchState (VS = L); in float, a block
+//! per vehicle (VS = kSingleRows L, the pointers into vehicle 0's block). The other rows (ring,
+//! held, zeros, u) are L lanes apiece. Empty rows are null.
 template <class T>
 struct InformedView {
   static constexpr bool gap_form = std::is_same_v<T, float>;  //!< float: gaps, travels
-  int L = 0;           //!< the lanes of a row: the tile, kTile<T> (BatchKernel::run)
-  int n = 0;           //!< the lanes the loops run: BatchState::padded (whole vectors)
-  std::size_t VS = 0;  //!< the vehicle stride: L in double, kSingleRows L in float
+  int L = 0;  //!< the lanes of a row: the tile, kTile<T> (BatchKernel::run)
+  int n = 0;  //!< the lanes the loops run: BatchState::padded (whole vectors)
   T *x, *v, *a, *D, *cs, *u;
   T *gap, *dx;  //!< gap form only
   T *gain0, *gain1, *gain2, *connected;
@@ -110,7 +113,8 @@ struct InformedView {
       *chain_bad;
   T *zeros, *radar_gap, *radar_rel;
   const double* origin;  //!< gap form only
-  //! The step's hit counts per lane of a strip (informed_loop's): the rows add theirs
+  //! The step's hit counts per lane of a strip (informed_loop's): the rows and the leader add
+  //! theirs
   HitCount<T>* hits = nullptr;
 
   //! Vehicle `vehicle`'s row of m, a row per vehicle, the vehicle stride given: informed_row's, a
@@ -118,7 +122,9 @@ struct InformedView {
   T* row(T* m, int vehicle, std::size_t stride) const {
     return m + static_cast<std::size_t>(vehicle) * stride;
   }
-  T* row(T* m, int vehicle) const { return row(m, vehicle, VS); }
+  T* row(T* m, int vehicle) const { return row(m, vehicle, vehicle_stride()); }
+  //! L in double, kSingleRows L in float
+  std::size_t vehicle_stride() const { return static_cast<std::size_t>(L) * kRowsPerVehicle<T>; }
 };
 
 //! Vehicle `vehicle`'s row R (its pointer in the view: m), the vehicle stride vs and row length
@@ -146,7 +152,6 @@ InformedView<double> double_view(BatchState& s) {
   InformedRows& r = s.info;
   return {s.stride,
           whole_vectors(s.padded),
-          static_cast<std::size_t>(s.stride),
           s.x.data(),
           s.v.data(),
           s.a.data(),
@@ -185,7 +190,6 @@ InformedView<float> single_view(BatchState& s) {
   };
   return {s.stride,
           whole_vectors(s.padded),
-          static_cast<std::size_t>(kSingleRows) * L,
           row(SingleRow::x),
           row(SingleRow::v),
           row(SingleRow::a),
@@ -194,9 +198,9 @@ InformedView<float> single_view(BatchState& s) {
           f.u.data(),
           row(SingleRow::gap),
           row(SingleRow::dx),
-          row(SingleRow::gain0, !r.gain0.empty()),
-          row(SingleRow::gain1, !r.gain1.empty()),
-          row(SingleRow::gain2, !r.gain2.empty()),
+          row(SingleRow::gain0),
+          row(SingleRow::gain1),
+          row(SingleRow::gain2),
           row(SingleRow::connected, !r.connected.empty()),
           data_or_null(f.ring_x),
           data_or_null(f.ring_v),
@@ -354,7 +358,7 @@ struct TermSource {
   T origin_gap;  //!< gap form: origin of the sender - origin of the receiver (see x_to)
 };
 
-//! VS, L: the vehicle stride and the row length (w.VS and w.L, or the same as constants:
+//! VS, L: the vehicle stride and the row length (w.vehicle_stride() and w.L, or constants:
 //! informed_row).
 template <class T, Feed F>
 PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w,
@@ -539,7 +543,7 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
   constexpr bool fixed = M > 0;
   // The strides: constants in the fixed rows (informed_row_of checks that they are the batch's).
   // S: from a vehicle's rows to the next's; LS: a row's length.
-  const std::size_t S = fixed ? kVehicleStride<T> : w.VS;
+  const std::size_t S = fixed ? kVehicleStride<T> : w.vehicle_stride();
   const std::size_t LS = fixed ? static_cast<std::size_t>(kTile<T>) : static_cast<std::size_t>(w.L);
   const int L = whole_vectors(w.n);
   // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
@@ -883,7 +887,7 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 void informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                      const StepView& view, int i, int terms) {
-  if (w.L != kTile<T> || w.VS != kVehicleStride<T> || k.options.followers_stop_at_rest)
+  if (w.L != kTile<T> || k.options.followers_stop_at_rest)
     return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
   switch (terms) {
     case 1:
