@@ -517,7 +517,10 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
                                     ok, ok);
 }
 
-//! Moves follower i one step. Two kinds of row:
+//! Moves followers first, first - 1, ..., last one step, each with `terms` terms (M in the fixed
+//! rows): the constants they share are set up once for the range (informed_followers gives every
+//! follower with r terms one call: a call per follower spent a fifth of a float row's
+//! instructions on its set-up). Two kinds of row:
 //!  - M = 1..3, the fixed rows: M terms in one lane loop, the strides the constants kTile<T> and
 //!    kVehicleStride<T> (so that every row of the vehicle and its predecessors is an immediate
 //!    offset from one base register per array in double, from one base in float: with a stride in
@@ -526,7 +529,7 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //!    operations of the loop's 92 instructions);
 //!  - M = -1, the generic row: any number of terms, summed into w.u first (the same sum in the
 //!    same order), any stride, followers_stop_at_rest or not.
-//! informed_row_of picks: the fixed row where it applies, the generic one otherwise.
+//! informed_rows_of picks: the fixed row where it applies, the generic one otherwise.
 //! Adds the lanes where the pair (i + 1, i) hit to w.hits. Hits are rare, so CS, RV and CT are
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
@@ -537,111 +540,119 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
 //! the rows), the draw-free modes ran 6 % slower.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
 PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                                   const StepView& view, int i, int terms) {
+                                   const StepView& view, int first, int last, int terms) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
-  // The strides: constants in the fixed rows (informed_row_of checks that they are the batch's).
+  // The strides: constants in the fixed rows (informed_rows_of checks that they are the batch's).
   // S: from a vehicle's rows to the next's; LS: a row's length.
   const std::size_t S = fixed ? kVehicleStride<T> : w.vehicle_stride();
   const std::size_t LS = fixed ? static_cast<std::size_t>(kTile<T>) : static_cast<std::size_t>(w.L);
   const int L = whole_vectors(w.n);
-  // This row's radar-noise normals, for every lane, before its lane loops (only at a measurement).
-  constexpr bool draws = Noise && R != RadarRead::held;
-  const NoiseRows noise = draws ? noise_row(s, i) : NoiseRows{};
-  const RadarRows<T> kept =
-      R == RadarRead::live
-          ? RadarRows<T>{nullptr, nullptr}
-          : RadarRows<T>{vehicle_row<SingleRow::radar_gap>(w, w.radar_gap, i, S, LS),
-                         vehicle_row<SingleRow::radar_rel>(w, w.radar_rel, i, S, LS)};
-  const LaneConstants<T> c = LaneConstants<T>::make(k, view, noise);
+  // What every row of the range shares: its constants, in registers (or the stack) once.
+  const LaneConstants<T> shared = LaneConstants<T>::make(k, view, NoiseRows{});
   const T h = static_cast<T>(k.step.h), half_h2 = static_cast<T>(k.step.half_h2);
-  T* __restrict xi = vehicle_row<SingleRow::x>(w, w.x, i, S, LS);
-  T* __restrict vi = vehicle_row<SingleRow::v>(w, w.v, i, S, LS);
-  T* __restrict ai = vehicle_row<SingleRow::a>(w, w.a, i, S, LS);
-  const T* __restrict Di = vehicle_row<SingleRow::D>(w, w.D, i, S, LS);
-  const T* __restrict g0 = vehicle_row<SingleRow::gain0>(w, w.gain0, i, S, LS);
-  const T* __restrict g1 =
-      I == Integrator::exact ? vehicle_row<SingleRow::gain1>(w, w.gain1, i, S, LS) : g0;
-  const T* __restrict g2 =
-      I == Integrator::exact ? vehicle_row<SingleRow::gain2>(w, w.gain2, i, S, LS) : g0;
-  // The rows of the vehicles ahead and behind as offsets from the vehicle's own.
-  const auto S_ = static_cast<std::ptrdiff_t>(S);
-  const T* __restrict csi = vehicle_row<SingleRow::cs>(w, w.cs, i, S, LS);
-  const T* __restrict csb = csi + S_;
-  const T* __restrict xb = xi + S_;
-  const T* __restrict xr = xi - S_;  // the radar's target, at step k
-  const T* __restrict vr = vi - S_;
-  const T* __restrict conn_i =
-      Mixed ? vehicle_row<SingleRow::connected>(w, w.connected, i, S, LS) : nullptr;
-  // The gap form: the follower's gap (the radar's, read here, closed by row i - 1 later), the
-  // gap behind and the displacements.
-  T* __restrict gi = G ? vehicle_row<SingleRow::gap>(w, w.gap, i, S, LS) : nullptr;
-  T* __restrict gb = G ? gi + S_ : nullptr;
-  T* __restrict dxi = G ? vehicle_row<SingleRow::dx>(w, w.dx, i, S, LS) : nullptr;
-  const T* __restrict dxb = G ? dxi + S_ : nullptr;
-  T* __restrict u = w.u;
-
-  // Three sources as separate values (not an array), so that their pointers stay in registers.
-  const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
-  const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S, LS) : t1;
-  const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S, LS) : t1;
-  if constexpr (M < 0) {
-    const int m = terms;
-#pragma omp simd
-    for (int j = 0; j < L; ++j)
-      u[j] =
-          T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, xi[j], vi[j]);
-    for (int q = 2; q <= m; ++q) {
-      const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S, LS);
-#pragma omp simd
-      for (int j = 0; j < L; ++j) u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
-    }
-  }
-
-  // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
-  // from vectorising it.
-  const bool stop = !fixed && k.options.followers_stop_at_rest;
-  // The lanes a strip (kStrip<T>: two vectors, or one of floats at AVX-512) at a time: the loop
-  // over strips then reads every row as an immediate offset from one base register (one per
-  // array in double, one in float), where one lane loop, vectorised, kept a pointer per row and
-  // spilled them. Hits are counted per lane of the strip (a vector of integers as wide as T, held
-  // across the strips).
+  // The hits of the range's rows per lane of a strip (a vector of integers as wide as T, held
+  // across the strips and the rows).
   HitCount<T> hit_lanes[kStrip<T>] = {};
-  for (int jb = 0; jb < L; jb += kStrip<T>) {
+  for (int i = first; i >= last; --i) {
+    // This row's radar-noise normals, for every lane, before its lane loops (only at a
+    // measurement).
+    constexpr bool draws = Noise && R != RadarRead::held;
+    const NoiseRows noise = draws ? noise_row(s, i) : NoiseRows{};
+    const RadarRows<T> kept =
+        R == RadarRead::live
+            ? RadarRows<T>{nullptr, nullptr}
+            : RadarRows<T>{vehicle_row<SingleRow::radar_gap>(w, w.radar_gap, i, S, LS),
+                           vehicle_row<SingleRow::radar_rel>(w, w.radar_rel, i, S, LS)};
+    LaneConstants<T> c = shared;
+    c.noise = noise;
+    T* __restrict xi = vehicle_row<SingleRow::x>(w, w.x, i, S, LS);
+    T* __restrict vi = vehicle_row<SingleRow::v>(w, w.v, i, S, LS);
+    T* __restrict ai = vehicle_row<SingleRow::a>(w, w.a, i, S, LS);
+    const T* __restrict Di = vehicle_row<SingleRow::D>(w, w.D, i, S, LS);
+    const T* __restrict g0 = vehicle_row<SingleRow::gain0>(w, w.gain0, i, S, LS);
+    const T* __restrict g1 =
+        I == Integrator::exact ? vehicle_row<SingleRow::gain1>(w, w.gain1, i, S, LS) : g0;
+    const T* __restrict g2 =
+        I == Integrator::exact ? vehicle_row<SingleRow::gain2>(w, w.gain2, i, S, LS) : g0;
+    // The rows of the vehicles ahead and behind as offsets from the vehicle's own.
+    const auto S_ = static_cast<std::ptrdiff_t>(S);
+    const T* __restrict csi = vehicle_row<SingleRow::cs>(w, w.cs, i, S, LS);
+    const T* __restrict csb = csi + S_;
+    const T* __restrict xb = xi + S_;
+    const T* __restrict xr = xi - S_;  // the radar's target, at step k
+    const T* __restrict vr = vi - S_;
+    const T* __restrict conn_i =
+        Mixed ? vehicle_row<SingleRow::connected>(w, w.connected, i, S, LS) : nullptr;
+    // The gap form: the follower's gap (the radar's, read here, closed by row i - 1 later), the
+    // gap behind and the displacements.
+    T* __restrict gi = G ? vehicle_row<SingleRow::gap>(w, w.gap, i, S, LS) : nullptr;
+    T* __restrict gb = G ? gi + S_ : nullptr;
+    T* __restrict dxi = G ? vehicle_row<SingleRow::dx>(w, w.dx, i, S, LS) : nullptr;
+    const T* __restrict dxb = G ? dxi + S_ : nullptr;
+    T* __restrict u = w.u;
+
+    // Three sources as separate values (not an array), so that their pointers stay in registers.
+    const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
+    const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S, LS) : t1;
+    const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S, LS) : t1;
+    if constexpr (M < 0) {
+      const int m = terms;
 #pragma omp simd
-    for (int jj = 0; jj < kStrip<T>; ++jj) {
-      const int j = jb + jj;
-      const T x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
-      const bool frozen = (csi[j] != T{}) | (cs_behind != T{});
-      T command;
-      if constexpr (M > 0) {
-        command = T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, x, v);
-        if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v);
-        if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v);
-      } else {
-        command = u[j];
+      for (int j = 0; j < L; ++j)
+        u[j] = T{} +
+               radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, xi[j], vi[j]);
+      for (int q = 2; q <= m; ++q) {
+        const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S, LS);
+#pragma omp simd
+        for (int j = 0; j < L; ++j) u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
       }
-      const T ub = lane::saturate(command, Di[j]);
-      // xn: the new position, or (the gap form) the displacement, whose "position" is 0.
-      const T x_moved = G ? T{} : x;
-      T xn, vn, an;
-      lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
-      // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a flag
-      // the same in every lane.
-      if constexpr (!fixed) lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
-      lane::freeze(frozen, x_moved, xn, vn, an);
-      vi[j] = vn;
-      ai[j] = an;
-      if constexpr (G) {
-        xi[j] = x + xn;
-        dxi[j] = xn;
-        const T gap_behind = gb[j] + (xn - dxb[j]);
-        gb[j] = gap_behind;
-        hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
-      } else {
-        xi[j] = xn;
-        hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+    }
+
+    // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
+    // from vectorising it.
+    const bool stop = !fixed && k.options.followers_stop_at_rest;
+    // The lanes a strip (kStrip<T>: two vectors, or one of floats at AVX-512) at a time: the loop
+    // over strips then reads every row as an immediate offset from one base register (one per
+    // array in double, one in float), where one lane loop, vectorised, kept a pointer per row and
+    // spilled them. Hits are counted per lane of the strip.
+    for (int jb = 0; jb < L; jb += kStrip<T>) {
+#pragma omp simd
+      for (int jj = 0; jj < kStrip<T>; ++jj) {
+        const int j = jb + jj;
+        const T x = xi[j], v = vi[j], a = ai[j], cs_behind = csb[j];
+        const bool frozen = (csi[j] != T{}) | (cs_behind != T{});
+        T command;
+        if constexpr (M > 0) {
+          command =
+              T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, x, v);
+          if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v);
+          if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v);
+        } else {
+          command = u[j];
+        }
+        const T ub = lane::saturate(command, Di[j]);
+        // xn: the new position, or (the gap form) the displacement, whose "position" is 0.
+        const T x_moved = G ? T{} : x;
+        T xn, vn, an;
+        lane::lag_step<I, !G>(h, half_h2, g0[j], g1[j], g2[j], x_moved, v, a, ub, xn, vn, an);
+        // followers_stop_at_rest (the generic row only): the fast path's selects, switched by a
+        // flag the same in every lane.
+        if constexpr (!fixed) lane::stop_follower(stop, x_moved, v, ub, xn, vn, an);
+        lane::freeze(frozen, x_moved, xn, vn, an);
+        vi[j] = vn;
+        ai[j] = an;
+        if constexpr (G) {
+          xi[j] = x + xn;
+          dxi[j] = xn;
+          const T gap_behind = gb[j] + (xn - dxb[j]);
+          gb[j] = gap_behind;
+          hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
+        } else {
+          xi[j] = xn;
+          hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
+        }
       }
     }
   }
@@ -881,41 +892,46 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
   }
 }
 
-//! Moves follower i one step: the fixed row of its number of terms where it has at most 3, the
-//! stride is the tile's, kTile<T>, and followers do not stop at rest, else the generic row
-//! (informed_row).
+//! Moves followers first, first - 1, ..., last one step, each with `terms` terms: the fixed row of
+//! that number of terms where it is at most 3, the stride is the tile's, kTile<T>, and followers
+//! do not stop at rest, else the generic row (informed_row).
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-void informed_row_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                     const StepView& view, int i, int terms) {
+void informed_rows_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                      const StepView& view, int first, int last, int terms) {
   if (w.L != kTile<T> || k.options.followers_stop_at_rest)
-    return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
+    return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, first, last, terms);
   switch (terms) {
     case 1:
-      return informed_row<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, i, terms);
+      return informed_row<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, first, last, terms);
     case 2:
-      return informed_row<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, i, terms);
+      return informed_row<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, first, last, terms);
     case 3:
-      return informed_row<T, F, Noise, Mixed, I, R, 3>(k, s, w, view, i, terms);
+      return informed_row<T, F, Noise, Mixed, I, R, 3>(k, s, w, view, first, last, terms);
     default:
-      return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, i, terms);
+      return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, first, last, terms);
   }
 }
 
 //! Every follower, back to front, as the fast path: follower i reads its predecessors' step-k
-//! state in place. A stale delayed message (degrade) leaves every row one term, the same for the
+//! state in place, with min(i, max_terms) terms. The followers i >= max_terms, which all have
+//! max_terms, are one call (one set-up of the row's constants for all of them); those in front,
+//! one call each. A stale delayed message (degrade) leaves every row one term, the same for the
 //! whole step.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
 void informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                         const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
-  for (int i = k.followers; i >= 1; --i)
-    informed_row_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, max_terms < i ? max_terms : i);
+  const int N = k.followers;
+  if (N >= max_terms)
+    informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, N, max_terms, max_terms);
+  for (int i = (N < max_terms ? N : max_terms - 1); i >= 1; --i)
+    informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, i, i);
 }
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
   // The hits of a step, per lane of a strip (every row and the leader add theirs).
-  HitCount<T> hit_lanes[kStrip<T>] = {};
+  alignas(64) HitCount<T> hit_lanes[kStrip<T>] = {};
   InformedView<T> w = rows;
   w.hits = hit_lanes;
   const InformedConfig& c = k.info;
@@ -970,8 +986,11 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       informed_leader<T, I, true>(k, w);
     else
       informed_leader<T, I, false>(k, w);
+    // An OR over the lanes as vectors (one count at a time, the loads waited on the rows' vector
+    // stores, which were not forwarded to them).
     HitCount<T> hits = 0;
-    for (const HitCount<T> n : hit_lanes) hits |= n;
+#pragma omp simd reduction(| : hits)
+    for (int jj = 0; jj < kStrip<T>; ++jj) hits |= hit_lanes[jj];
     if (hits != 0) {
       record_hits(s, w, view.step1);
       std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitCount<T>{0});
