@@ -656,7 +656,7 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
       }
     }
   }
-  // Into the step's counts, a vector add: a sum over the lanes here, once per row, went through
+  // Into the step's counts, a vector add: a sum over the lanes here, once per call, went through
   // the stack (a vector stored, then read back in halves); the step loop reads the counts once.
   HitCount<T>* __restrict step_hits = w.hits;
   for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];

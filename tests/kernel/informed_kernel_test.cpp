@@ -64,6 +64,15 @@ std::vector<Mode> informed_modes() {
     s.vehicles.connected = Connectivity::list;
     s.vehicles.connected_list = {1, 2, 4, 5, 7, 9};
   });
+  // N = r: no follower behind the r-th, so every row is a front one with its own count of terms
+  // (informed_followers moves the followers with r terms in one call, the front ones one by one).
+  add("N = r, lag uniform, beacon 0.1", [](Scenario& s) {
+    s.followers = s.r;
+    s.vehicles.lag = LagModel::uniform;
+    s.vehicles.tau_min_s = 0.2;
+    s.vehicles.tau_max_s = 0.6;
+    s.comms.beacon_s = 0.1;
+  });
   add("beacon 0.1", [](Scenario& s) { s.comms.beacon_s = 0.1; });
   add("latency 0.05", [](Scenario& s) { s.comms.latency_s = 0.05; });
   // Latencies that are not a multiple of the beacon period: messages of several beacons are in
