@@ -422,9 +422,9 @@ struct LaneConstants {
   T age_scale;  //!< 1 with compensation kinematic, 0 without (see v2v_term)
   bool degrade;
   T gap_noise_m, rel_speed_noise_mps;
-  NoiseRows noise;  //!< the row's radar-noise normals per lane (noise only)
+  NoiseRows noise;  //!< the row's radar-noise normals per lane (noise only; set per row)
 
-  static LaneConstants make(const KernelConfig& k, const StepView& view, const NoiseRows& noise) {
+  static LaneConstants make(const KernelConfig& k, const StepView& view) {
     const InformedConfig& c = k.info;
     LaneConstants l;
     l.ka = static_cast<T>(k.ka);
@@ -437,7 +437,6 @@ struct LaneConstants {
     l.degrade = c.stages.hold.degrade;
     l.gap_noise_m = static_cast<T>(c.stages.radar.spec.gap_noise_m);
     l.rel_speed_noise_mps = static_cast<T>(c.stages.radar.spec.rel_speed_noise_mps);
-    l.noise = noise;
     return l;
   }
 };
@@ -517,6 +516,24 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
                                     ok, ok);
 }
 
+//! A moved vehicle's position into its row x, and whether the pair behind it (with CS cs_behind)
+//! hit in lane j. Absolute positions: x = xn, a hit when the one behind, xb, reaches it. The gap
+//! form: x = x + xn (xn the displacement), and the gap behind closes by xn less the displacement
+//! behind (dxb, stored before): g += xn - dx_behind, a hit at 0. The rows' and the leader's tail.
+template <class T>
+PLATOON_INLINE bool moved_and_hit(T* __restrict x_row, T* __restrict gb, const T* __restrict dxb,
+                                  const T* __restrict xb, int j, T x, T xn, T cs_behind) {
+  if constexpr (InformedView<T>::gap_form) {
+    x_row[j] = x + xn;
+    const T gap_behind = gb[j] + (xn - dxb[j]);
+    gb[j] = gap_behind;
+    return lane::hits(cs_behind, T{}, gap_behind);
+  } else {
+    x_row[j] = xn;
+    return lane::hits(cs_behind, xb[j], xn);
+  }
+}
+
 //! Moves followers first, first - 1, ..., last one step, each with `terms` terms (M in the fixed
 //! rows): the constants they share are set up once for the range (informed_followers gives every
 //! follower with r terms one call: a call per follower spent a fifth of a float row's
@@ -549,9 +566,14 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
   const std::size_t S = fixed ? kVehicleStride<T> : w.vehicle_stride();
   const std::size_t LS = fixed ? static_cast<std::size_t>(kTile<T>) : static_cast<std::size_t>(w.L);
   const int L = whole_vectors(w.n);
+  const auto S_ = static_cast<std::ptrdiff_t>(S);
   // What every row of the range shares: its constants, in registers (or the stack) once.
-  const LaneConstants<T> shared = LaneConstants<T>::make(k, view, NoiseRows{});
+  const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
   const T h = static_cast<T>(k.step.h), half_h2 = static_cast<T>(k.step.half_h2);
+  T* __restrict u = w.u;
+  // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
+  // from vectorising it.
+  const bool stop = !fixed && k.options.followers_stop_at_rest;
   // The hits of the range's rows per lane of a strip (a vector of integers as wide as T, held
   // across the strips and the rows).
   HitCount<T> hit_lanes[kStrip<T>] = {};
@@ -559,14 +581,14 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
     // This row's radar-noise normals, for every lane, before its lane loops (only at a
     // measurement).
     constexpr bool draws = Noise && R != RadarRead::held;
-    const NoiseRows noise = draws ? noise_row(s, i) : NoiseRows{};
+    LaneConstants<T> c = shared;  // a copy per row (one object across the rows measured 5 %
+                                  // slower with a radar period in single)
+    c.noise = draws ? noise_row(s, i) : NoiseRows{};
     const RadarRows<T> kept =
         R == RadarRead::live
             ? RadarRows<T>{nullptr, nullptr}
             : RadarRows<T>{vehicle_row<SingleRow::radar_gap>(w, w.radar_gap, i, S, LS),
                            vehicle_row<SingleRow::radar_rel>(w, w.radar_rel, i, S, LS)};
-    LaneConstants<T> c = shared;
-    c.noise = noise;
     T* __restrict xi = vehicle_row<SingleRow::x>(w, w.x, i, S, LS);
     T* __restrict vi = vehicle_row<SingleRow::v>(w, w.v, i, S, LS);
     T* __restrict ai = vehicle_row<SingleRow::a>(w, w.a, i, S, LS);
@@ -577,7 +599,6 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
     const T* __restrict g2 =
         I == Integrator::exact ? vehicle_row<SingleRow::gain2>(w, w.gain2, i, S, LS) : g0;
     // The rows of the vehicles ahead and behind as offsets from the vehicle's own.
-    const auto S_ = static_cast<std::ptrdiff_t>(S);
     const T* __restrict csi = vehicle_row<SingleRow::cs>(w, w.cs, i, S, LS);
     const T* __restrict csb = csi + S_;
     const T* __restrict xb = xi + S_;
@@ -591,7 +612,6 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
     T* __restrict gb = G ? gi + S_ : nullptr;
     T* __restrict dxi = G ? vehicle_row<SingleRow::dx>(w, w.dx, i, S, LS) : nullptr;
     const T* __restrict dxb = G ? dxi + S_ : nullptr;
-    T* __restrict u = w.u;
 
     // Three sources as separate values (not an array), so that their pointers stay in registers.
     const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
@@ -610,9 +630,6 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
       }
     }
 
-    // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
-    // from vectorising it.
-    const bool stop = !fixed && k.options.followers_stop_at_rest;
     // The lanes a strip (kStrip<T>: two vectors, or one of floats at AVX-512) at a time: the loop
     // over strips then reads every row as an immediate offset from one base register (one per
     // array in double, one in float), where one lane loop, vectorised, kept a pointer per row and
@@ -643,16 +660,8 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
         lane::freeze(frozen, x_moved, xn, vn, an);
         vi[j] = vn;
         ai[j] = an;
-        if constexpr (G) {
-          xi[j] = x + xn;
-          dxi[j] = xn;
-          const T gap_behind = gb[j] + (xn - dxb[j]);
-          gb[j] = gap_behind;
-          hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
-        } else {
-          xi[j] = xn;
-          hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
-        }
+        if constexpr (G) dxi[j] = xn;
+        hit_lanes[jj] += moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? 1 : 0;
       }
     }
   }
@@ -694,15 +703,7 @@ void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
       lane::freeze(cs_behind != T{}, x_moved, xn, vn, an);
       vi[j] = vn;
       ai[j] = an;
-      if constexpr (G) {
-        xi[j] = x + xn;
-        const T gap_behind = gb[j] + (xn - dxb[j]);
-        gb[j] = gap_behind;
-        hit_lanes[jj] += lane::hits(cs_behind, T{}, gap_behind) ? 1 : 0;
-      } else {
-        xi[j] = xn;
-        hit_lanes[jj] += lane::hits(cs_behind, xb[j], xn) ? 1 : 0;
-      }
+      hit_lanes[jj] += moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? 1 : 0;
     }
   }
 }
@@ -922,16 +923,16 @@ void informed_followers(const KernelConfig& k, BatchState& s, const InformedView
                         const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
   const int N = k.followers;
-  if (N >= max_terms)
-    informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, N, max_terms, max_terms);
-  for (int i = (N < max_terms ? N : max_terms - 1); i >= 1; --i)
+  const int front = std::min(N, max_terms - 1);  // followers 1..front: fewer than max_terms terms
+  if (N > front) informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, N, front + 1, max_terms);
+  for (int i = front; i >= 1; --i)
     informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, i, i);
 }
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
   // The hits of a step, per lane of a strip (every row and the leader add theirs).
-  alignas(64) HitCount<T> hit_lanes[kStrip<T>] = {};
+  alignas(PLATOON_KERNEL_VECTOR_BYTES) HitCount<T> hit_lanes[kStrip<T>] = {};
   InformedView<T> w = rows;
   w.hits = hit_lanes;
   const InformedConfig& c = k.info;
