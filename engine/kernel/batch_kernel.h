@@ -72,7 +72,7 @@ inline constexpr int kLanePadding = 16;
 //! lanes), one tile after another through every step (BatchKernel::run). A tile's rows are
 //! exactly this long: a constant of the build, so that its lane loops reach a vehicle's
 //! predecessors in a row as fixed offsets from one register (kernel/informed_steps.inc,
-//! informed_row) rather than one register per row, which spilled; and short, so that a step's
+//! move_rows) rather than one register per row, which spilled; and short, so that a step's
 //! rows stay close to the core (with 256-lane rows each step streamed them from L2). Measured
 //! best (docs/BENCHMARKS.md, 2026-12-24): 64 lanes in double and, since the float rows went
 //! into a block per vehicle (kernel/informed_config.h, SingleRow), in single as well.

@@ -71,7 +71,7 @@ inline int whole_vectors(int stride) {
 template <class T>
 inline constexpr int kTile = informed_tile_lanes(std::is_same_v<T, float>);
 
-//! informed_row's strip: the lanes of two vectors of T at this ISA, at most kLanePadding (16, a
+//! move_rows' strip: the lanes of two vectors of T at this ISA, at most kLanePadding (16, a
 //! vector of floats at AVX-512), which it divides, so that whole_vectors() lanes are whole strips.
 template <class T>
 inline constexpr int kStrip =
@@ -117,7 +117,7 @@ struct InformedView {
   //! theirs
   HitCount<T>* hits = nullptr;
 
-  //! Vehicle `vehicle`'s row of m, a row per vehicle, the vehicle stride given: informed_row's, a
+  //! Vehicle `vehicle`'s row of m, a row per vehicle, the vehicle stride given: move_rows', a
   //! constant in the fixed rows (kVehicleStride<T>).
   T* row(T* m, int vehicle, std::size_t stride) const {
     return m + static_cast<std::size_t>(vehicle) * stride;
@@ -359,7 +359,7 @@ struct TermSource {
 };
 
 //! VS, L: the vehicle stride and the row length (w.vehicle_stride() and w.L, or constants:
-//! informed_row).
+//! move_rows).
 template <class T, Feed F>
 PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedView<T>& w,
                                          const StepView& view, int i, int q, std::size_t VS,
@@ -401,6 +401,31 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
     t.origin_gap = static_cast<T>(w.origin[sender] - w.origin[i]);
   return t;
 }
+
+//! The delayed feed: term q's sources for follower i - 1 from follower i's (the sender one vehicle
+//! nearer the front), the same pointers term_source gives, by fixed strides: a row of the ring
+//! (LS lanes) per sender, a vehicle (VS) for the advanced messages (q >= 2 and compensation), none
+//! for a stale message's zero acceleration. Set up once per range, a row's term sources then cost
+//! a few subtractions where term_source's selects on the step's view cost about 25 instructions
+//! per follower (perf annotate, float r = 3 beacon).
+template <class T>
+struct TermStrides {
+  std::ptrdiff_t xv = 0, a = 0;
+
+  static TermStrides of(const InformedView<T>& w, const StepView& view, int q, std::size_t VS,
+                        std::size_t LS) {
+    const auto vs = static_cast<std::ptrdiff_t>(VS), ls = static_cast<std::ptrdiff_t>(LS);
+    return {q >= 2 && w.advanced_x ? vs : ls, view.fresh ? ls : 0};
+  }
+  void next(const InformedView<T>& w, TermSource<T>& t, int receiver, int q, std::size_t VS) const {
+    t.x -= xv;
+    t.v -= xv;
+    t.a -= a;
+    if (t.connected) t.connected -= static_cast<std::ptrdiff_t>(VS);
+    if constexpr (InformedView<T>::gap_form)
+      t.origin_gap = static_cast<T>(w.origin[receiver - q] - w.origin[receiver]);
+  }
+};
 
 //! x_p - x: the gap to a message's position x_p from the follower's x (absolute positions), or
 //! (x_p - x) + (origin_p - origin) from travels (the gap form).
@@ -535,9 +560,9 @@ PLATOON_INLINE bool moved_and_hit(T* __restrict x_row, T* __restrict gb, const T
 }
 
 //! Moves followers first, first - 1, ..., last one step, each with `terms` terms (M in the fixed
-//! rows): the constants they share are set up once for the range (informed_followers gives every
-//! follower with r terms one call: a call per follower spent a fifth of a float row's
-//! instructions on its set-up). Two kinds of row:
+//! rows), from the constants they share (`shared`, set up once per call: a call per follower spent
+//! a fifth of a float row's instructions on its set-up). Inlined into its callers,
+//! informed_fixed_step and informed_generic_rows. Two kinds of row:
 //!  - M = 1..3, the fixed rows: M terms in one lane loop, the strides the constants kTile<T> and
 //!    kVehicleStride<T> (so that every row of the vehicle and its predecessors is an immediate
 //!    offset from one base register per array in double, from one base in float: with a stride in
@@ -546,37 +571,45 @@ PLATOON_INLINE bool moved_and_hit(T* __restrict x_row, T* __restrict gb, const T
 //!    operations of the loop's 92 instructions);
 //!  - M = -1, the generic row: any number of terms, summed into w.u first (the same sum in the
 //!    same order), any stride, followers_stop_at_rest or not.
-//! informed_rows_of picks: the fixed row where it applies, the generic one otherwise.
-//! Adds the lanes where the pair (i + 1, i) hit to w.hits. Hits are rare, so CS, RV and CT are
+//! informed_vehicles picks: the fixed rows where they apply, the generic one otherwise.
+//! Adds the lanes where the pair (i + 1, i) hit to hit_lanes. Hits are rare, so CS, RV and CT are
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
 //! the step: row i + 1 and row i read it before), as the fast path does.
 //! The gap form also closes the gap behind: g_{i+1} += dx_i - dx_{i+1} (row i + 1 stored dx_{i+1}
 //! and read g_{i+1} before), and the pair (i + 1, i) hits when it reaches 0.
-//! Kept out of line: inlined into informed_loop (as GCC chose once the noise draws moved out of
-//! the rows), the draw-free modes ran 6 % slower.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
-PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                                   const StepView& view, int first, int last, int terms) {
+PLATOON_INLINE void move_rows(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                              const StepView& view, const LaneConstants<T>& shared, int first,
+                              int last, int terms, HitCount<T>* __restrict hit_lanes) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
-  // The strides: constants in the fixed rows (informed_rows_of checks that they are the batch's).
+  // The strides: constants in the fixed rows (informed_vehicles checks that they are the batch's).
   // S: from a vehicle's rows to the next's; LS: a row's length.
   const std::size_t S = fixed ? kVehicleStride<T> : w.vehicle_stride();
   const std::size_t LS = fixed ? static_cast<std::size_t>(kTile<T>) : static_cast<std::size_t>(w.L);
   const int L = whole_vectors(w.n);
   const auto S_ = static_cast<std::ptrdiff_t>(S);
-  // What every row of the range shares: its constants, in registers (or the stack) once.
-  const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
   const T h = static_cast<T>(k.step.h), half_h2 = static_cast<T>(k.step.half_h2);
   T* __restrict u = w.u;
   // followers_stop_at_rest (the generic row only), read once: a flag read in the loop keeps GCC
   // from vectorising it.
   const bool stop = !fixed && k.options.followers_stop_at_rest;
-  // The hits of the range's rows per lane of a strip (a vector of integers as wide as T, held
-  // across the strips and the rows).
-  HitCount<T> hit_lanes[kStrip<T>] = {};
+  // Three sources as separate values (not an array), so that their pointers stay in registers:
+  // per follower in the direct and lossy feeds (the direct feed's rows are offsets from the
+  // vehicle's block), once for the range in the delayed feed, then stepped (TermStrides).
+  constexpr bool stepped = F == Feed::delayed;
+  TermSource<T> t1{}, t2{}, t3{};
+  TermStrides<T> d1{}, d2{}, d3{};
+  if constexpr (stepped) {
+    t1 = term_source<T, F>(k, w, view, first, 1, S, LS);
+    t2 = M >= 2 ? term_source<T, F>(k, w, view, first, 2, S, LS) : t1;
+    t3 = M >= 3 ? term_source<T, F>(k, w, view, first, 3, S, LS) : t1;
+    d1 = TermStrides<T>::of(w, view, 1, S, LS);
+    d2 = TermStrides<T>::of(w, view, 2, S, LS);
+    d3 = TermStrides<T>::of(w, view, 3, S, LS);
+  }
   for (int i = first; i >= last; --i) {
     // This row's radar-noise normals, for every lane, before its lane loops (only at a
     // measurement).
@@ -613,10 +646,15 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
     T* __restrict dxi = G ? vehicle_row<SingleRow::dx>(w, w.dx, i, S, LS) : nullptr;
     const T* __restrict dxb = G ? dxi + S_ : nullptr;
 
-    // Three sources as separate values (not an array), so that their pointers stay in registers.
-    const TermSource<T> t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
-    const TermSource<T> t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S, LS) : t1;
-    const TermSource<T> t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S, LS) : t1;
+    if constexpr (!stepped) {
+      t1 = term_source<T, F>(k, w, view, i, 1, S, LS);
+      t2 = M >= 2 ? term_source<T, F>(k, w, view, i, 2, S, LS) : t1;
+      t3 = M >= 3 ? term_source<T, F>(k, w, view, i, 3, S, LS) : t1;
+    } else if (i != first) {
+      d1.next(w, t1, i, 1, S);
+      if constexpr (M >= 2) d2.next(w, t2, i, 2, S);
+      if constexpr (M >= 3) d3.next(w, t3, i, 3, S);
+    }
     if constexpr (M < 0) {
       const int m = terms;
 #pragma omp simd
@@ -665,17 +703,14 @@ PLATOON_NOINLINE void informed_row(const KernelConfig& k, BatchState& s, const I
       }
     }
   }
-  // Into the step's counts, a vector add: a sum over the lanes here, once per call, went through
-  // the stack (a vector stored, then read back in halves); the step loop reads the counts once.
-  HitCount<T>* __restrict step_hits = w.hits;
-  for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];
 }
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
-//! Adds the lanes where the pair (1, 0) hit to w.hits, in strips as informed_row (the gap form:
-//! closing g_1 as informed_row closes the gap behind).
+//! Adds the lanes where the pair (1, 0) hit to hit_lanes, in strips as move_rows (the gap form:
+//! closing g_1 as move_rows closes the gap behind).
 template <class T, Integrator I, bool LeaderLag>
-void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
+PLATOON_INLINE void move_leader(const KernelConfig& k, const InformedView<T>& w,
+                                HitCount<T>* __restrict hit_lanes) {
   constexpr bool G = InformedView<T>::gap_form;
   const int L = whole_vectors(w.n);
   const StepConstants& sc = k.step;
@@ -690,7 +725,6 @@ void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
   const T* __restrict xb = w.row(w.x, 1);
   T* __restrict gb = G ? w.row(w.gap, 1) : nullptr;
   const T* __restrict dxb = G ? w.row(w.dx, 1) : nullptr;
-  HitCount<T>* __restrict hit_lanes = w.hits;
   for (int jb = 0; jb < L; jb += kStrip<T>) {
 #pragma omp simd
     for (int jj = 0; jj < kStrip<T>; ++jj) {
@@ -750,6 +784,67 @@ __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<flo
         ct[j] = step1;
       }
   }
+}
+
+//! The hits of one call's rows into the step's counts, a vector add: a sum over the lanes here
+//! went through the stack (a vector stored, then read back in halves); the step loop reads the
+//! counts once.
+template <class T>
+PLATOON_INLINE void add_hits(const InformedView<T>& w, const HitCount<T>* __restrict hit_lanes) {
+  HitCount<T>* __restrict step_hits = w.hits;
+  for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];
+}
+
+//! Followers first..last, each with `terms` terms, in one call of the generic row (move_rows with
+//! M = -1).
+template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
+PLATOON_NOINLINE void informed_generic_rows(const KernelConfig& k, BatchState& s,
+                                            const InformedView<T>& w, const StepView& view,
+                                            int first, int last, int terms) {
+  const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
+  // The hits per lane of a strip (a vector of integers as wide as T, held across the strips and
+  // the rows).
+  HitCount<T> hit_lanes[kStrip<T>] = {};
+  move_rows<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, shared, first, last, terms, hit_lanes);
+  add_hits(w, hit_lanes);
+}
+
+//! Every vehicle of the step in the fixed rows, in one call: followers N..front + 1 with M terms,
+//! the front followers (front = min(N, M - 1), at most 2), follower i with i terms, then the
+//! leader. One call for the step: a call per front follower set up the row's constants and
+//! stored its hits for a quarter of the follower's lane work (float r = 3, where the two front
+//! rows took 18 % of the run, as much as two followers with 3 terms). Kept out of line: the rows
+//! inlined into informed_loop (as GCC chose once the noise draws moved out of them) ran the
+//! draw-free modes 6 % slower.
+template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
+PLATOON_NOINLINE void informed_fixed_step(const KernelConfig& k, BatchState& s,
+                                          const InformedView<T>& w, const StepView& view) {
+  static_assert(M >= 1 && M <= 3);
+  const int N = k.followers;
+  const int front = std::min(N, M - 1);
+  const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
+  HitCount<T> hit_lanes[kStrip<T>] = {};
+  if (N > front)
+    move_rows<T, F, Noise, Mixed, I, R, M>(k, s, w, view, shared, N, front + 1, M, hit_lanes);
+  if constexpr (M >= 3) {
+    if (front >= 2) move_rows<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, shared, 2, 2, 2, hit_lanes);
+  }
+  if constexpr (M >= 2) {
+    if (front >= 1) move_rows<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, shared, 1, 1, 1, hit_lanes);
+  }
+  if (k.options.leader_lag)
+    move_leader<T, I, true>(k, w, hit_lanes);
+  else
+    move_leader<T, I, false>(k, w, hit_lanes);
+  add_hits(w, hit_lanes);
+}
+
+//! Moves the leader one step (move_leader), after the generic rows.
+template <class T, Integrator I, bool LeaderLag>
+PLATOON_NOINLINE void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
+  HitCount<T> hit_lanes[kStrip<T>] = {};
+  move_leader<T, I, LeaderLag>(k, w, hit_lanes);
+  add_hits(w, hit_lanes);
 }
 
 //! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
@@ -893,40 +988,37 @@ void arrivals(const KernelConfig& k, BatchState& s, const InformedView<T>& w, st
   }
 }
 
-//! Moves followers first, first - 1, ..., last one step, each with `terms` terms: the fixed row of
-//! that number of terms where it is at most 3, the stride is the tile's, kTile<T>, and followers
-//! do not stop at rest, else the generic row (informed_row).
-template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-void informed_rows_of(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                      const StepView& view, int first, int last, int terms) {
-  if (w.L != kTile<T> || k.options.followers_stop_at_rest)
-    return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, first, last, terms);
-  switch (terms) {
-    case 1:
-      return informed_row<T, F, Noise, Mixed, I, R, 1>(k, s, w, view, first, last, terms);
-    case 2:
-      return informed_row<T, F, Noise, Mixed, I, R, 2>(k, s, w, view, first, last, terms);
-    case 3:
-      return informed_row<T, F, Noise, Mixed, I, R, 3>(k, s, w, view, first, last, terms);
-    default:
-      return informed_row<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, first, last, terms);
-  }
-}
-
 //! Every follower, back to front, as the fast path: follower i reads its predecessors' step-k
-//! state in place, with min(i, max_terms) terms. The followers i >= max_terms, which all have
-//! max_terms, are one call (one set-up of the row's constants for all of them); those in front,
-//! one call each. A stale delayed message (degrade) leaves every row one term, the same for the
-//! whole step.
+//! state in place, with min(i, max_terms) terms. The fixed rows (max_terms at most 3, the tile's
+//! stride, no followers_stop_at_rest) are one call for the step (informed_fixed_step); the generic
+//! row one call for the followers i >= max_terms, which all have max_terms terms, and one per
+//! follower in front. A stale delayed message (degrade) leaves every row one term, the same for
+//! the whole step.
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R>
-void informed_followers(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
-                        const StepView& view) {
+void informed_vehicles(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
+                       const StepView& view) {
   const int max_terms = F == Feed::delayed && !view.fresh ? 1 : k.r;
+  if (w.L == kTile<T> && !k.options.followers_stop_at_rest) {
+    switch (max_terms) {
+      case 1:
+        return informed_fixed_step<T, F, Noise, Mixed, I, R, 1>(k, s, w, view);
+      case 2:
+        return informed_fixed_step<T, F, Noise, Mixed, I, R, 2>(k, s, w, view);
+      case 3:
+        return informed_fixed_step<T, F, Noise, Mixed, I, R, 3>(k, s, w, view);
+      default:
+        break;
+    }
+  }
   const int N = k.followers;
   const int front = std::min(N, max_terms - 1);  // followers 1..front: fewer than max_terms terms
-  if (N > front) informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, N, front + 1, max_terms);
-  for (int i = front; i >= 1; --i)
-    informed_rows_of<T, F, Noise, Mixed, I, R>(k, s, w, view, i, i, i);
+  if (N > front)
+    informed_generic_rows<T, F, Noise, Mixed, I, R>(k, s, w, view, N, front + 1, max_terms);
+  for (int i = front; i >= 1; --i) informed_generic_rows<T, F, Noise, Mixed, I, R>(k, s, w, view, i, i, i);
+  if (k.options.leader_lag)
+    informed_leader<T, I, true>(k, w);
+  else
+    informed_leader<T, I, false>(k, w);
 }
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
@@ -978,15 +1070,11 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       if (measures) noise_normals(k, s, view.noise_w1, view.noise_w3);
     }
     if constexpr (!Sampled)
-      informed_followers<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
+      informed_vehicles<T, F, Noise, Mixed, I, RadarRead::live>(k, s, w, view);
     else if (measures)
-      informed_followers<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
+      informed_vehicles<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
     else
-      informed_followers<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
-    if (k.options.leader_lag)
-      informed_leader<T, I, true>(k, w);
-    else
-      informed_leader<T, I, false>(k, w);
+      informed_vehicles<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
     // An OR over the lanes as vectors (one count at a time, the loads waited on the rows' vector
     // stores, which were not forwarded to them).
     HitCount<T> hits = 0;
