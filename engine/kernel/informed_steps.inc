@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
+#include <stdexcept>
 #include <type_traits>
 
 #include "kernel/batch_kernel.h"
@@ -354,8 +355,9 @@ struct TermSource {
   const T* a;
   const T* sent;       //!< lossy: the held message's send step
   const T* connected;  //!< the sender's connectivity row (mixed)
+  const T* gap;        //!< the direct feed's gap form: the gap row of vehicle i - q + 1 (reach_to)
   T dq, qhw;
-  T origin_gap;  //!< gap form: origin of the sender - origin of the receiver (see x_to)
+  T origin_gap;  //!< gap form, delayed and lossy: origin of the sender - origin of the receiver
 };
 
 //! VS, L: the vehicle stride and the row length (w.vehicle_stride() and w.L, or constants:
@@ -375,6 +377,8 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
     t.x = vehicle_row<SingleRow::x>(w, w.x, i, VS, L) - back;
     t.v = vehicle_row<SingleRow::v>(w, w.v, i, VS, L) - back;
     t.a = vehicle_row<SingleRow::a>(w, w.a, i, VS, L) - back;
+    if constexpr (InformedView<T>::gap_form)
+      t.gap = vehicle_row<SingleRow::gap>(w, w.gap, i, VS, L) - back + VS;
   } else if constexpr (F == Feed::delayed) {
     const std::size_t at = (static_cast<std::size_t>(view.slot) * (N + 1) + sender) * L;
     // Terms q >= 2 read the message advanced by its age (advance_messages), or as received.
@@ -397,9 +401,28 @@ PLATOON_INLINE TermSource<T> term_source(const KernelConfig& k, const InformedVi
       w.connected ? vehicle_row<SingleRow::connected>(w, w.connected, i, VS, L) - back : nullptr;
   t.dq = static_cast<T>(k.spacing_m[q]);
   t.qhw = static_cast<T>(k.headway_s[q]);
-  if constexpr (InformedView<T>::gap_form)
+  if constexpr (InformedView<T>::gap_form && F != Feed::direct)
     t.origin_gap = static_cast<T>(w.origin[sender] - w.origin[i]);
   return t;
+}
+
+//! Whether term q's gap x_{i-q} - x_i is the sum of the gaps g_i + ... + g_{i-q+1} (the direct
+//! feed in the gap form, as the fast path's float twin: one add per term where travels took two,
+//! and a sum of small gaps rather than a difference of long travels) or the message's position
+//! less the follower's (x_to).
+template <class T, Feed F>
+inline constexpr bool kReachByGaps = F == Feed::direct && InformedView<T>::gap_form;
+
+//! The longest row a tile has (informed_tile_lanes): the generic row's per-lane scratch.
+inline constexpr int kMaxTileLanes = std::max(kInformedTileLanes, kInformedGenericTileLanes);
+static_assert(kInformedSingleTileLanes <= kMaxTileLanes);
+
+//! reach: the gap to the sender of term q - 1 (term 1's: the follower's gap g_i), becomes term
+//! q's: reach + g_{i-q+1} (kReachByGaps only).
+template <class T>
+PLATOON_INLINE T reach_to(const TermSource<T>& t, T& reach, int j) {
+  reach = reach + t.gap[j];
+  return reach;
 }
 
 //! The delayed feed: term q's sources for follower i - 1 from follower i's (the sender one vehicle
@@ -428,7 +451,7 @@ struct TermStrides {
 };
 
 //! x_p - x: the gap to a message's position x_p from the follower's x (absolute positions), or
-//! (x_p - x) + (origin_p - origin) from travels (the gap form).
+//! (x_p - x) + (origin_p - origin) from travels (the gap form's delayed and lossy feeds).
 template <class T>
 PLATOON_INLINE T x_to(const TermSource<T>& t, T x_p, T x) {
   if constexpr (InformedView<T>::gap_form)
@@ -526,7 +549,7 @@ PLATOON_INLINE T radar_term(const LaneConstants<T>& c, const TermSource<T>& t, c
 //! Term q >= 2 in lane j: everything by V2V, advanced by the message's age when kinematic.
 template <class T, Feed F, bool Mixed>
 PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, const T* conn_i, int j,
-                          T x, T v) {
+                          T x, T v, T& reach) {
   T xm = t.x[j], vm = t.v[j];
   const T am = t.a[j];
   if constexpr (F == Feed::lossy) {  // direct: age 0; delayed: advanced once per sender
@@ -537,8 +560,12 @@ PLATOON_INLINE T v2v_term(const LaneConstants<T>& c, const TermSource<T>& t, con
   }
   bool ok = message_fresh<T, F>(c, t, j);
   if constexpr (Mixed) ok = ok & ConnectivityStage::linked(conn_i[j], t.connected[j]);
-  return ControlLaw::masked_term<T>(c.ka, c.kv, c.kp, t.dq, t.qhw, v, x_to(t, xm, x), vm - v, am,
-                                    ok, ok);
+  T gap;
+  if constexpr (kReachByGaps<T, F>)
+    gap = reach_to(t, reach, j);
+  else
+    gap = x_to(t, xm, x);
+  return ControlLaw::masked_term<T>(c.ka, c.kv, c.kp, t.dq, t.qhw, v, gap, vm - v, am, ok, ok);
 }
 
 //! A moved vehicle's position into its row x, and whether the pair behind it (with CS cs_behind)
@@ -657,14 +684,23 @@ PLATOON_INLINE void move_rows(const KernelConfig& k, BatchState& s, const Inform
     }
     if constexpr (M < 0) {
       const int m = terms;
+      // kReachByGaps: the gap to term q's sender per lane, carried from term to term as the fixed
+      // rows carry it (the same sums in the same order).
+      alignas(PLATOON_KERNEL_VECTOR_BYTES) T reach_row[kReachByGaps<T, F> ? kMaxTileLanes : 1];
 #pragma omp simd
-      for (int j = 0; j < L; ++j)
+      for (int j = 0; j < L; ++j) {
         u[j] = T{} +
                radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, xi[j], vi[j]);
+        if constexpr (kReachByGaps<T, F>) reach_row[j] = gi[j];
+      }
       for (int q = 2; q <= m; ++q) {
         const TermSource<T> t = term_source<T, F>(k, w, view, i, q, S, LS);
 #pragma omp simd
-        for (int j = 0; j < L; ++j) u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j]);
+        for (int j = 0; j < L; ++j) {
+          T reach = kReachByGaps<T, F> ? reach_row[j] : T{};
+          u[j] += v2v_term<T, F, Mixed>(c, t, conn_i, j, xi[j], vi[j], reach);
+          if constexpr (kReachByGaps<T, F>) reach_row[j] = reach;
+        }
       }
     }
 
@@ -682,8 +718,9 @@ PLATOON_INLINE void move_rows(const KernelConfig& k, BatchState& s, const Inform
         if constexpr (M > 0) {
           command =
               T{} + radar_term<T, F, Noise, Mixed, R>(c, t1, xr, vr, gi, conn_i, kept, j, x, v);
-          if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v);
-          if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v);
+          T reach = kReachByGaps<T, F> ? gi[j] : T{};  // the gap to term 1's sender
+          if constexpr (M >= 2) command += v2v_term<T, F, Mixed>(c, t2, conn_i, j, x, v, reach);
+          if constexpr (M >= 3) command += v2v_term<T, F, Mixed>(c, t3, conn_i, j, x, v, reach);
         } else {
           command = u[j];
         }
@@ -1090,6 +1127,8 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
 //! Runs informed_loop in the value type T with the batch's choices as template arguments.
 template <class T>
 void run_informed(const KernelConfig& k, BatchState& s, const InformedView<T>& w) {
+  if (w.L > kMaxTileLanes)  // the generic row's scratch (move_rows)
+    throw std::logic_error("informed kernel: rows longer than the longest tile");
   auto run = [&]<Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>() {
     informed_loop<T, F, Noise, Mixed, Sampled, I>(k, s, w);
   };
