@@ -32,8 +32,11 @@
 // followers_stop_at_rest, leader_lag) is the same for every lane and step and costs a select.
 // The per-lane pieces of each stage of what a follower knows (radar, hold or degrade,
 // compensation, loss, connectivity) are that stage's lane code (model/channel/*.h).
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <stdexcept>
 #include <type_traits>
@@ -1058,6 +1061,31 @@ void informed_vehicles(const KernelConfig& k, BatchState& s, const InformedView<
     informed_leader<T, I, false>(k, w);
 }
 
+//! Whether some lane of a strip's hit counts is not 0: the strip's vectors ORed, then one vector
+//! test. (An OR over the lanes was a chain of 8 shuffles and ORs, 5.5 % of a float run, that the
+//! step waited on; one count at a time, the loads waited on the rows' vector stores, which were
+//! not forwarded to them.)
+template <class T>
+PLATOON_INLINE bool any_hit(const HitCount<T>* __restrict hits) {
+  typedef HitCount<T> V __attribute__((vector_size(PLATOON_KERNEL_VECTOR_BYTES)));
+  constexpr int width = PLATOON_KERNEL_VECTOR_BYTES / static_cast<int>(sizeof(HitCount<T>));
+  static_assert(kStrip<T> % width == 0);
+  V m;
+  std::memcpy(&m, hits, sizeof m);
+  for (int v = width; v < kStrip<T>; v += width) {
+    V more;
+    std::memcpy(&more, hits + v, sizeof more);
+    m |= more;
+  }
+#if PLATOON_KERNEL_VECTOR_BYTES == 64
+  return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0;
+#elif PLATOON_KERNEL_VECTOR_BYTES == 32
+  return _mm256_testz_si256((__m256i)m, (__m256i)m) == 0;
+#else
+  return _mm_movemask_epi8(_mm_cmpeq_epi32((__m128i)m, _mm_setzero_si128())) != 0xFFFF;
+#endif
+}
+
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
   // The hits of a step, per lane of a strip (every row and the leader add theirs).
@@ -1112,12 +1140,7 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       informed_vehicles<T, F, Noise, Mixed, I, RadarRead::sample>(k, s, w, view);
     else
       informed_vehicles<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
-    // An OR over the lanes as vectors (one count at a time, the loads waited on the rows' vector
-    // stores, which were not forwarded to them).
-    HitCount<T> hits = 0;
-#pragma omp simd reduction(| : hits)
-    for (int jj = 0; jj < kStrip<T>; ++jj) hits |= hit_lanes[jj];
-    if (hits != 0) {
+    if (any_hit<T>(hit_lanes)) {
       record_hits(s, w, view.step1);
       std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitCount<T>{0});
     }
