@@ -32,8 +32,6 @@
 // followers_stop_at_rest, leader_lag) is the same for every lane and step and costs a select.
 // The per-lane pieces of each stage of what a follower knows (radar, hold or degrade,
 // compensation, loss, connectivity) are that stage's lane code (model/channel/*.h).
-#include <immintrin.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -43,6 +41,7 @@
 
 #include "kernel/batch_kernel.h"
 #include "kernel/lane_physics.h"
+#include "kernel/lane_vector.inc"
 #include "kernel/philox_rows.inc"
 #include "kernel/static_dispatch.h"
 #include "model/channel/stages.h"
@@ -84,10 +83,11 @@ inline constexpr int kStrip =
         : kLanePadding;
 static_assert(kLanePadding % kStrip<float> == 0 && kLanePadding % kStrip<double> == 0);
 
-//! A strip's hit counter per lane: an integer as wide as T, so that its vector is T's (with a
-//! narrower one, GCC vectorised the double rows in half-width vectors).
+//! A strip's hit flag per lane: all ones once the lane's pair hit, else 0, an integer as wide as
+//! T, so that its vector is T's (with a narrower one, GCC vectorised the double rows in
+//! half-width vectors) and a comparison mask of lane_vector.inc (any_hit tests it with any_lane).
 template <class T>
-using HitCount = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+using HitMask = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
 
 //! The rows from one vehicle's to the next's: one in double (BatchState's layout), a block of
 //! kSingleRows in float (InformedSingleRows).
@@ -117,9 +117,9 @@ struct InformedView {
       *chain_bad;
   T *zeros, *radar_gap, *radar_rel;
   const double* origin;  //!< gap form only
-  //! The step's hit counts per lane of a strip (informed_loop's): the rows and the leader add
+  //! The step's hit flags per lane of a strip (informed_loop's): the rows and the leader OR in
   //! theirs
-  HitCount<T>* hits = nullptr;
+  HitMask<T>* hits = nullptr;
 
   //! Vehicle `vehicle`'s row of m, a row per vehicle, the vehicle stride given: move_rows', a
   //! constant in the fixed rows (kVehicleStride<T>).
@@ -602,7 +602,7 @@ PLATOON_INLINE bool moved_and_hit(T* __restrict x_row, T* __restrict gb, const T
 //!  - M = -1, the generic row: any number of terms, summed into w.u first (the same sum in the
 //!    same order), any stride, followers_stop_at_rest or not.
 //! informed_vehicles picks: the fixed rows where they apply, the generic one otherwise.
-//! Adds the lanes where the pair (i + 1, i) hit to hit_lanes. Hits are rare, so CS, RV and CT are
+//! Sets the lanes where the pair (i + 1, i) hit in hit_lanes. Hits are rare, so CS, RV and CT are
 //! written by record_hits() after the step, only on steps where some lane hit, from the same
 //! state (nothing moves i or i + 1 again in the step, and CS of i + 1 is read by nobody later in
 //! the step: row i + 1 and row i read it before), as the fast path does.
@@ -611,7 +611,7 @@ PLATOON_INLINE bool moved_and_hit(T* __restrict x_row, T* __restrict gb, const T
 template <class T, Feed F, bool Noise, bool Mixed, Integrator I, RadarRead R, int M>
 PLATOON_INLINE void move_rows(const KernelConfig& k, BatchState& s, const InformedView<T>& w,
                               const StepView& view, const LaneConstants<T>& shared, int first,
-                              int last, int terms, HitCount<T>* __restrict hit_lanes) {
+                              int last, int terms, HitMask<T>* __restrict hit_lanes) {
   static_assert(M == -1 || (M >= 1 && M <= 3));
   constexpr bool G = InformedView<T>::gap_form;
   constexpr bool fixed = M > 0;
@@ -739,18 +739,18 @@ PLATOON_INLINE void move_rows(const KernelConfig& k, BatchState& s, const Inform
         vi[j] = vn;
         ai[j] = an;
         if constexpr (G) dxi[j] = xn;
-        hit_lanes[jj] += moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? 1 : 0;
+        hit_lanes[jj] |= moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? -1 : 0;
       }
     }
   }
 }
 
 //! Moves the leader one step: a = -D0 until at rest (the paper), or -D0 through the lag tau.
-//! Adds the lanes where the pair (1, 0) hit to hit_lanes, in strips as move_rows (the gap form:
+//! Sets the lanes where the pair (1, 0) hit in hit_lanes, in strips as move_rows (the gap form:
 //! closing g_1 as move_rows closes the gap behind).
 template <class T, Integrator I, bool LeaderLag>
 PLATOON_INLINE void move_leader(const KernelConfig& k, const InformedView<T>& w,
-                                HitCount<T>* __restrict hit_lanes) {
+                                HitMask<T>* __restrict hit_lanes) {
   constexpr bool G = InformedView<T>::gap_form;
   const int L = whole_vectors(w.n);
   const StepConstants& sc = k.step;
@@ -777,7 +777,7 @@ PLATOON_INLINE void move_leader(const KernelConfig& k, const InformedView<T>& w,
       lane::freeze(cs_behind != T{}, x_moved, xn, vn, an);
       vi[j] = vn;
       ai[j] = an;
-      hit_lanes[jj] += moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? 1 : 0;
+      hit_lanes[jj] |= moved_and_hit(xi, gb, dxb, xb, j, x, xn, cs_behind) ? -1 : 0;
     }
   }
 }
@@ -826,13 +826,13 @@ __attribute__((noinline)) void record_hits(BatchState& s, const InformedView<flo
   }
 }
 
-//! The hits of one call's rows into the step's counts, a vector add: a sum over the lanes here
-//! went through the stack (a vector stored, then read back in halves); the step loop reads the
-//! counts once.
+//! The hits of one call's rows into the step's flags, a vector OR: an OR over the lanes here went
+//! through the stack (a vector stored, then read back in halves); the step loop reads the flags
+//! once.
 template <class T>
-PLATOON_INLINE void add_hits(const InformedView<T>& w, const HitCount<T>* __restrict hit_lanes) {
-  HitCount<T>* __restrict step_hits = w.hits;
-  for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] += hit_lanes[jj];
+PLATOON_INLINE void add_hits(const InformedView<T>& w, const HitMask<T>* __restrict hit_lanes) {
+  HitMask<T>* __restrict step_hits = w.hits;
+  for (int jj = 0; jj < kStrip<T>; ++jj) step_hits[jj] |= hit_lanes[jj];
 }
 
 //! Followers first..last, each with `terms` terms, in one call of the generic row (move_rows with
@@ -844,7 +844,7 @@ PLATOON_NOINLINE void informed_generic_rows(const KernelConfig& k, BatchState& s
   const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
   // The hits per lane of a strip (a vector of integers as wide as T, held across the strips and
   // the rows).
-  HitCount<T> hit_lanes[kStrip<T>] = {};
+  HitMask<T> hit_lanes[kStrip<T>] = {};
   move_rows<T, F, Noise, Mixed, I, R, -1>(k, s, w, view, shared, first, last, terms, hit_lanes);
   add_hits(w, hit_lanes);
 }
@@ -863,7 +863,7 @@ PLATOON_NOINLINE void informed_fixed_step(const KernelConfig& k, BatchState& s,
   const int N = k.followers;
   const int front = std::min(N, M - 1);
   const LaneConstants<T> shared = LaneConstants<T>::make(k, view);
-  HitCount<T> hit_lanes[kStrip<T>] = {};
+  HitMask<T> hit_lanes[kStrip<T>] = {};
   if (N > front)
     move_rows<T, F, Noise, Mixed, I, R, M>(k, s, w, view, shared, N, front + 1, M, hit_lanes);
   if constexpr (M >= 3) {
@@ -882,9 +882,7 @@ PLATOON_NOINLINE void informed_fixed_step(const KernelConfig& k, BatchState& s,
 //! Moves the leader one step (move_leader), after the generic rows.
 template <class T, Integrator I, bool LeaderLag>
 PLATOON_NOINLINE void informed_leader(const KernelConfig& k, const InformedView<T>& w) {
-  HitCount<T> hit_lanes[kStrip<T>] = {};
-  move_leader<T, I, LeaderLag>(k, w, hit_lanes);
-  add_hits(w, hit_lanes);
+  move_leader<T, I, LeaderLag>(k, w, w.hits);
 }
 
 //! Step 1: every sender's step-k state into its ring slot (senders 0..N-1; N's reach nobody).
@@ -1061,35 +1059,27 @@ void informed_vehicles(const KernelConfig& k, BatchState& s, const InformedView<
     informed_leader<T, I, false>(k, w);
 }
 
-//! Whether some lane of a strip's hit counts is not 0: the strip's vectors ORed, then one vector
-//! test. (An OR over the lanes was a chain of 8 shuffles and ORs, 5.5 % of a float run, that the
-//! step waited on; one count at a time, the loads waited on the rows' vector stores, which were
-//! not forwarded to them.)
+//! Whether some lane of a strip's hit flags is set: the strip's vectors ORed, then one vector
+//! test (any_lane). An OR over the lanes was a chain of 8 shuffles and ORs, 5.5 % of a float run,
+//! that the step waited on; one flag at a time, the loads waited on the rows' vector stores, which
+//! were not forwarded to them.
 template <class T>
-PLATOON_INLINE bool any_hit(const HitCount<T>* __restrict hits) {
-  typedef HitCount<T> V __attribute__((vector_size(PLATOON_KERNEL_VECTOR_BYTES)));
-  constexpr int width = PLATOON_KERNEL_VECTOR_BYTES / static_cast<int>(sizeof(HitCount<T>));
-  static_assert(kStrip<T> % width == 0);
-  V m;
-  std::memcpy(&m, hits, sizeof m);
-  for (int v = width; v < kStrip<T>; v += width) {
-    V more;
+PLATOON_INLINE bool any_hit(const HitMask<T>* __restrict hits) {
+  using M = typename Lanes<T>::M;
+  static_assert(sizeof(HitMask<T>) == sizeof(T) && kStrip<T> % Lanes<T>::width == 0);
+  M m{};
+  for (int v = 0; v < kStrip<T>; v += Lanes<T>::width) {
+    M more;
     std::memcpy(&more, hits + v, sizeof more);
     m |= more;
   }
-#if PLATOON_KERNEL_VECTOR_BYTES == 64
-  return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0;
-#elif PLATOON_KERNEL_VECTOR_BYTES == 32
-  return _mm256_testz_si256((__m256i)m, (__m256i)m) == 0;
-#else
-  return _mm_movemask_epi8(_mm_cmpeq_epi32((__m128i)m, _mm_setzero_si128())) != 0xFFFF;
-#endif
+  return any_lane(m);
 }
 
 template <class T, Feed F, bool Noise, bool Mixed, bool Sampled, Integrator I>
 void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& rows) {
   // The hits of a step, per lane of a strip (every row and the leader add theirs).
-  alignas(PLATOON_KERNEL_VECTOR_BYTES) HitCount<T> hit_lanes[kStrip<T>] = {};
+  alignas(PLATOON_KERNEL_VECTOR_BYTES) HitMask<T> hit_lanes[kStrip<T>] = {};
   InformedView<T> w = rows;
   w.hits = hit_lanes;
   const InformedConfig& c = k.info;
@@ -1142,7 +1132,7 @@ void informed_loop(const KernelConfig& k, BatchState& s, const InformedView<T>& 
       informed_vehicles<T, F, Noise, Mixed, I, RadarRead::held>(k, s, w, view);
     if (any_hit<T>(hit_lanes)) {
       record_hits(s, w, view.step1);
-      std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitCount<T>{0});
+      std::fill(std::begin(hit_lanes), std::end(hit_lanes), HitMask<T>{0});
     }
   }
 }

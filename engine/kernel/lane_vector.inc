@@ -1,6 +1,7 @@
-// One native SIMD vector of lanes, for the step loops (batch_steps.inc, batch_steps_single.inc).
-// Included inside batch_kernel_<isa>.cpp, which defines PLATOON_KERNEL_NS and
-// PLATOON_KERNEL_VECTOR_BYTES (16 for SSE2, 32 for AVX2, 64 for AVX-512).
+// One native SIMD vector of lanes, for the step loops (batch_steps.inc, batch_steps_single.inc;
+// informed_steps.inc tests its hit flags with any_lane). Included inside the <kernel>_<isa>.cpp
+// files, which define PLATOON_KERNEL_NS and PLATOON_KERNEL_VECTOR_BYTES (16 for SSE2, 32 for
+// AVX2, 64 for AVX-512).
 //
 // The vectors are GCC/Clang vector extensions: +, -, *, comparisons and `mask ? a : b` act lane by
 // lane with the scalar IEEE semantics, so a step loop written with them does per lane exactly the
