@@ -177,6 +177,27 @@ nlohmann::json figure_fields(const SweepPlan& plan) {
 
 }  // namespace
 
+namespace {
+
+//! Stands for the jobs' array in the summary's tree until their text replaces it.
+constexpr const char* kJobsPlaceholder = "\x01platoon-jobs\x01";
+
+//! j.dump(1) as it reads nested `depth` levels deep in a dump(1) (JSON text has no raw newline
+//! inside a string, so every line break is indentation).
+std::string nested_dump(const nlohmann::json& j, int depth) {
+  const std::string text = j.dump(1);
+  const std::string pad(static_cast<std::size_t>(depth), ' ');
+  std::string out;
+  out.reserve(text.size() + text.size() / 8);
+  for (char c : text) {
+    out += c;
+    if (c == '\n') out += pad;
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRecord>& records) {
   const PrecisionSpec& target = *plan.spec.precision;
   nlohmann::json points = nlohmann::json::array();
@@ -328,24 +349,30 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   nlohmann::json threshold = nullptr;
   if (plan.spec.threshold) threshold = threshold_summary(plan, records);
 
-  nlohmann::json jobs = nlohmann::json::array();
+  // The jobs' entries are written one at a time into the summary's text (the same text as a
+  // dump of the whole tree): a tree of every job's experiment held at once was most of a large
+  // sweep's memory at its end (faults/many_jobs_flat_memory).
+  std::string jobs_text;
   for (const auto& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
-    jobs.push_back({{"index", job.index},
-                    {"id", job.id},
-                    {"label", job.label()},
-                    {"varying", job.varying},
-                    {"file", fmt::format("jobs/{}.json", job.id)},
-                    {"reused", rec.reused},
-                    {"blocks",
-                     {{"reused", rec.blocks.reused},
-                      {"computed", rec.blocks.computed},
-                      {"extended", rec.blocks.extended}}},
-                    {"experiment", job.canonical},
-                    {"semantics", semantics_name(job.experiment.scenario.options)},
-                    {"stability", job_stability_to_json(rec.stability, job.experiment)},
-                    {"provenance", rec.provenance}});
+    const nlohmann::json entry = {{"index", job.index},
+                                  {"id", job.id},
+                                  {"label", job.label()},
+                                  {"varying", job.varying},
+                                  {"file", fmt::format("jobs/{}.json", job.id)},
+                                  {"reused", rec.reused},
+                                  {"blocks",
+                                   {{"reused", rec.blocks.reused},
+                                    {"computed", rec.blocks.computed},
+                                    {"extended", rec.blocks.extended}}},
+                                  {"experiment", job.canonical},
+                                  {"semantics", semantics_name(job.experiment.scenario.options)},
+                                  {"stability", job_stability_to_json(rec.stability, job.experiment)},
+                                  {"provenance", rec.provenance}};
+    jobs_text += jobs_text.empty() ? "[\n  " : ",\n  ";
+    jobs_text += nested_dump(entry, 2);
   }
+  jobs_text += jobs_text.empty() ? "[]" : "\n ]";
   nlohmann::json failed = nlohmann::json::array();
   for (const JobFailure& f : options.failures) {
     const SweepJob& job = plan.jobs.at(f.index);
@@ -368,7 +395,7 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                             {"sweep", plan.spec.source},
                             {"complete", records.size() == plan.jobs.size()},
                             {"block_samples", kBlockSamples},
-                            {"jobs", jobs},
+                            {"jobs", kJobsPlaceholder},
                             {"failed", failed},
                             {"tables", tables},
                             {"figures", figures},
@@ -378,7 +405,10 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   if (plan.spec.threshold)
     summary["threshold"] = threshold;  // absent otherwise: summaries unchanged
   out.summary_json = dir / "summary.json";
-  write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
+  std::string text = summary.dump(1);
+  const std::string placeholder = nlohmann::json(kJobsPlaceholder).dump();
+  text.replace(text.find(placeholder), placeholder.size(), jobs_text);
+  write_file_atomically(out.summary_json.string(), text + "\n");
   return out;
 }
 
