@@ -21,6 +21,7 @@ struct PmfSpec {
   //! Fig. 3).
   double mean_mps2 = 7.25;
   double sigma_mps2 = 1.2;
+  bool operator==(const PmfSpec&) const = default;
 };
 
 

@@ -32,10 +32,11 @@ enum class Stream : std::uint32_t {
   radar_noise = 3,  //!< followers 2p - 1 and 2p's radar noise at step k (vehicle p, index k)
   loss = 4,         //!< link (i - q -> i), message m: vehicle i, index (q << 31) | m
   pilot = 5,        //!< D_i of follower i in cross-entropy pilot round t (index t)
+  vehicle_class = 6,  //!< whether follower i is a truck, at a share (index 0)
 };
 
 // How each stream's words are used (the one place that says which word is which):
-//   max_decel, lag, connected: uniform01 of words 0, 1 (model/vehicle_draw.h);
+//   max_decel, lag, connected, vehicle_class: uniform01 of words 0, 1 (model/vehicle_draw.h);
 //   pilot: uniform01 of words 0, 1 (kernel/cross_entropy.cpp);
 //   radar_noise: words 0, 1 follower 2p - 1's Box-Muller radius and angle, words 2, 3 follower
 //         2p's (model/radar_noise.h);

@@ -15,27 +15,32 @@ namespace {
 
 using nlohmann::json;
 
+//! The object a field's key lives in: "" at the top level, "pmf", "trucks.pmf" (the key up to its
+//! last dot).
 std::string group_of(const std::string& key) {
-  const auto dot = key.find('.');
+  const auto dot = key.rfind('.');
   return dot == std::string::npos ? "" : key.substr(0, dot);
 }
 
+//! The field's name in its object (the key after its last dot).
 std::string leaf_of(const std::string& key) {
-  const auto dot = key.find('.');
+  const auto dot = key.rfind('.');
   return dot == std::string::npos ? key : key.substr(dot + 1);
 }
 
-//! The nested objects of the experiment ("pmf", "options", "comms", ...), in registry order.
-const std::vector<std::string>& group_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& f : experiment_fields()) {
-      const std::string g = group_of(f.key);
-      if (!g.empty() && std::find(n.begin(), n.end(), g) == n.end()) n.push_back(g);
-    }
-    return n;
-  }();
-  return names;
+//! The objects nested directly in `group` ("" the top level: "pmf", "options", "comms", ...;
+//! "trucks": "pmf"), in registry order.
+std::vector<std::string> child_groups(const std::string& group) {
+  std::vector<std::string> n;
+  const std::string prefix = group.empty() ? "" : group + ".";
+  for (const auto& f : experiment_fields()) {
+    const std::string g = group_of(f.key);
+    if (g.size() <= prefix.size() || g.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = g.substr(prefix.size());
+    const std::string child = rest.substr(0, rest.find('.'));
+    if (std::find(n.begin(), n.end(), child) == n.end()) n.push_back(child);
+  }
+  return n;
 }
 
 //! Reads the registry's fields of one object ("" the top level, else a group) into `e`.
@@ -51,10 +56,9 @@ void read_field_group(const json& j, const std::string& where, const std::string
       fields.push_back(&f);
       known.push_back(leaf_of(f.key));
     }
-  if (group.empty()) {
-    for (const auto& g : group_names()) known.push_back(g);
-    known.push_back(kDocKey);
-  }
+  const std::vector<std::string> children = child_groups(group);
+  for (const auto& g : children) known.push_back(g);
+  if (group.empty()) known.push_back(kDocKey);
   for (const FieldSpec* f : fields)
     if (const FieldSpelling* sp = find_spelling_of(f->key)) known.push_back(leaf_of(sp->key));
   in.reject_unknown(known);
@@ -81,28 +85,35 @@ void read_field_group(const json& j, const std::string& where, const std::string
     for (const FieldSpec* g : fields)
       if (g->is_present(e)) takes += (takes.empty() ? "" : ", ") + leaf_of(g->key);
     const FieldSpec* mode = find_field(f->present_mode);
-    std::string mode_words = f->present_mode, noun = leaf_of(f->present_mode);
+    // The field that decides may itself be absent (the trucks' pmf shape without trucks): name
+    // the one that leaves it out.
+    while (mode && !mode->is_present(e) && !mode->present_mode.empty())
+      mode = find_field(mode->present_mode);
+    const std::string mode_key = mode ? mode->key : f->present_mode;
+    std::string mode_words = mode_key, noun = leaf_of(mode_key);
     std::replace(mode_words.begin(), mode_words.end(), '.', ' ');
     throw FieldError(f->key, where,
                      fmt::format("{} is not used by {} {}: that {} takes {}", f->key, mode_words,
                                  mode ? mode->get(e).dump() : "?", noun, takes));
   }
-  if (group.empty()) {
-    for (const auto& g : group_names())
-      if (in.has(g)) read_field_group(in.at(g), where, g, g, e);
-    if (in.has(kDocKey) && !in.at(kDocKey).is_object())
-      in.type_error(kDocKey, in.at(kDocKey), "an object {key: description} (it is ignored)");
-  }
+  for (const auto& g : children)
+    if (in.has(g))
+      read_field_group(in.at(g), where, group.empty() ? g : group + "." + g,
+                       path.empty() ? g : path + "." + g, e);
+  if (group.empty() && in.has(kDocKey) && !in.at(kDocKey).is_object())
+    in.type_error(kDocKey, in.at(kDocKey), "an object {key: description} (it is ignored)");
 }
 
 namespace {
 
 void set_nested(json& j, const std::string& key, json value) {
-  const std::string g = group_of(key);
-  if (g.empty())
-    j[key] = std::move(value);
-  else
-    j[g][leaf_of(key)] = std::move(value);
+  json* at = &j;
+  std::size_t from = 0;
+  for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', from)) {
+    at = &(*at)[key.substr(from, dot - from)];
+    from = dot + 1;
+  }
+  (*at)[key.substr(from)] = std::move(value);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "io/csv_table.h"
 #include "io/json_fields.h"
 #include "model/channel/stages.h"
+#include "model/dynamics/stages.h"
 #include "model/validate.h"
 
 namespace platoon {
@@ -128,16 +129,6 @@ FieldSpec with_implies(FieldSpec f, std::string key, json value) {
   return f;
 }
 
-bool pmf_grid(const Experiment& e) {
-  return e.scenario.decel.shape != PmfSpec::Shape::table;
-}
-bool pmf_table(const Experiment& e) {
-  return e.scenario.decel.shape == PmfSpec::Shape::table;
-}
-bool pmf_normal(const Experiment& e) {
-  return e.scenario.decel.shape == PmfSpec::Shape::normal;
-}
-
 //! A stage's field (model/channel/stage_field.h) as a registry entry: its mode becomes `implies`,
 //! its `moot` and `blank_at_default` carry over (mark_unused_fields, field_csv_cell).
 FieldSpec from_stage(const StageField& sf) {
@@ -190,8 +181,88 @@ FieldSpec from_stage(const StageField& sf) {
   }
   if (!sf.mode_key.empty()) f = with_implies(std::move(f), sf.mode_key, sf.mode_value);
   if (sf.moot) f.moot = sf.moot;
+  if (sf.present) {
+    const auto present = sf.present;
+    f = with_present(std::move(f), [present](const E& e) { return present(e.scenario); },
+                     sf.present_mode);
+  }
   f.blank_at_default = sf.blank_at_default;
   return f;
+}
+
+//! The names of a pmf's fields: the cars' (pmf.*, --pmf-*, pmf_*) or the trucks'.
+struct PmfNames {
+  const char* key;     //!< "pmf", "trucks.pmf"
+  const char* flag;    //!< "pmf", "truck-pmf"
+  const char* column;  //!< "pmf", "trucks_pmf"
+  const char* whose;   //!< "the followers' D_i"
+  const char* of;      //!< "" or "the trucks' ": before every help line but the shape's
+  //! Whether the pmf is part of the experiment at all (the trucks' only with trucks); null: always.
+  bool (*present)(const Experiment&);
+};
+
+//! A pmf's fields, the fields of its shape only: the cars' (the paper's, at their places in the
+//! column order) and the trucks'.
+template <class Acc>
+void add_pmf_fields(std::vector<FieldSpec>& v, const PmfNames& n, Acc acc) {
+  using E = Experiment;
+  using Shape = PmfSpec::Shape;
+  const auto name = [&](const char* part, const char* sep, const char* leaf) {
+    return std::string(part) + sep + leaf;
+  };
+  const auto key = [&](const char* leaf) { return name(n.key, ".", leaf); };
+  const auto flag = [&](const char* leaf) { return name(n.flag, "-", leaf); };
+  const auto column = [&](const char* leaf) { return name(n.column, "_", leaf); };
+  const auto help = [&](const char* text) { return std::string(n.of) + text; };
+  const auto whole = n.present;
+  const auto shaped = [acc, whole](bool (*is)(Shape)) {
+    return [acc, whole, is](const E& e) {
+      return (!whole || whole(e)) && is(read(acc, e).shape);
+    };
+  };
+  const auto grid = shaped([](Shape x) { return x != Shape::table; });
+  const auto table = shaped([](Shape x) { return x == Shape::table; });
+  const auto normal = shaped([](Shape x) { return x == Shape::normal; });
+  const std::string shape_key = key("shape");
+  FieldSpec shape = choice(
+      key("shape"), flag("shape"), column("shape"),
+      std::string("distribution of ") + n.whose + ": a table, or a normal / uniform grid",
+      {"table", "normal", "uniform"}, [acc](E & e) -> auto& { return acc(e).shape; });
+  if (whole) shape = with_present(std::move(shape), whole, "trucks.members");
+  v.push_back(std::move(shape));
+  v.push_back(with_present(number(key("lower"), flag("lower"), column("lower"), "m/s^2",
+                                  help("lowest value of the grid"),
+                                  [acc](E & e) -> auto& { return acc(e).lower_mps2; }),
+                           grid, shape_key));
+  v.push_back(with_present(number(key("upper"), flag("upper"), column("upper"), "m/s^2",
+                                  help("highest value of the grid"),
+                                  [acc](E & e) -> auto& { return acc(e).upper_mps2; }),
+                           grid, shape_key));
+  v.push_back(with_present(integer(key("count"), flag("count"), column("count"),
+                                   help("values on the grid"), 1, kMaxPmfValues,
+                                   [acc](E & e) -> auto& { return acc(e).count; }),
+                           grid, shape_key));
+  v.push_back(with_present(number(key("mean"), flag("mean"), column("mean"), "m/s^2",
+                                  help("normal shape's mean"),
+                                  [acc](E & e) -> auto& { return acc(e).mean_mps2; }),
+                           normal, shape_key));
+  v.push_back(with_present(number(key("sigma"), flag("sigma"), column("sigma"), "m/s^2",
+                                  help("normal shape's standard deviation"),
+                                  [acc](E & e) -> auto& { return acc(e).sigma_mps2; }),
+                           normal, shape_key));
+  v.push_back(with_implies(
+      with_present(number_list(key("values"), flag("values"), column("values"), "m/s^2",
+                               help("table shape's values"),
+                               [acc](E & e) -> auto& { return acc(e).values_mps2; }),
+                   table, shape_key),
+      shape_key, "table"));
+  v.push_back(with_implies(
+      with_present(number_list(key("probabilities"), flag("probabilities"),
+                               column("probabilities"), "1",
+                               help("table shape's probabilities (summing to 1)"),
+                               [acc](E & e) -> auto& { return acc(e).probabilities; }),
+                   table, shape_key),
+      shape_key, "table"));
 }
 
 bool importance(const Experiment& e) { return e.scenario.sampling.importance(); }
@@ -327,47 +398,8 @@ std::vector<FieldSpec> build_fields() {
     v.push_back(std::move(d0));
   }
   // The followers' deceleration pmf: the fields of its shape only.
-  v.push_back(choice(
-      "pmf.shape", "pmf-shape", "pmf_shape",
-      "distribution of the followers' D_i: a table, or a normal / uniform grid",
-      {"table", "normal", "uniform"}, [](E & e) -> auto& { return e.scenario.decel.shape; }));
-  v.push_back(
-      with_present(number(
-                       "pmf.lower", "pmf-lower", "pmf_lower", "m/s^2", "lowest value of the grid",
-                       [](E & e) -> auto& { return e.scenario.decel.lower_mps2; }),
-                   pmf_grid, "pmf.shape"));
-  v.push_back(
-      with_present(number(
-                       "pmf.upper", "pmf-upper", "pmf_upper", "m/s^2", "highest value of the grid",
-                       [](E & e) -> auto& { return e.scenario.decel.upper_mps2; }),
-                   pmf_grid, "pmf.shape"));
-  v.push_back(
-      with_present(integer(
-                       "pmf.count", "pmf-count", "pmf_count", "values on the grid", 1,
-                       kMaxPmfValues, [](E & e) -> auto& { return e.scenario.decel.count; }),
-                   pmf_grid, "pmf.shape"));
-  v.push_back(with_present(number(
-                               "pmf.mean", "pmf-mean", "pmf_mean", "m/s^2", "normal shape's mean",
-                               [](E & e) -> auto& { return e.scenario.decel.mean_mps2; }),
-                           pmf_normal, "pmf.shape"));
-  v.push_back(with_present(
-      number(
-          "pmf.sigma", "pmf-sigma", "pmf_sigma", "m/s^2", "normal shape's standard deviation",
-          [](E & e) -> auto& { return e.scenario.decel.sigma_mps2; }),
-      pmf_normal, "pmf.shape"));
-  v.push_back(with_implies(
-      with_present(number_list(
-                       "pmf.values", "pmf-values", "pmf_values", "m/s^2", "table shape's values",
-                       [](E & e) -> auto& { return e.scenario.decel.values_mps2; }),
-                   pmf_table, "pmf.shape"),
-      "pmf.shape", "table"));
-  v.push_back(
-      with_implies(with_present(number_list(
-                                    "pmf.probabilities", "pmf-probabilities", "pmf_probabilities",
-                                    "1", "table shape's probabilities (summing to 1)",
-                                    [](E & e) -> auto& { return e.scenario.decel.probabilities; }),
-                                pmf_table, "pmf.shape"),
-                   "pmf.shape", "table"));
+  add_pmf_fields(v, {"pmf", "pmf", "pmf", "the followers' D_i", "", nullptr},
+                 [](E & e) -> PmfSpec& { return e.scenario.decel; });
   // Options beyond the paper's semantics.
   v.push_back(choice(
       "options.integrator", "integrator", "integrator",
@@ -436,6 +468,16 @@ std::vector<FieldSpec> build_fields() {
       "mode; validated statistically against double)",
       {"double", "single"}, [](E & e) -> auto& { return e.scenario.precision; }));
   add_sampling_fields(v);
+  // How vehicles brake (model/dynamics/stages.h): the fields of its stages and, beside the
+  // trucks' other fields, the trucks' pmf. Every one is empty in CSV at its default, so tables
+  // that never set them keep their columns.
+  for (const StageField& f : dynamics_fields()) v.push_back(from_stage(f));
+  const std::size_t first_truck_pmf = v.size();
+  add_pmf_fields(v,
+                 {"trucks.pmf", "truck-pmf", "trucks_pmf", "the trucks' D_i", "the trucks' pmf: ",
+                  [](const E& e) { return e.scenario.trucks.present(); }},
+                 [](E & e) -> PmfSpec& { return e.scenario.trucks.decel; });
+  for (std::size_t i = first_truck_pmf; i < v.size(); ++i) v[i].blank_at_default = true;
   return v;
 }
 
@@ -461,6 +503,8 @@ void mark_unused_fields(std::vector<FieldSpec>& fields) {
     // A stage's field that changes nothing here (model/channel/stage_field.h, `moot`).
     if (rule && f.moot)
       rule = [none, moot = f.moot](const Scenario& s) { return none(s) || moot(s); };
+    else if (f.moot)
+      rule = f.moot;
     if (f.key == "tau") {
       rule = [](const Scenario& s) { return !tau_is_used(s); };
       value = [](const Experiment& e) { return json(e.scenario.tau0_s); };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/dynamics/stages.h"
 #include "model/vehicle_dynamics.h"
 
 namespace platoon {
@@ -20,36 +21,18 @@ constexpr std::int64_t kMaxBoundSteps = 100'000;
 
 HorizonBound HorizonBound::make(const Scenario& s) {
   // A memo of the last scenario's bound on this thread: a job's batches (one per chunk of samples,
-  // every D0) share it, and it depends on nothing else. Results never depend on it.
+  // every D0) share it, and it depends on nothing else. Results never depend on it. The key is
+  // what the bound reads: the stages' own Params (model/dynamics/stages.h: the law, the lag, the
+  // leader, the dead time, the overrides, the classes; equal Params mean the same dynamics), whether the
+  // follower knows the true state, and the platoon and the numerics.
   struct Key {
-    int followers, r;
-    Coordination coordination;
-    ModelOptions options;
-    double ka, kv, kp, hw, d, tau, h, T;
-    bool ideal, fixed_lag;
-    bool operator==(const Key& o) const {
-      return followers == o.followers && r == o.r && coordination == o.coordination &&
-             options.integrator == o.options.integrator &&
-             options.followers_stop_at_rest == o.options.followers_stop_at_rest &&
-             options.leader_lag == o.options.leader_lag && ka == o.ka && kv == o.kv && kp == o.kp &&
-             hw == o.hw && d == o.d && tau == o.tau && h == o.h && T == o.T && ideal == o.ideal &&
-             fixed_lag == o.fixed_lag;
-    }
+    DynamicsStages dynamics;
+    bool ideal = false;
+    int followers = 0;
+    double h = 0, T = 0;
+    bool operator==(const Key&) const = default;
   };
-  const Key key{s.followers,
-                s.r,
-                s.coordination,
-                s.options,
-                s.ka,
-                s.kv,
-                s.kp,
-                s.hw_s,
-                s.d_m,
-                s.tau_s,
-                s.h_s,
-                s.T_s,
-                s.ideal_information(),
-                s.vehicles.lag == LagModel::fixed};
+  const Key key{DynamicsStages::make(s), s.ideal_information(), s.followers, s.h_s, s.T_s};
   thread_local Key last_key{};
   thread_local HorizonBound last;
   thread_local bool have_last = false;
@@ -62,9 +45,16 @@ HorizonBound HorizonBound::make(const Scenario& s) {
 
 HorizonBound HorizonBound::compute(const Scenario& s) {
   HorizonBound b;
+  // The map is linear and the same for every follower only with one law term, no stop logic, the
+  // true state, one lag (no lags drawn, no trucks' lag of their own), no dead time (the delayed
+  // commands would be state the map lacks) and no override (not linear). The leader's
+  // profile does not matter: the bound starts once the leader is at rest for good.
+  const DynamicsStages d = DynamicsStages::make(s);
+  const bool one_lag = d.actuator.lag == LagModel::fixed &&
+                       (!d.classes.mixed() || d.classes.tau_s == d.actuator.tau_s);
   const bool linear = s.coordination == Coordination::cacc && s.r == 1 &&
-                      !s.options.followers_stop_at_rest && s.ideal_information() &&
-                      s.vehicles.lag == LagModel::fixed;
+                      !s.options.followers_stop_at_rest && s.ideal_information() && one_lag &&
+                      d.follower_stages_identity();
   const int N = s.followers;
   if (!linear || N < 1) return b;
   const int n = kComponents * N;

@@ -112,25 +112,35 @@ PLATOON_INLINE void stop_follower(G gate, V x, V v, V ub, V& xn, V& vn, V& an) {
   an = stops ? zero : an;
 }
 
-//! The leader's step: a = -D0 until at rest (the paper), or -D0 through the lag (leader_lag,
-//! constants as lag_step's), held at rest once its speed reaches 0.
+//! The leader's step (model/dynamics/leader_stage.h): a = its profile until at rest (the paper:
+//! -D0), or the profile through the lag (leader_lag, constants as lag_step's), held at rest once
+//! its speed reaches 0. `now` is the profile at this step (the lag's command), `next` at the next
+//! (the acceleration after a step without the lag); the paper's are both -D0.
 template <Integrator I, bool LeaderLag, bool Absolute, class V, class S>
-PLATOON_INLINE void leader_step(S h, S half_h2, S g0, S g1, S g2, S D0, V x, V v, V a, V& xn, V& vn,
-                                V& an) {
+PLATOON_INLINE void leader_step(S h, S half_h2, S g0, S g1, S g2, V now, V next, V x, V v, V a,
+                                V& xn, V& vn, V& an) {
   const V zero{};
   if constexpr (!LeaderLag) {
-    (void)g0, (void)g1, (void)g2;
+    (void)g0, (void)g1, (void)g2, (void)now;
     direct_step<I, Absolute>(h, half_h2, x, v, a, xn, vn);
     vn = zero < vn ? vn : zero;  // max(0, v + a h)
-    an = vn > zero ? zero - D0 : zero;
+    an = vn > zero ? next : zero;
   } else {
-    lag_step<I, Absolute>(h, half_h2, g0, g1, g2, x, v, a, zero - D0, xn, vn, an);
+    (void)next;
+    lag_step<I, Absolute>(h, half_h2, g0, g1, g2, x, v, a, now, xn, vn, an);
     const auto at_rest = v <= zero;
     const auto stops = at_rest | (vn <= zero);
     xn = at_rest ? x : xn;
     vn = stops ? zero : vn;
     an = stops ? zero : an;
   }
+}
+
+//! ControlLaw::measured_term: a term from measured quantities, own speed v, gap = x_pred - x,
+//! rel = v_pred - v, a_pred.
+template <class V, class S>
+PLATOON_INLINE V measured_term(S ka, S kv, S kp, S dq, S qhw, V v, V gap, V rel, V a_pred) {
+  return ka * a_pred - kv * (-rel) - kp * ((-gap) + dq + qhw * v);
 }
 
 //! Freezing: a vehicle in a collision (its own pair or the one behind) keeps its position and

@@ -37,8 +37,9 @@ SampleOutcome reference_run(const Scenario& s, double D0_mps2,
                             std::uint64_t sample, const ReferenceHooks& hooks = {});
 
 //! Simulates one platoon whose followers' maximum decelerations are given: D_mps2[l - 1] = D_l;
-//! every follower has the lag tau and is connected (but for a Connectivity::list scenario, whose
-//! list is used); loss and noise, if any, are those of seed 0, sample 0.
+//! every follower has the lag tau and the cars' dead time and is connected (but for a
+//! Connectivity::list scenario, whose list is used, and trucks by position, which have the
+//! trucks' lag and dead time); loss and noise, if any, are those of seed 0, sample 0.
 SampleOutcome reference_platoon(const Scenario& s, double D0_mps2, const std::vector<double>& D_mps2,
                                 const StepObserver& observer = {});
 

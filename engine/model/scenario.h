@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/pmf.h"
+#include "model/braking.h"
 #include "model/comms.h"
 #include "model/sampling.h"
 #include "model/sensors.h"
@@ -55,6 +56,9 @@ struct Scenario {
   Precision precision = Precision::double_precision;
   SamplingSpec sampling;  //!< crude Monte Carlo (default) or importance sampling of the D_l
   EventSpec event;        //!< the event P counts (default: any collision)
+  LeaderProfileSpec leader;  //!< the leader's braking profile (the paper's step to -D0 by default)
+  BrakeSpec brakes;          //!< the followers' brakes: dead time, overrides (none by default)
+  TruckSpec trucks;          //!< a second class of vehicle (none by default)
 
   //! K = T/h, rounded to the nearest integer (validation insists T/h is whole).
   std::int64_t steps() const;

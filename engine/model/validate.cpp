@@ -10,6 +10,7 @@
 
 #include "core/pmf.h"
 #include "model/channel/stages.h"
+#include "model/dynamics/stages.h"
 
 namespace platoon {
 
@@ -37,51 +38,52 @@ void non_negative(const std::string& where, const std::string& field, double x, 
     fail(where, field, fmt::format("{}", x), fmt::format("{} must be >= 0 ({})", field, unit));
 }
 
-void validate_pmf(const PmfSpec& p, const std::string& where) {
+//! A pmf's fields under `name` ("pmf", or "trucks.pmf").
+void validate_pmf(const PmfSpec& p, const std::string& where, const std::string& name = "pmf") {
   using Shape = PmfSpec::Shape;
   if (p.shape == Shape::table) {
     if (p.values_mps2.empty())
-      fail(where, "pmf.values", "[]", "pmf.values must list at least one value");
+      fail(where, name + ".values", "[]", name + ".values must list at least one value");
     if (p.values_mps2.size() > static_cast<std::size_t>(kMaxPmfValues))
-      fail(where, "pmf.values", fmt::format("a list of {}", p.values_mps2.size()),
-           fmt::format("pmf.values may list at most {} values", kMaxPmfValues));
+      fail(where, name + ".values", fmt::format("a list of {}", p.values_mps2.size()),
+           fmt::format("{}.values may list at most {} values", name, kMaxPmfValues));
     if (p.values_mps2.size() != p.probabilities.size())
-      fail(where, "pmf.probabilities", fmt::format("a list of {}", p.probabilities.size()),
-           fmt::format("pmf.values and pmf.probabilities must have the same length ({} values)",
-                       p.values_mps2.size()));
+      fail(where, name + ".probabilities", fmt::format("a list of {}", p.probabilities.size()),
+           fmt::format("{0}.values and {0}.probabilities must have the same length ({1} values)",
+                       name, p.values_mps2.size()));
     for (std::size_t j = 0; j < p.values_mps2.size(); ++j)
-      positive(where, fmt::format("pmf.values[{}]", j), p.values_mps2[j], "m/s^2");
+      positive(where, fmt::format("{}.values[{}]", name, j), p.values_mps2[j], "m/s^2");
     double total = 0;
     for (std::size_t j = 0; j < p.probabilities.size(); ++j) {
-      non_negative(where, fmt::format("pmf.probabilities[{}]", j), p.probabilities[j],
+      non_negative(where, fmt::format("{}.probabilities[{}]", name, j), p.probabilities[j],
                    "a probability");
       total += p.probabilities[j];
     }
     if (std::abs(total - 1.0) > 1e-9)
-      fail(where, "pmf.probabilities", fmt::format("a list summing to {:.12g}", total),
-           "pmf.probabilities must sum to 1 within 1e-9");
+      fail(where, name + ".probabilities", fmt::format("a list summing to {:.12g}", total),
+           name + ".probabilities must sum to 1 within 1e-9");
   } else {
     if (p.count < 1 || p.count > kMaxPmfValues)
-      fail(where, "pmf.count", fmt::format("{}", p.count),
-           fmt::format("pmf.count must be in 1..{}", kMaxPmfValues));
-    positive(where, "pmf.lower", p.lower_mps2, "m/s^2");
-    positive(where, "pmf.upper", p.upper_mps2, "m/s^2");
+      fail(where, name + ".count", fmt::format("{}", p.count),
+           fmt::format("{}.count must be in 1..{}", name, kMaxPmfValues));
+    positive(where, name + ".lower", p.lower_mps2, "m/s^2");
+    positive(where, name + ".upper", p.upper_mps2, "m/s^2");
     if (p.upper_mps2 < p.lower_mps2)
-      fail(where, "pmf.upper", fmt::format("{}", p.upper_mps2),
-           fmt::format("pmf.upper must be >= pmf.lower ({})", p.lower_mps2));
+      fail(where, name + ".upper", fmt::format("{}", p.upper_mps2),
+           fmt::format("{0}.upper must be >= {0}.lower ({1})", name, p.lower_mps2));
     if (p.count == 1 && p.upper_mps2 != p.lower_mps2)
-      fail(where, "pmf.count", "1",
-           "pmf.count = 1 needs pmf.lower == pmf.upper (one value); use count >= 2");
+      fail(where, name + ".count", "1",
+           name + ".count = 1 needs " + name + ".lower == " + name + ".upper (one value); use count >= 2");
     if (p.shape == Shape::normal) {
-      finite(where, "pmf.mean", p.mean_mps2);
-      positive(where, "pmf.sigma", p.sigma_mps2, "m/s^2");
+      finite(where, name + ".mean", p.mean_mps2);
+      positive(where, name + ".sigma", p.sigma_mps2, "m/s^2");
     }
   }
   // The constructor is the last word (it is what the kernel uses): wrap whatever it still refuses.
   try {
     Pmf pmf(p);
   } catch (const std::invalid_argument& e) {
-    throw FieldError("pmf", where, fmt::format("the pmf is not allowed: {}", e.what()));
+    throw FieldError(name, where, fmt::format("the pmf is not allowed: {}", e.what()));
   }
 }
 
@@ -119,17 +121,20 @@ void unused(const std::string& where, const std::string& field, double x, double
 
 //! The mode field (a choice of the same stages) that field f belongs to.
 const StageField& mode_field(const StageField& f) {
-  for (const StageField& m : channel_fields())
-    if (m.key == f.mode_key && m.kind == StageFieldKind::choice) return m;
+  for (const auto* fields : {&channel_fields(), &dynamics_fields()})
+    for (const StageField& m : *fields)
+      if (m.key == f.mode_key && m.kind == StageFieldKind::choice) return m;
   throw std::logic_error("stage field " + f.key + ": no mode field " + f.mode_key);
 }
 
 //! Every stage field's own range, then its mode (model/channel/stage_field.h): a field of another
 //! mode than the current one keeps its default.
-void validate_stage_fields(const Scenario& s, const std::string& where) {
+void validate_stage_fields(const Scenario& s, const std::string& where,
+                           const std::vector<StageField>& fields) {
   const Scenario d;
-  for (const StageField& f : channel_fields()) {
+  for (const StageField& f : fields) {
     if (f.kind != StageFieldKind::number) continue;
+    if (f.present && !f.present(s)) continue;  // not part of this experiment: not read
     const double x = number_of(f, s);
     switch (f.range) {
       case StageRange::any:
@@ -152,7 +157,7 @@ void validate_stage_fields(const Scenario& s, const std::string& where) {
         break;
     }
   }
-  for (const StageField& f : channel_fields()) {
+  for (const StageField& f : fields) {
     if (f.mode_key.empty()) continue;
     const StageField& m = mode_field(f);
     const std::string& now = choice_name(m, s);
@@ -170,6 +175,21 @@ void validate_stage_fields(const Scenario& s, const std::string& where) {
   }
 }
 
+//! A list of positions 1..N, each at most once (the connected followers, the trucks).
+void validate_positions(const std::vector<int>& list, int followers, const std::string& where,
+                        const std::string& field, const char* what) {
+  for (std::size_t j = 0; j < list.size(); ++j)
+    if (list[j] < 1 || list[j] > followers)
+      fail(where, fmt::format("{}[{}]", field, j), std::to_string(list[j]),
+           fmt::format("{} positions must be in 1..followers (1..{})", what, followers));
+  std::vector<int> seen = list;
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t j = 1; j < seen.size(); ++j)
+    if (seen[j] == seen[j - 1])
+      fail(where, field, std::to_string(seen[j]),
+           fmt::format("{} lists a position more than once: each at most once", field));
+}
+
 //! The rules of the channel that link fields beyond their modes.
 void validate_channel(const Scenario& s, const std::string& where) {
   const CommsSpec& c = s.comms;
@@ -177,19 +197,46 @@ void validate_channel(const Scenario& s, const std::string& where) {
     fail(where, "comms.p_bg", num(c.p_bg),
          "comms.p_gb + comms.p_bg must be > 0 for gilbert_elliott (with both 0 the chain never "
          "moves and has no stationary distribution)");
-  const VehicleSpec& v = s.vehicles;
-  std::vector<int> seen = v.connected_list;
-  std::sort(seen.begin(), seen.end());
-  for (std::size_t j = 0; j < v.connected_list.size(); ++j) {
-    const int p = v.connected_list[j];
-    if (p < 1 || p > s.followers)
-      fail(where, fmt::format("vehicles.connected_list[{}]", j), std::to_string(p),
-           fmt::format("connected positions must be in 1..followers (1..{})", s.followers));
+  validate_positions(s.vehicles.connected_list, s.followers, where, "vehicles.connected_list",
+                     "connected");
+}
+
+//! How vehicles brake (model/dynamics/stages.h) beyond each field's own range: the trucks' list,
+//! pmf and lag, and what the dead time's ring may hold.
+void validate_braking(const Scenario& s, const std::string& where) {
+  const TruckSpec& t = s.trucks;
+  if (t.present()) {
+    validate_positions(t.positions, s.followers, where, "trucks.positions", "truck");
+    validate_pmf(t.decel, where, "trucks.pmf");
+    if (law_is_used(s)) {
+      positive(where, "trucks.tau", t.tau_s, "s");
+      if (s.h_s > t.tau_s / 5)
+        fail(where, "h", num(s.h_s),
+             fmt::format("h must be small against the trucks' lag: h <= trucks.tau/5 = {} s",
+                         t.tau_s / 5));
+    }
+    if (s.sampling.importance() &&
+        Pmf(t.decel).values().size() != Pmf(s.decel).values().size())
+      fail(where, "trucks.pmf", fmt::format("{} values", Pmf(t.decel).values().size()),
+           fmt::format("under importance sampling every follower's proposal is over the same "
+                       "number of values: the trucks' pmf must have the cars' {}",
+                       Pmf(s.decel).values().size()));
   }
-  for (std::size_t j = 1; j < seen.size(); ++j)
-    if (seen[j] == seen[j - 1])
-      fail(where, "vehicles.connected_list", std::to_string(seen[j]),
-           "vehicles.connected_list lists a position more than once: each at most once");
+  // The dead time's ring keeps (theta / h + 1) commands of every follower in every lane.
+  const ActuatorStage::Params a = ActuatorStage::make(s);
+  if (a.delayed()) {
+    const double cells = static_cast<double>(a.slots()) * (s.followers + 1.0);
+    if (cells > kMaxDeadTimeCells) {
+      const bool truck = a.truck_dead_steps > a.dead_steps;
+      const std::string field = truck ? "trucks.dead_time" : "brakes.dead_time";
+      const double x = truck ? t.dead_time_s : s.brakes.dead_time_s;
+      fail(where, field, num(x),
+           fmt::format("{} / h + 1 commands of each of the {} vehicles are kept: at most {:g} in "
+                       "all, so {} <= {:g} s here",
+                       field, s.followers + 1, kMaxDeadTimeCells, field,
+                       (std::floor(kMaxDeadTimeCells / (s.followers + 1.0)) - 1) * s.h_s));
+    }
+  }
 }
 
 void validate_vehicles(const Scenario& s, const std::string& where) {
@@ -258,8 +305,16 @@ void validate_derived(const Experiment& e, const std::string& where) {
   for (double x : e.D0_mps2) d0_max = std::max(d0_max, x);
   const Pmf pmf(s.decel);
   for (double x : pmf.values()) pmf_max = std::max(pmf_max, x);
-  const double dmax = std::max(d0_max, pmf_max);
-  const std::string dmax_field = pmf_max > d0_max ? "pmf" : "D0";
+  std::string dmax_field = pmf_max > d0_max ? "pmf" : "D0";
+  double dmax = std::max(d0_max, pmf_max);
+  // The trucks' brakes and the leader's stage are decelerations too.
+  if (s.trucks.present()) {
+    const Pmf trucks(s.trucks.decel);
+    for (double x : trucks.values())
+      if (x > dmax) dmax = x, dmax_field = "trucks.pmf";
+  }
+  if (s.leader.stage_time_s > 0 && s.leader.stage_decel_mps2 > dmax)
+    dmax = s.leader.stage_decel_mps2, dmax_field = "leader.stage_decel";
   const double vb = s.v0_mps + dmax * s.T_s;  // |v| <= vb: every |a| <= Dmax
   if (!(2 * vb <= kMaxSpeedBound_mps)) {
     // Name the field furthest beyond the paper's values (v0 = 25 m/s, Dmax = 9.75 m/s^2, T = 50 s).
@@ -374,8 +429,10 @@ void validate(const Experiment& e, const std::string& where) {
   if (e.samples < 1 || e.samples > kMaxSamples)
     fail(where, "samples", fmt::format("{}", e.samples),
          fmt::format("samples (n) must be in 1..2^40 ({})", kMaxSamples));
-  validate_stage_fields(s, where);
+  validate_stage_fields(s, where, channel_fields());
+  validate_stage_fields(s, where, dynamics_fields());
   validate_channel(s, where);
+  validate_braking(s, where);
   validate_vehicles(s, where);
   validate_sampling(s, where);
   // precision single runs every mode: the fast path's float loop on the ideal channel, the

@@ -46,6 +46,9 @@ inline constexpr double kMaxSpeedBound_mps = 4e6;
 inline constexpr double kMaxPosition_m = 1e12;
 //! Largest standard deviation of the radar's noise (m and m/s).
 inline constexpr double kMaxNoiseSigma = 1e6;
+//! Largest number of commands the brakes' dead time keeps, (theta / h + 1) per vehicle and lane
+//! of a batch (model/dynamics/actuator_stage.h): 2^20, so that a lane's ring is at most 8 MB.
+inline constexpr double kMaxDeadTimeCells = 1 << 20;
 //! Largest bound on a follower's command before saturation, so that it stays finite.
 inline constexpr double kMaxCommandBound_mps2 = 1e300;
 

@@ -7,6 +7,10 @@
 //!  - D_l   = pmf.sample(uniform01(seed, i, l, Stream::max_decel)): the paper's draw, unchanged;
 //!  - tau_l = tau (lag fixed), or tau_min + (tau_max - tau_min) u with u = uniform01(seed, i, l,
 //!            Stream::lag), so in [tau_min, tau_max) (lag uniform);
+//!  - truck (model/dynamics/class_stage.h): l in trucks.positions, or u < trucks.share with
+//!            u = uniform01(seed, i, l, Stream::vehicle_class); a truck draws D_l from the trucks'
+//!            pmf with the same uniform, and has the trucks' lag (fixed) and dead time;
+//!  - dead_steps: the follower's class's dead time in steps (model/dynamics/actuator_stage.h);
 //!  - connected: every follower (all); l in connected_list (list; entries outside 1..N name no
 //!            follower and are ignored, validation refuses them); u < penetration with
 //!            u = uniform01(seed, i, l, Stream::connected) (penetration: 1 connects every
@@ -20,6 +24,7 @@
 #include <vector>
 
 #include "core/pmf.h"
+#include "model/dynamics/stages.h"
 #include "model/proposal.h"
 #include "model/scenario.h"
 
@@ -31,6 +36,8 @@ struct FollowerParams {
   double tau_s = 0;           //!< tau_l
   bool connected = true;      //!< sends and receives V2V messages
   double weight = 1;          //!< p(D_l) / q_l(D_l): 1 under crude sampling
+  bool truck = false;         //!< of the second class (model/dynamics/class_stage.h)
+  std::int64_t dead_steps = 0;  //!< the brake dead time theta_l / h
 };
 
 //! The draw of every follower's parameters for one scenario and seed; building it does the
@@ -39,8 +46,10 @@ struct FollowerParams {
 class FollowerDraw {
  public:
   FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed);
-  //! The same under importance sampling from `proposal` (its followers must be s.followers).
-  FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed, Proposal proposal);
+  //! The same under importance sampling from `proposal` (its followers must be s.followers);
+  //! with trucks, `truck_proposal` is the trucks' (the same g over their own pmf).
+  FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed, Proposal proposal,
+               Proposal truck_proposal = {});
   //! Follower l (1..N) of sample `sample`: a pure function of (seed, sample, l).
   FollowerParams draw(std::uint64_t sample, int l) const;
   //! Followers 1..N of one sample, [l - 1] = follower l.
@@ -57,6 +66,12 @@ class FollowerDraw {
   Connectivity connectivity_;
   double penetration_;
   std::vector<char> listed_;  //!< [l] = 1 when follower l is in connected_list
+  ClassStage::Params classes_;
+  Pmf truck_pmf_;  //!< the trucks' (the cars' without trucks)
+  Proposal truck_proposal_;
+  std::vector<char> trucks_listed_;  //!< [l] = 1 when follower l is in trucks.positions
+  double truck_tau_s_ = 0;
+  std::int64_t dead_steps_ = 0, truck_dead_steps_ = 0;
 };
 
 }  // namespace platoon

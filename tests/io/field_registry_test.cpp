@@ -396,9 +396,14 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   };
   const std::set<std::string> in_defaults = unused_in(Experiment{});
   // The default experiment: CACC, fixed lag, a direct channel: only the handling of old messages
-  // (and the beacon and the radar period, at one step) is unused.
+  // (and the beacon and the radar period, at one step) and a leader's stage deceleration without
+  // a stage are unused.
   CHECK(in_defaults == std::set<std::string>{"comms.beacon", "comms.on_loss", "comms.max_age",
-                                             "comms.compensation", "sensors.period"});
+                                             "comms.compensation", "sensors.period",
+                                             "leader.stage_decel"});
+  Experiment staged;
+  staged.scenario.leader.stage_time_s = 0.3;
+  CHECK(unused_in(staged).count("leader.stage_decel") == 0);
   Experiment lagged;
   lagged.scenario.vehicles.lag = LagModel::uniform;
   lagged.scenario.vehicles.tau_min_s = 0.05, lagged.scenario.vehicles.tau_max_s = 0.5;
@@ -418,6 +423,9 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   for (const char* k : {"r", "ka", "kv", "kp", "tau", "comms.loss", "sensors.gap_noise",
                         "vehicles.tau", "vehicles.connected"})
     CHECK(n.count(k) == 1);
+  // Without coordination a dead time still delays -D_i, and trucks still have their own pmf.
+  for (const char* k : {"brakes.dead_time", "trucks.members", "trucks.share"})
+    CHECK(n.count(k) == 0);
   for (const char* k : {"d", "hw", "v0", "T", "h", "followers", "tau0", "seed"})
     CHECK(n.count(k) == 0);
 }

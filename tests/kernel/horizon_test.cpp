@@ -64,6 +64,22 @@ TEST_CASE("the early exit changes no per-sample outcome and saves most steps at 
         cases.push_back(
             {(option == 1 ? "exact d=" : "leader_lag d=") + std::to_string(d), s, D0, 1000});
       }
+  // How vehicles brake where the proof still applies: the leader's profile (the bound starts once
+  // the leader is at rest for good) and trucks with their own pmf but the cars' lag and dead time.
+  for (double D0 : {4.75, 7.25, 9.75}) {
+    Scenario jerk;
+    jerk.d_m = 4;
+    jerk.leader.jerk_mps3 = 8;
+    jerk.leader.stage_time_s = 0.3;
+    jerk.leader.stage_decel_mps2 = 2;
+    cases.push_back({"leader jerk 8, staged", jerk, D0, 1000});
+    Scenario trucks;
+    trucks.d_m = 4;
+    trucks.trucks.members = TruckMembers::share;
+    trucks.trucks.share = 0.4;
+    trucks.trucks.decel.mean_mps2 = 5.5;
+    cases.push_back({"trucks share 0.4, their pmf", trucks, D0, 1000});
+  }
   for (const Case& c : cases) REQUIRE(HorizonBound::make(c.scenario).applies());
 
   // Two passes, each over every case on all threads: the switch is global, so it is flipped
@@ -116,6 +132,45 @@ TEST_CASE("the early exit applies only where its proof does", "[kernel][horizon]
   Scenario stop;
   stop.options.followers_stop_at_rest = true;
   CHECK_FALSE(HorizonBound::make(stop).applies());
+  // The brakes' stages the linear map does not hold: a dead time (the delayed commands are state
+  // the map lacks), trucks with a lag or dead time of their own.
+  Scenario dead;
+  dead.brakes.dead_time_s = 0.2;
+  CHECK_FALSE(HorizonBound::make(dead).applies());
+  Scenario lag;
+  lag.trucks.members = TruckMembers::positions;
+  lag.trucks.positions = {3};
+  lag.trucks.tau_s = 0.8;
+  CHECK_FALSE(HorizonBound::make(lag).applies());
+  Scenario truck_dead = lag;
+  truck_dead.trucks.tau_s = lag.tau_s;
+  truck_dead.trucks.dead_time_s = 0.2;
+  CHECK_FALSE(HorizonBound::make(truck_dead).applies());
+  truck_dead.trucks.dead_time_s = 0;  // trucks that brake as the cars do, with their own pmf
+  CHECK(HorizonBound::make(truck_dead).applies());
+}
+
+TEST_CASE("where the proof does not apply the kernel never stops a sample early",
+          "[kernel][horizon]") {
+  // A dead time: an early exit certified on the linear map would be unsound (a delayed command
+  // still to come changes the platoon after the certificate). The kernel runs it over the full
+  // horizon whatever the switch says: the same steps and outcomes.
+  {
+    Scenario s;
+    s.d_m = 4;
+    s.brakes.dead_time_s = 0.3;
+    const Case c{"dead time 0.3", s, 8.25, 512};
+    force_full_horizon(true);
+    const Run full = run(c, 64);
+    force_full_horizon(false);
+    const Run early = run(c, 64);
+    INFO(c.name);
+    CHECK(full.sample_steps == s.steps() * c.samples);
+    CHECK(early.sample_steps == full.sample_steps);  // no sample stopped early
+    REQUIRE(full.outcomes.size() == early.outcomes.size());
+    for (std::size_t j = 0; j < full.outcomes.size(); ++j)
+      REQUIRE(early.outcomes[j].collision_step == full.outcomes[j].collision_step);
+  }
 }
 
 TEST_CASE("the bound of a huge platoon is built without its dense matrix",

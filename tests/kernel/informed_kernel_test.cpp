@@ -1,6 +1,6 @@
-// The informed path of the kernel (kernel/informed_config.h) against the scalar reference in every
-// feature and in combinations, r = 1..4; every ISA the same bits; the ideal channel keeps the
-// fast path and, through the informed path, the same outcomes.
+// The kernel's measured feeds (kernel/kernel_config.h, kernel/law_lanes.inc) against the scalar
+// reference in every feature and in combinations, r = 1..4; every ISA the same bits; the ideal
+// channel keeps the ideal feed and, through the measured one, the same outcomes.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -265,17 +265,15 @@ TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][
   }
 }
 
-TEST_CASE("a batch of several tiles, the last one partial, matches the reference",
+TEST_CASE("a batch of several blocks, the last one partial, matches the reference",
           "[kernel][informed]") {
-  // The informed path runs a batch tile after tile (kInformedTileLanes lanes in double,
-  // kInformedSingleTileLanes in single), each tile's outcomes into the batch's lanes. A batch of
-  // several tiles and 40 lanes (a partial tile, not a whole number of vectors either) against the
-  // reference in each mode at r = 2 and 3, and the float twin's lanes the same bits there as in
-  // batches of 48 lanes (each a partial tile, starting at lanes of the wide batch's tiles that
-  // are not a tile's first).
-  const int tile = std::max(kInformedTileLanes, kInformedSingleTileLanes);
-  const int wide = 6 * tile + 40, narrow = 48;
-  static_assert(kInformedTileLanes > 48 && kInformedSingleTileLanes > 48);
+  // The step body runs a batch block after block (one vector of lanes, kernel/block_layout.h),
+  // each block's outcomes into the batch's lanes. A batch of several blocks and 40 lanes past
+  // them (a partial block, not a whole number of vectors either) against the reference in each
+  // mode at r = 2 and 3, and the float twin's lanes the same bits there as in batches of 13
+  // lanes (each a partial block, starting at lanes of the wide batch that are not a block's
+  // first).
+  const int wide = 6 * kMaxBlockLanes + 40, narrow = 13;
   int checked = 0;
   for (const Mode& m : informed_modes()) {
     if (m.scenario.r != 2 && m.scenario.r != 3) continue;

@@ -81,7 +81,7 @@ TEST_CASE(
   e.scenario.sensors.gap_noise_m = 0.2;
   e.scenario.vehicles.connected = Connectivity::penetration;
   e.scenario.vehicles.penetration = 0.7;
-  // 300 lanes: several tiles of the informed path (BatchKernel::run), the last one partial.
+  // 300 lanes: several blocks of the step body (kernel/block_driver.inc), the last one partial.
   const std::vector<Tally> expected = same_for_any_split(e, {1, 2, 3}, {1, 8, 100, 300}, {64, 333});
   std::vector<Tally> parts = simulate_range(e, 0, 77);
   const std::vector<Tally> rest = simulate_range(e, 77, e.samples - 77);
@@ -188,6 +188,6 @@ TEST_CASE("informed tallies are bit-identical for any thread count, batch size a
   e.scenario.vehicles.connected = platoon::Connectivity::penetration;
   e.scenario.vehicles.penetration = 0.8;
   e.samples = 150;
-  // 300 lanes: several tiles of the informed path (BatchKernel::run), the last one partial.
+  // 300 lanes: several blocks of the step body (kernel/block_driver.inc), the last one partial.
   same_for_any_split(e, {1, 2}, {1, 7, 64, 300}, {50, 1000});
 }

@@ -59,6 +59,11 @@ struct StageField {
   //! A field added after the published tables: its CSV cell is empty where it has its default, so
   //! that tables which never set it keep their columns.
   bool blank_at_default = false;
+  //! Whether the field is part of this experiment at all (the trucks' lag without trucks is not):
+  //! a field that is not is neither written nor may be given (io/field_registry.h, `present`).
+  //! Null: always. `present_mode` names the field that decides it, for messages.
+  bool (*present)(const Scenario&) = nullptr;
+  std::string present_mode;
 };
 
 //! The name of the current choice of a choice field.
@@ -116,6 +121,18 @@ inline StageField stage_choice(std::string key, std::string flag, std::string co
 inline StageField in_mode(StageField f, std::string key, std::string value) {
   f.mode_key = std::move(key), f.mode_value = std::move(value);
   return f;
+}
+
+//! The fields of the given stages, in order (the registry lists them where their columns go).
+template <class... Stages>
+std::vector<StageField> stage_fields() {
+  std::vector<StageField> out;
+  (
+      [&] {
+        for (StageField& f : Stages::fields()) out.push_back(std::move(f));
+      }(),
+      ...);
+  return out;
 }
 
 }  // namespace platoon

@@ -55,18 +55,6 @@ struct ChannelStages {
   }
 };
 
-//! The fields of the given stages, in order (the registry lists them where their columns go).
-template <class... Stages>
-std::vector<StageField> stage_fields() {
-  std::vector<StageField> out;
-  (
-      [&] {
-        for (StageField& f : Stages::fields()) out.push_back(std::move(f));
-      }(),
-      ...);
-  return out;
-}
-
 //! Every channel stage's fields, in the registry's order.
 inline const std::vector<StageField>& channel_fields() {
   static const std::vector<StageField> fields =

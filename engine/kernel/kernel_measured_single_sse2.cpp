@@ -1,0 +1,7 @@
+// The kernel's measured single entries for sse2 (kernel/kernel_entries.inc; flags in
+// kernel/CMakeLists.txt).
+#define PLATOON_KERNEL_NS isa_sse2_measured_single
+#define PLATOON_KERNEL_VECTOR_BYTES 16
+#define PLATOON_KERNEL_ISA sse2
+#define PLATOON_KERNEL_PART measured_single
+#include "kernel/kernel_entries.inc"
