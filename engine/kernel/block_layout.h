@@ -25,14 +25,14 @@ struct KernelConfig;
 //! (the pair with the vehicle ahead has collided); float: the gap to the vehicle ahead and the last
 //! step's displacement. The lag's constants (per-lane lags: paper rk4_gain; exact decay, v_gain,
 //! x_gain); connected (1 or 0); the radar's kept reading (a radar period); the sender's message
-//! advanced by its age (delayed feed, kinematic); truck (1 or 0); the leader's
+//! advanced by its age (delayed feed, kinematic); the AEB latch; truck (1 or 0); the leader's
 //! profile p[k].
 // clang-format off
 enum class Field : int {
   x, v, a, D, cs, gap, dx,
   gain0, gain1, gain2, connected,
   radar_gap, radar_rel, advanced_x, advanced_v,
-  truck, profile,
+  triggered, truck, profile,
   count
 };
 // clang-format on

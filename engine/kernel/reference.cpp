@@ -55,8 +55,9 @@ SampleOutcome reference_run(const Scenario& s, double D0,
   const StepConstants c = StepConstants::make(s.h_s, s.tau_s);  // the leader's (leader_lag)
   const ModelOptions& o = s.options;
   const ControlLaw law{s.ka, s.kv, s.kp, s.d_m, s.hw_s};
-  // How vehicles brake (model/dynamics/stages.h): the leader's profile.
+  // How vehicles brake (model/dynamics/stages.h): the leader's profile, the override.
   const LeaderStage::Params leader = LeaderStage::make(s);
+  const AebStage::Params aeb = AebStage::make(s);
 
   // Initial state: x_i = -i (d + hw v0), v_i = v0, a_i = 0; the leader brakes from step 0 at its
   // profile's first value (the paper: -D0).
@@ -67,6 +68,7 @@ SampleOutcome reference_run(const Scenario& s, double D0,
   std::vector<bool> connected(N + 1, true);  // the leader is always connected
   std::vector<ActuatorStage::Delay> delay;   // [i - 1]: follower i's dead time
   std::vector<std::int64_t> dead(N + 1, 0);  // [i]: follower i's dead time in steps
+  std::vector<bool> triggered(N + 1, false);  // [i]: follower i's AEB has fired
   for (int i = 0; i <= N; ++i) x[i] = -i * (s.d_m + s.hw_s * s.v0_mps);
   double profile = LeaderStage::profile(leader, D0, 0, 0.0);  // p[0]
   if (!o.leader_lag) a[0] = s.v0_mps > 0 ? profile : 0.0;
@@ -123,11 +125,16 @@ SampleOutcome reference_run(const Scenario& s, double D0,
             u += ControlLaw::masked_term(law.ka, law.kv, law.kp, law.spacing_of(q),
                                          law.headway_of(q), v[j], t.gap_m, t.rel_speed_mps,
                                          t.a_pred_mps2, t.available, t.accel_available);
+            // AEB reads the radar's gap and relative speed, the q = 1 term's (r >= 1).
+            if (q == 1 && aeb.on() && !triggered[j])
+              triggered[j] = AebStage::triggers(aeb.ttc_s, t.gap_m, t.rel_speed_mps);
           }
-          ub = delay[j - 1].push(saturate(u, D[j]));  // the command the brakes act on: D_j steps ago
+          ub = AebStage::command(triggered[j], saturate(u, D[j]), D[j]);
+          ub = delay[j - 1].push(ub);  // the command the brakes act on: D_j steps ago
         }
-        // At rest, the brakes hold it there: with the option, under a braking command.
-        if (o.followers_stop_at_rest && v[j] <= 0 && ub <= 0) {
+        // At rest, the brakes hold it there: with the option, under a braking command; once AEB
+        // has fired, for good.
+        if ((o.followers_stop_at_rest && v[j] <= 0 && ub <= 0) || (triggered[j] && v[j] <= 0)) {
           xn[j] = x[j];
           vn[j] = 0.0;
           an[j] = 0.0;
@@ -139,7 +146,7 @@ SampleOutcome reference_run(const Scenario& s, double D0,
         } else {
           lag_step(o.integrator, lag[j], x[j], v[j], a[j], ub, xn[j], vn[j], an[j]);
         }
-        if (o.followers_stop_at_rest && vn[j] < 0) {  // would cross zero: stops
+        if ((o.followers_stop_at_rest || triggered[j]) && vn[j] < 0) {  // would cross zero: stops
           vn[j] = 0.0;
           an[j] = 0.0;
         }

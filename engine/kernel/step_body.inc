@@ -106,6 +106,7 @@ PLATOON_INLINE void move_follower(const Consts<typename P::T>& c, const StepView
   // x_moved: the position the step starts from, or (the gap form) 0, whose xn is the displacement.
   const V x_moved = G ? zero : x;
   V ub, xn, vn, an;
+  MV triggered{};
   if constexpr (!P::coordinated) {
     // Full braking, no lag: from the end of the dead time on (the brakes stage), else at once.
     if constexpr (P::brakes) {
@@ -126,8 +127,15 @@ PLATOON_INLINE void move_follower(const Consts<typename P::T>& c, const StepView
       o = ideal_law<P, Mx>(c, b, i, m, x, v, gap);
     ub = lane::saturate(o.command, get(own, Field::D));
     if constexpr (P::brakes) {
-      // The dead time: the brakes act on the command of D_i steps ago (0 before t = 0), this
-      // step's kept for later.
+      // The override, latched (AebStage), then the dead time: the brakes act on the command of
+      // D_i steps ago (0 before t = 0), this step's kept for later.
+      triggered = get(own, Field::triggered) != zero;
+      if (c.dynamics.aeb.on()) {
+        const T ttc = static_cast<T>(c.dynamics.aeb.ttc_s);
+        triggered = triggered | AebStage::triggers(ttc, o.radar_gap, o.radar_rel);
+        put(own, Field::triggered, ones_where<V>(triggered));
+      }
+      ub = AebStage::command(triggered, ub, get(own, Field::D));
       const std::size_t N1 = static_cast<std::size_t>(c.N + 1);
       T* now = buf.delay + (buf.slots.now * N1 + static_cast<std::size_t>(i)) * W;
       store(now, ub);
@@ -154,6 +162,7 @@ PLATOON_INLINE void move_follower(const Consts<typename P::T>& c, const StepView
     lane::stop_follower(lane::Open{}, x_moved, v, ub, xn, vn, an);
   else if constexpr (P::measured)
     lane::stop_follower(mask_of<MV>(c.stop), x_moved, v, ub, xn, vn, an);
+  if constexpr (P::brakes && P::coordinated) AebStage::rest(triggered, x_moved, v, xn, vn, an);
   lane::freeze(frozen, x_moved, xn, vn, an);
   put(own, Field::v, vn);
   // Without coordination nobody reads a follower's acceleration (a = -D_i, no lag): not stored.

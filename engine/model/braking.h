@@ -26,6 +26,9 @@ struct LeaderProfileSpec {
 struct BrakeSpec {
   //! theta: the pure delay before the lag, a multiple of h (0: none, the paper).
   double dead_time_s = 0;
+  //! Automatic emergency braking: the time-to-collision threshold (0: off). Once a follower's
+  //! radar gap g and closing speed c > 0 give g < ttc c, its command is -D_i for good.
+  double aeb_ttc_s = 0;
   bool operator==(const BrakeSpec&) const = default;
 };
 

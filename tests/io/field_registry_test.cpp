@@ -421,11 +421,12 @@ TEST_CASE("unused fields: which fields a mode leaves unused", "[io][registry][ro
   none.scenario.coordination = Coordination::none;
   const std::set<std::string> n = unused_in(none);
   for (const char* k : {"r", "ka", "kv", "kp", "tau", "comms.loss", "sensors.gap_noise",
-                        "vehicles.tau", "vehicles.connected"})
+                        "vehicles.tau", "vehicles.connected", "brakes.aeb_ttc"})
     CHECK(n.count(k) == 1);
   // Without coordination a dead time still delays -D_i, and trucks still have their own pmf.
   for (const char* k : {"brakes.dead_time", "trucks.members", "trucks.share"})
     CHECK(n.count(k) == 0);
+  CHECK(in_defaults.count("brakes.aeb_ttc") == 0);
   for (const char* k : {"d", "hw", "v0", "T", "h", "followers", "tau0", "seed"})
     CHECK(n.count(k) == 0);
 }

@@ -1,5 +1,5 @@
 // How vehicles brake (model/dynamics/stages.h) in the kernel's step body against the scalar
-// reference, sample by sample: the leader's profile, the dead time and trucks, each alone,
+// reference, sample by sample: the leader's profile, the dead time, AEB and trucks, each alone,
 // together, on the ideal feed and beside what a follower knows (loss, latency, noise, a radar
 // period, a mixed platoon, lags drawn per vehicle), r = 1..4, both integrators and the options;
 // every ISA the same bits in double and in float; each stage changes the platoon (the comparison
@@ -69,7 +69,9 @@ std::vector<Mode> braking_modes() {
     s.brakes.dead_time_s = 0.37;
     s.options.integrator = Integrator::exact;
   });
-  add("dead time 0.1 stop at rest", [](Scenario& s) {
+  add("AEB 1.5", [](Scenario& s) { s.brakes.aeb_ttc_s = 1.5; });
+  add("AEB 3 dead time 0.1 stop at rest", [](Scenario& s) {
+    s.brakes.aeb_ttc_s = 3;
     s.brakes.dead_time_s = 0.1;
     s.options.followers_stop_at_rest = true;
   });
@@ -91,10 +93,11 @@ std::vector<Mode> braking_modes() {
     trucks_by_share(s, 0.3);
     s.leader.jerk_mps3 = 12;
     s.brakes.dead_time_s = 0.15;
+    s.brakes.aeb_ttc_s = 2;
     s.options.followers_stop_at_rest = true;
     s.options.leader_lag = true;
   });
-  // Without coordination: the dead time delays -D_i.
+  // Without coordination: the dead time delays -D_i, AEB is moot.
   for (const char* name : {"none: dead time 0.3", "none: trucks share 0.5"}) {
     Scenario s = base(1);
     s.coordination = Coordination::none;
@@ -105,8 +108,8 @@ std::vector<Mode> braking_modes() {
     out.push_back({name, s});
   }
   // Beside what a follower knows.
-  add("dead time 0.1 noise 0.3/0.2 radar period 0.05", [](Scenario& s) {
-    s.brakes.dead_time_s = 0.1;
+  add("AEB 1.5 noise 0.3/0.2 radar period 0.05", [](Scenario& s) {
+    s.brakes.aeb_ttc_s = 1.5;
     s.sensors.gap_noise_m = 0.3;
     s.sensors.rel_speed_noise_mps = 0.2;
     s.sensors.period_s = 0.05;
@@ -118,10 +121,11 @@ std::vector<Mode> braking_modes() {
     s.comms.loss = LossModel::bernoulli;
     s.comms.loss_p = 0.2;
   });
-  add("trucks share 0.3 penetration 0.7 jerk 8", [](Scenario& s) {
+  add("trucks share 0.3 penetration 0.7 AEB 2 jerk 8", [](Scenario& s) {
     trucks_by_share(s, 0.3);
     s.vehicles.connected = Connectivity::penetration;
     s.vehicles.penetration = 0.7;
+    s.brakes.aeb_ttc_s = 2;
     s.leader.jerk_mps3 = 8;
   });
   add("trucks share 0.5 lags uniform (cars)", [](Scenario& s) {
@@ -136,6 +140,7 @@ std::vector<Mode> braking_modes() {
     s.leader.stage_time_s = 0.2;
     s.leader.stage_decel_mps2 = 2.5;
     s.brakes.dead_time_s = 0.2;
+    s.brakes.aeb_ttc_s = 1.8;
     s.comms.loss = LossModel::gilbert_elliott;
     s.comms.p_gb = 0.1;
     s.comms.p_bg = 0.4;
@@ -273,11 +278,12 @@ TEST_CASE("the braking stages at identity change no bit", "[kernel][braking]") {
 
 TEST_CASE("the braking stages: a batch of several blocks and partial ones match the reference",
           "[kernel][braking]") {
-  // Blocks of one vector of lanes, the last partial, and the dead time's ring of a block started
-  // afresh for every block: the outcomes of a wide batch and of narrow ones
+  // Blocks of one vector of lanes, the last partial, and the dead time's ring and the AEB latch
+  // of a block started afresh for every block: the outcomes of a wide batch and of narrow ones
   // are the reference's.
   Scenario s = base(2);
   trucks_by_share(s, 0.3);
+  s.brakes.aeb_ttc_s = 2;
   s.leader.jerk_mps3 = 10;
   const Pmf pmf(s.decel);
   for (const Precision precision : {Precision::double_precision, Precision::single_precision}) {

@@ -133,10 +133,13 @@ TEST_CASE("the early exit applies only where its proof does", "[kernel][horizon]
   stop.options.followers_stop_at_rest = true;
   CHECK_FALSE(HorizonBound::make(stop).applies());
   // The brakes' stages the linear map does not hold: a dead time (the delayed commands are state
-  // the map lacks), trucks with a lag or dead time of their own.
+  // the map lacks), AEB (not linear), trucks with a lag or dead time of their own.
   Scenario dead;
   dead.brakes.dead_time_s = 0.2;
   CHECK_FALSE(HorizonBound::make(dead).applies());
+  Scenario aeb;
+  aeb.brakes.aeb_ttc_s = 1;
+  CHECK_FALSE(HorizonBound::make(aeb).applies());
   Scenario lag;
   lag.trucks.members = TruckMembers::positions;
   lag.trucks.positions = {3};
@@ -152,14 +155,17 @@ TEST_CASE("the early exit applies only where its proof does", "[kernel][horizon]
 
 TEST_CASE("where the proof does not apply the kernel never stops a sample early",
           "[kernel][horizon]") {
-  // A dead time: an early exit certified on the linear map would be unsound (a delayed command
-  // still to come changes the platoon after the certificate). The kernel runs it over the full
-  // horizon whatever the switch says: the same steps and outcomes.
-  {
+  // A dead time or AEB: an early exit certified on the linear map would be unsound (a delayed
+  // command or a trigger still to come changes the platoon after the certificate). The kernel
+  // runs them over the full horizon whatever the switch says: the same steps and outcomes.
+  for (const bool with_aeb : {false, true}) {
     Scenario s;
     s.d_m = 4;
-    s.brakes.dead_time_s = 0.3;
-    const Case c{"dead time 0.3", s, 8.25, 512};
+    if (with_aeb)
+      s.brakes.aeb_ttc_s = 2;
+    else
+      s.brakes.dead_time_s = 0.3;
+    const Case c{with_aeb ? "AEB 2" : "dead time 0.3", s, 8.25, 512};
     force_full_horizon(true);
     const Run full = run(c, 64);
     force_full_horizon(false);

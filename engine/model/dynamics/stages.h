@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "model/dynamics/actuator_stage.h"
+#include "model/dynamics/aeb_stage.h"
 #include "model/dynamics/class_stage.h"
 #include "model/dynamics/law_stage.h"
 #include "model/dynamics/leader_stage.h"
@@ -29,26 +30,28 @@ struct DynamicsStages {
   LeaderStage::Params leader;
   LawStage::Params law;
   ActuatorStage::Params actuator;
+  AebStage::Params aeb;
   ClassStage::Params classes;
 
   static DynamicsStages make(const Scenario& s) {
-    return {LeaderStage::make(s), LawStage::make(s), ActuatorStage::make(s), ClassStage::make(s)};
+    return {LeaderStage::make(s), LawStage::make(s), ActuatorStage::make(s), AebStage::make(s),
+            ClassStage::make(s)};
   }
   //! The stages beyond the paper at identity: the paper's leader, no dead time, no override, one
   //! class (the law and the lag are the paper's whatever their constants).
   bool identity() const {
-    return leader.identity() && actuator.identity() && classes.identity();
+    return leader.identity() && actuator.identity() && aeb.identity() && classes.identity();
   }
   //! The stages a follower's step keeps state for at identity: no dead time (its commands' ring),
   //! no override (its latch). The kernel's Plan has them or not as one choice (Plan::brakes).
-  bool follower_stages_identity() const { return actuator.identity(); }
+  bool follower_stages_identity() const { return actuator.identity() && aeb.identity(); }
   bool operator==(const DynamicsStages&) const = default;
 };
 
 //! Every dynamics stage's fields, in the registry's order.
 inline const std::vector<StageField>& dynamics_fields() {
   static const std::vector<StageField> fields =
-      stage_fields<LeaderStage, ActuatorStage, ClassStage>();
+      stage_fields<LeaderStage, ActuatorStage, AebStage, ClassStage>();
   return fields;
 }
 
