@@ -60,6 +60,8 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
                    ? "a half-width of P in (0, 0.5)"
                    : "a half-width > 0 in the metric's unit (collisions, m/s)");
   sequential_flags(f, p.confidence, p.max_samples);
+  if (const std::string why = halfwidth_below_floor(p); !why.empty())
+    flag_error("halfwidth", *h, why);
   if (f.given("samples"))
     flag_error("samples", *f.value("samples"),
                fmt::format("--samples and --{} both set n: with --{} n is chosen per D0; cap "
@@ -71,7 +73,11 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
 std::optional<ThresholdSpec> threshold_flags(const RunFlags& f) {
   const std::string* most = f.value("at-most");
   const std::string* least = f.value("at-least");
-  if (!most && !least) return std::nullopt;
+  if (!most && !least) {
+    if (const std::string* z = f.value("zone"))
+      flag_error("zone", *z, "it goes with --at-most P0 or --at-least P0 (a threshold target)");
+    return std::nullopt;
+  }
   const char* name = most ? "at-most" : "at-least";
   const std::string& text = most ? *most : *least;
   if (most && least)
@@ -93,6 +99,14 @@ std::optional<ThresholdSpec> threshold_flags(const RunFlags& f) {
   t.p0 = parse_number_flag(name, text);
   if (!(t.p0 > 0 && t.p0 < 1)) flag_error(name, text, "a threshold of P in (0, 1)");
   sequential_flags(f, t.confidence, t.max_samples);
+  if (const std::string* z = f.value("zone")) {
+    t.zone = parse_number_flag("zone", *z);
+    try {
+      check_threshold(t, kCommandLine, "");  // the sweep file's rule, one check
+    } catch (const FieldError& e) {
+      flag_error("zone", *z, e.detail());
+    }
+  }
   return t;
 }
 

@@ -87,27 +87,82 @@ double WideSum::value() const {
   return negative ? -v : v;
 }
 
-std::string WideSum::to_string() const {
+namespace {
+
+constexpr int kCompactShift = WideSum::kFractionBits - WideSum::kCompactFractionBits;
+
+//! Two's complement limbs shifted right by `bits` (arithmetic: the sign fills from the top).
+template <std::size_t L>
+std::array<std::uint64_t, L> shifted_right(const std::array<std::uint64_t, L>& a, int bits) {
+  const std::uint64_t fill = (a[L - 1] >> 63) ? ~std::uint64_t{0} : 0;
+  std::array<std::uint64_t, L> out{};
+  const int whole = bits / 64, part = bits % 64;
+  for (std::size_t i = 0; i < L; ++i) {
+    const std::size_t src = i + static_cast<std::size_t>(whole);
+    const std::uint64_t lo = src < L ? a[src] : fill;
+    const std::uint64_t hi = src + 1 < L ? a[src + 1] : fill;
+    out[i] = part == 0 ? lo : (lo >> part) | (hi << (64 - part));
+  }
+  return out;
+}
+
+//! Two's complement limbs shifted left by `bits` (zeros from the bottom).
+template <std::size_t L>
+std::array<std::uint64_t, L> shifted_left(const std::array<std::uint64_t, L>& a, int bits) {
+  std::array<std::uint64_t, L> out{};
+  const int whole = bits / 64, part = bits % 64;
+  for (std::size_t i = 0; i < L; ++i) {
+    if (static_cast<int>(i) < whole) continue;
+    const std::size_t src = i - static_cast<std::size_t>(whole);
+    const std::uint64_t lo = src >= 1 ? a[src - 1] : 0;
+    out[i] = part == 0 ? a[src] : (a[src] << part) | (lo >> (64 - part));
+  }
+  return out;
+}
+
+std::string hex_limbs(const std::uint64_t* limb, int count) {
   static const char* digits = "0123456789abcdef";
   std::string s;
-  for (int i = kLimbs - 1; i >= 0; --i)
-    for (int k = 15; k >= 0; --k) s.push_back(digits[(limb_[i] >> (4 * k)) & 0xf]);
+  for (int i = count - 1; i >= 0; --i)
+    for (int k = 15; k >= 0; --k) s.push_back(digits[(limb[i] >> (4 * k)) & 0xf]);
   return s;
 }
 
+}  // namespace
+
+std::string WideSum::to_string() const {
+  // The compact (old) layout holds the sum when its bits below 2^-200 are 0 and the rest fits in
+  // kCompactLimbs limbs of two's complement: the limbs above are the sign's extension.
+  const auto compact = shifted_right(limb_, kCompactShift);
+  bool fits = shifted_left(compact, kCompactShift) == limb_;
+  const std::uint64_t fill = (compact[kCompactLimbs - 1] >> 63) ? ~std::uint64_t{0} : 0;
+  for (int i = kCompactLimbs; fits && i < kLimbs; ++i)
+    fits = compact[static_cast<std::size_t>(i)] == fill;
+  return fits ? hex_limbs(compact.data(), kCompactLimbs) : hex_limbs(limb_.data(), kLimbs);
+}
+
 WideSum WideSum::from_string(const std::string& s) {
-  if (s.size() != static_cast<std::size_t>(kLimbs) * 16)
-    throw std::invalid_argument("WideSum: expected " + std::to_string(kLimbs * 16) +
-                                " hexadecimal digits, got '" + s + "'");
+  const bool compact = s.size() == static_cast<std::size_t>(kCompactLimbs) * 16;
+  if (!compact && s.size() != static_cast<std::size_t>(kLimbs) * 16)
+    throw std::invalid_argument("WideSum: expected " + std::to_string(kCompactLimbs * 16) + " or " +
+                                std::to_string(kLimbs * 16) + " hexadecimal digits, got '" + s +
+                                "'");
   WideSum w;
+  const int count = compact ? kCompactLimbs : kLimbs;
   for (std::size_t c = 0; c < s.size(); ++c) {
     const char ch = s[c];
     int d = -1;
     if (ch >= '0' && ch <= '9') d = ch - '0';
     if (ch >= 'a' && ch <= 'f') d = ch - 'a' + 10;
     if (d < 0) throw std::invalid_argument("WideSum: bad hexadecimal digit in '" + s + "'");
-    const int i = kLimbs - 1 - static_cast<int>(c / 16);
-    w.limb_[i] = (w.limb_[i] << 4) | static_cast<std::uint64_t>(d);
+    const int i = count - 1 - static_cast<int>(c / 16);
+    w.limb_[static_cast<std::size_t>(i)] =
+        (w.limb_[static_cast<std::size_t>(i)] << 4) | static_cast<std::uint64_t>(d);
+  }
+  if (compact) {  // sign-extend the old layout's limbs, then move its point to 2^-kFractionBits
+    const std::uint64_t fill = (w.limb_[kCompactLimbs - 1] >> 63) ? ~std::uint64_t{0} : 0;
+    for (int i = kCompactLimbs; i < kLimbs; ++i) w.limb_[static_cast<std::size_t>(i)] = fill;
+    w.limb_ = shifted_left(w.limb_, kCompactShift);
   }
   return w;
 }

@@ -112,6 +112,8 @@ Interval bernoulli_cs(std::int64_t successes, std::int64_t n, double confidence,
     throw std::invalid_argument("bernoulli_cs needs 0 <= successes <= n");
   // A NaN prior would make every p look 'outside' and collapse the interval onto the MLE.
   if (!std::isfinite(tuned_n)) throw std::invalid_argument("bernoulli_cs needs a finite tuned_n");
+  if (tuned_n > kMaxTunedN)
+    throw std::invalid_argument("bernoulli_cs: tuned_n beyond the 1e15 it computes exactly");
   if (n == 0) return {0.0, 1.0};
   const BernoulliMixture mixture(successes, n, 1.0 - confidence, tuned_n);
   const auto excess = [&mixture](double p) { return mixture.excess(p); };

@@ -44,9 +44,20 @@ namespace platoon {
 //! The ends are the roots of log M_n(p) = ln(1/alpha) on each side of the MLE S / n (M_n <= 1),
 //! found to a relative 1e-12 by safeguarded false position and rounded outwards. S = 0 gives
 //! lo = 0 exactly, S = n gives hi = 1 exactly, n = 0 gives [0, 1]. Throws std::invalid_argument
-//! unless 0 <= successes <= n, 0 < confidence < 1 and tuned_n is finite.
+//! unless 0 <= successes <= n, 0 < confidence < 1 and tuned_n is finite and at most
+//! kMaxTunedN (the numerically valid domain, below).
+//!
+//! The numerically valid domain (issue 36): log M_n is a difference of log-gamma values of the
+//! prior's a and b, about rho ~ tuned_n / 8; in long double (64-bit significand) each carries an
+//! error of about 5e-20 a ln a, which must stay far below the threshold ln(1/alpha). Up to
+//! tuned_n = kMaxTunedN (a, b ~ 1e14) it is below 1e-4; near 1e20 it is of order 1 and the
+//! interval collapses onto the estimate (a precision target with --halfwidth 1e-12, tuned at
+//! 2.4e24, gave [0.178, 0.178] at n = 500). Callers refuse a target whose tuning lies beyond.
 Interval bernoulli_cs(std::int64_t successes, std::int64_t n, double confidence = 0.95,
                       double tuned_n = 0);
+
+//! The largest tuned_n bernoulli_cs computes (file comment: the numerically valid domain).
+inline constexpr double kMaxTunedN = 1e15;
 
 //! Half the width of bernoulli_cs(successes, n, confidence, tuned_n): the precision reached.
 double bernoulli_cs_halfwidth(std::int64_t successes, std::int64_t n, double confidence = 0.95,

@@ -77,12 +77,13 @@ TEST_CASE("WideSum agrees with a long-double sum and handles signs and cancellat
 
 TEST_CASE("WideSum rounds below its resolution, refuses what it cannot hold, round-trips text",
           "[wide_sum]") {
+  const int f = WideSum::kFractionBits;
   WideSum tiny;
-  tiny.add(std::ldexp(1.0, -260));  // far below 2^-200: 0
+  tiny.add(std::ldexp(1.0, -f - 60));  // far below 2^-kFractionBits: 0
   CHECK(tiny.is_zero());
   WideSum half;
-  half.add(std::ldexp(3.0, -202));  // 0.75 units: rounds to 1 unit
-  CHECK(half.value() == std::ldexp(1.0, -200));
+  half.add(std::ldexp(3.0, -f - 2));  // 0.75 units: rounds to 1 unit
+  CHECK(half.value() == std::ldexp(1.0, -f));
   WideSum w;
   CHECK_THROWS_AS(w.add(std::nan("")), std::overflow_error);
   CHECK_THROWS_AS(w.add(INFINITY), std::overflow_error);
@@ -96,4 +97,68 @@ TEST_CASE("WideSum rounds below its resolution, refuses what it cannot hold, rou
   CHECK_THROWS_AS(WideSum::from_string("12"), std::invalid_argument);
   CHECK_THROWS_AS(WideSum::from_string(std::string(WideSum::kLimbs * 16, 'g')),
                   std::invalid_argument);
+}
+
+TEST_CASE("WideSum holds the squares of weights over its whole domain, 2^-511 .. 2^101",
+          "[wide_sum]") {
+  // Issue 36: the squares of weights below about 1e-30 were lost at the old 2^-200 resolution.
+  // Over the whole domain, a sum of squares agrees with a long-double sum to 1e-15, and a
+  // sum of the weights themselves too; both are order-independent.
+  std::mt19937_64 gen(36);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+    const double scale = std::ldexp(1.0, static_cast<int>(-511 + u * 611));  // 2^-511 .. 2^100
+    WideSum sum, sq;
+    long double ref = 0, ref_sq = 0;
+    for (int i = 0; i < 300; ++i) {
+      const double w = scale * (0.5 + static_cast<double>(gen() >> 11) * 0x1.0p-54);
+      sum.add(w);
+      sq.add(w * w);
+      ref += w;
+      ref_sq += static_cast<long double>(w * w);
+    }
+    INFO("trial " << trial << ", scale " << scale);
+    CHECK(sum.value() == Approx(static_cast<double>(ref)).epsilon(1e-15));
+    CHECK(sq.value() == Approx(static_cast<double>(ref_sq)).epsilon(1e-15));
+    CHECK(sq.value() > 0);
+    CHECK(WideSum::from_string(sq.to_string()) == sq);
+  }
+  // The floor's square and the largest weight's square are both held.
+  WideSum lo, hi;
+  lo.add(WideSum::kSquareFloor * WideSum::kSquareFloor);
+  hi.add(std::ldexp(1.0, 200));
+  CHECK(lo.value() == WideSum::kSquareFloor * WideSum::kSquareFloor);
+  CHECK(hi.value() == std::ldexp(1.0, 200));
+}
+
+TEST_CASE("WideSum writes the old 96-digit form where it is exact and reads it back",
+          "[wide_sum]") {
+  // A block file written before the wider layout keeps its bytes: a sum the old 2^-200 layout
+  // holds is written in it, and the old text reads as the same value.
+  WideSum a;
+  a.add(-1234.5);
+  a.add(std::ldexp(1.0, -199));
+  const std::string text = a.to_string();
+  CHECK(text.size() == static_cast<std::size_t>(WideSum::kCompactLimbs) * 16);
+  CHECK(WideSum::from_string(text) == a);
+  CHECK(WideSum::from_string(text).value() == a.value());
+  // The old form written by hand: 1 = 2^200 units is bit 8 of limb 3 (of limbs 5..0); -1234.5
+  // in two's complement fills the top limb with ones.
+  WideSum one, minus;
+  one.add(1.0);
+  const std::string zeros(16, '0');
+  CHECK(one.to_string() == zeros + zeros + "0000000000000100" + zeros + zeros + zeros);
+  CHECK(WideSum::from_string(zeros + zeros + "0000000000000100" + zeros + zeros + zeros) == one);
+  minus.add(-1234.5);
+  CHECK(minus.to_string().substr(0, 16) == "ffffffffffffffff");
+  CHECK(WideSum::from_string(minus.to_string()).value() == -1234.5);
+  // Below 2^-200 or beyond the old range: the long form, read back exactly.
+  WideSum fine, large;
+  fine.add(std::ldexp(1.0, -300));
+  large.add(std::ldexp(1.0, 190));
+  CHECK(fine.to_string().size() == static_cast<std::size_t>(WideSum::kLimbs) * 16);
+  CHECK(large.to_string().size() == static_cast<std::size_t>(WideSum::kLimbs) * 16);
+  CHECK(WideSum::from_string(fine.to_string()) == fine);
+  CHECK(WideSum::from_string(large.to_string()) == large);
+  CHECK(WideSum::from_string(std::string(96, '0')).is_zero());
 }

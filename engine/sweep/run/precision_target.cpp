@@ -38,7 +38,7 @@ std::string PrecisionPoint::stopped_by() const {
 double precision_tuned_n(const PrecisionSpec& target) {
   if (target.relative) return 0;  // the n it stops at depends on P itself: Jeffreys
   const double z = normal_quantile_two_sided(target.confidence);
-  return 2.5 * z * z / (4 * target.halfwidth * target.halfwidth);
+  return kPrecisionTuning * z * z / (4 * target.halfwidth * target.halfwidth);
 }
 
 std::int64_t wilson_worst_case_n(double halfwidth, double confidence) {

@@ -6,6 +6,8 @@
 
 #include "io/json_fields.h"
 #include "model/validate.h"
+#include "stats/confidence_sequence.h"
+#include "stats/metrics.h"
 #include "sweep/spec/sequential_target.h"
 
 namespace platoon {
@@ -17,6 +19,11 @@ const std::vector<std::string>& precision_metric_names() {
 
 const std::string& precision_metric_name(PrecisionMetric m) {
   return precision_metric_names().at(static_cast<std::size_t>(m));
+}
+
+double smallest_precision_halfwidth(double confidence) {
+  const double z = normal_quantile_two_sided(confidence);
+  return z * std::sqrt(kPrecisionTuning / (4 * kMaxTunedN));
 }
 
 void check_precision(const PrecisionSpec& p, const std::string& where,
@@ -40,6 +47,23 @@ void check_precision(const PrecisionSpec& p, const std::string& where,
                                  "(P lies in [0, 1])",
                                  field("halfwidth"), p.halfwidth));
   check_sequential_keys(p.confidence, p.max_samples, where, field_prefix);
+  if (!p.relative && p.metric == PrecisionMetric::p_collision)
+    if (const std::string why = halfwidth_below_floor(p); !why.empty())
+      throw FieldError(field("halfwidth"), where,
+                       fmt::format("{} = {:g}: {}", field("halfwidth"), p.halfwidth, why));
+}
+
+std::string halfwidth_below_floor(const PrecisionSpec& p) {
+  if (p.relative || p.metric != PrecisionMetric::p_collision) return "";
+  const double floor = smallest_precision_halfwidth(p.confidence);
+  if (p.halfwidth >= floor) return "";
+  return fmt::format(
+      "it lies below what the confidence sequence of P can resolve: at confidence {:g} the "
+      "smallest "
+      "half-width is {:.3g} (its beta-binomial prior is tuned at 2.5 z^2 / (4 h^2) samples, "
+      "which must stay below {:g}); such a target would need more samples than a run may take "
+      "(2^40) anyway: ask for a larger half-width or a relative one",
+      p.confidence, floor, kMaxTunedN);
 }
 
 PrecisionSpec precision_from_json(const nlohmann::json& j, const std::string& where) {

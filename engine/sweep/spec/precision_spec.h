@@ -36,6 +36,21 @@ struct PrecisionSpec {
 //! "p_collision" etc.
 const std::string& precision_metric_name(PrecisionMetric m);
 
+//! The factor of a P target's tuning: bernoulli_cs is tuned at kPrecisionTuning times the Wilson
+//! worst-case n, z^2 / (4 h^2) (precision_target.h, precision_tuned_n).
+inline constexpr double kPrecisionTuning = 2.5;
+
+//! The smallest half-width of P a target may ask for at `confidence`: the one whose tuning is
+//! bernoulli_cs's kMaxTunedN (stats/confidence_sequence.h), z sqrt(2.5 / (4 kMaxTunedN)), about
+//! 4.9e-8 at 95 %. Below it the sequence cannot be computed (it collapsed onto the estimate);
+//! such a target would need more than 1e14 samples, beyond the 2^40 a run may take, anyway.
+double smallest_precision_halfwidth(double confidence);
+
+//! Why a target's half-width of P lies below smallest_precision_halfwidth (a sentence naming the
+//! bound), or "" when it does not (or the target is relative, or not on P): the one
+//! check of that bound, for the sweep file and the flags alike.
+std::string halfwidth_below_floor(const PrecisionSpec& p);
+
 //! Checks a target (halfwidth > 0 and finite, below 0.5 for p_collision; a relative one in
 //! (0, 1), naming relative_halfwidth; confidence in (0, 1);
 //! max_samples in 1..2^40); throws FieldError naming `field_prefix` + ".halfwidth" etc. and
