@@ -15,6 +15,7 @@
 #include "io/json_text.h"
 #include "io/pmf_json.h"
 #include "model/burst_spelling.h"
+#include "model/enumeration.h"
 #include "model/validate.h"
 
 namespace platoon::cli {
@@ -176,6 +177,7 @@ void validate_with_origins(Experiment& e, const std::string& where, const std::s
                            const Origins& origins, const std::string& pmf_text) {
   try {
     resolve_burst_spelling(e, where);
+    resolve_enumeration(e);  // n = the combinations under sampling.method exact
     validate(e, where);
   } catch (const FieldError& err) {
     std::string key = err.field();

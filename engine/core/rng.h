@@ -32,11 +32,13 @@ enum class Stream : std::uint32_t {
   radar_noise = 3,  //!< followers 2p - 1 and 2p's radar noise at step k (vehicle p, index k)
   loss = 4,         //!< link (i - q -> i), message m: vehicle i, index (q << 31) | m
   pilot = 5,        //!< D_i of follower i in cross-entropy pilot round t (index t)
+  component = 6,    //!< a mixture proposal's component of the sample (vehicle 0, index 0)
 };
 
 // How each stream's words are used (the one place that says which word is which):
 //   max_decel, lag, connected: uniform01 of words 0, 1 (model/vehicle_draw.h);
-//   pilot: uniform01 of words 0, 1 (kernel/cross_entropy.cpp);
+//   pilot: uniform01 of words 0, 1 (kernel/cross_entropy.cpp; vehicle 0: a mixture's component);
+//   component: uniform01 of words 0, 1 (model/proposal.h, a mixture's component);
 //   radar_noise: words 0, 1 follower 2p - 1's Box-Muller radius and angle, words 2, 3 follower
 //         2p's (model/radar_noise.h);
 //   loss: words 0, 1 the Bernoulli trial or the Gilbert-Elliott chain's transition, words 2, 3

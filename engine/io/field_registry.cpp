@@ -194,7 +194,12 @@ FieldSpec from_stage(const StageField& sf) {
   return f;
 }
 
-bool importance(const Experiment& e) { return e.scenario.sampling.importance(); }
+bool importance(const Experiment& e) {
+  return e.scenario.sampling.draws_proposal();
+}
+bool not_crude(const Experiment& e) {
+  return e.scenario.sampling.importance();
+}
 bool proposal_is(const Experiment& e, ProposalKind k) {
   return importance(e) && e.scenario.sampling.proposal == k;
 }
@@ -207,13 +212,14 @@ void add_sampling_fields(std::vector<FieldSpec>& v) {
   FieldSpec method = choice(
       "sampling.method", "sampling", "",
       "crude: plain Monte Carlo from the pmf; importance: D_l from a proposal, each sample "
-      "weighted by its likelihood ratio",
-      {"crude", "importance"}, [](E & e) -> auto& { return e.scenario.sampling.method; });
+      "weighted by its likelihood ratio; exact: every combination of the D_l once, weighted by "
+      "its probability (D_l the only random inputs, at most 1e7 platoons)",
+      {"crude", "importance", "exact"}, [](E & e) -> auto& { return e.scenario.sampling.method; });
   v.push_back(std::move(method));
   FieldSpec method_column = with_present(
       derived("sampling_method", FieldKind::choice, "", "how the samples were drawn",
               [](const E& e) { return json(sampling_method_name(e.scenario.sampling.method)); }),
-      importance, "sampling.method");
+      not_crude, "sampling.method");
   method_column.blank_at_default = true;  // empty under crude (a figure reads it as crude)
   v.push_back(std::move(method_column));
   const auto under_importance = [](FieldSpec f) {
@@ -263,6 +269,15 @@ void add_sampling_fields(std::vector<FieldSpec>& v) {
              "cross_entropy: the elite fraction of a pilot round, in (0, 0.5]",
              [](E & e) -> auto& { return e.scenario.sampling.rho; }),
       ProposalKind::cross_entropy, "cross_entropy"));
+  FieldSpec modes = of_proposal(
+      choice(
+          "sampling.modes", "modes", "sampling_modes",
+          "cross_entropy: single (one product-form proposal for the event) or links (a "
+          "mixture of one proposal per link of the event that collides in the pilot)",
+          {"single", "links"}, [](E & e) -> auto& { return e.scenario.sampling.modes; }),
+      ProposalKind::cross_entropy, "cross_entropy");
+  modes.blank_at_default = true;  // empty at single: tables from before keep their columns
+  v.push_back(std::move(modes));
   v.push_back(integer(
       "event.at_or_behind", "at-or-behind", "",
       "the event P counts: a collision of this follower or of one behind it (1: any collision)", 1,

@@ -45,6 +45,7 @@ nlohmann::json weighted_tally_to_json(const WeightedTally& w) {
   j["max_weight"] = w.max_weight;
   j["proposal"] = w.proposal;
   j["pilot_samples"] = w.pilot_samples;
+  if (w.exact) j["exact"] = true;  // only where set: sampled tallies keep their bytes
   return j;
 }
 
@@ -56,7 +57,9 @@ WeightedTally weighted_tally_from_json(const nlohmann::json& j, const std::strin
   std::vector<std::string> known = {"event_from", "event_samples", "link", "link_sq",
                                     "max_event_weight", "max_weight", "proposal", "pilot_samples"};
   for (const char* k : kSums) known.push_back(k);
-  in.reject_unknown(known);
+  std::vector<std::string> allowed = known;
+  allowed.push_back("exact");  // optional: written only for an exact enumeration
+  in.reject_unknown(allowed);
   for (const auto& k : known)
     if (!in.has(k))
       throw FieldError(in.field(k), where, fmt::format("{} is missing from the tally", in.field(k)));
@@ -94,6 +97,11 @@ WeightedTally weighted_tally_from_json(const nlohmann::json& j, const std::strin
     w.proposal.push_back(json_number(q[k], where, fmt::format("{}[{}]", in.field("proposal"), k)));
   w.pilot_samples = json_integer(in.at("pilot_samples"), where, in.field("pilot_samples"), 0,
                                  std::numeric_limits<std::int64_t>::max());
+  if (in.has("exact")) {
+    const auto& x = in.at("exact");
+    if (!x.is_boolean()) in.type_error("exact", x, "true or false");
+    w.exact = x.get<bool>();
+  }
   return w;
 }
 

@@ -3,7 +3,15 @@
 namespace platoon {
 
 const char* sampling_method_name(SamplingMethod m) {
-  return m == SamplingMethod::crude ? "crude" : "importance";
+  switch (m) {
+    case SamplingMethod::crude:
+      return "crude";
+    case SamplingMethod::importance:
+      return "importance";
+    case SamplingMethod::exact:
+      return "exact";
+  }
+  return "?";
 }
 
 const char* proposal_kind_name(ProposalKind k) {
@@ -16,6 +24,10 @@ const char* proposal_kind_name(ProposalKind k) {
       return "table";
   }
   return "?";
+}
+
+const char* proposal_modes_name(ProposalModes m) {
+  return m == ProposalModes::links ? "links" : "single";
 }
 
 }  // namespace platoon

@@ -10,6 +10,8 @@
 
 #include "core/pmf.h"
 #include "model/channel/stages.h"
+#include "model/enumeration.h"
+#include "model/proposal.h"
 
 namespace platoon {
 
@@ -212,12 +214,69 @@ void validate_vehicles(const Scenario& s, const std::string& where) {
   }
 }
 
+//! Exact enumeration (model/enumeration.h): the D_l must be the only random inputs, and their
+//! combinations at most kMaxEnumeratedPlatoons.
+void validate_enumeration(const Scenario& s, const std::string& where) {
+  const std::string why =
+      "is random here, and sampling.method exact enumerates only the "
+      "followers' decelerations D_l (their other draws would be sampled)";
+  if (!LossStage::make(s).identity())
+    fail(where, "comms.loss", loss_model_name(s.comms.loss), "message loss " + why);
+  if (s.sensors.gap_noise_m > 0)
+    fail(where, "sensors.gap_noise", num(s.sensors.gap_noise_m), "the radar's gap noise " + why);
+  if (s.sensors.rel_speed_noise_mps > 0)
+    fail(where, "sensors.rel_speed_noise", num(s.sensors.rel_speed_noise_mps),
+         "the radar's relative-speed noise " + why);
+  if (s.vehicles.connected == Connectivity::penetration && s.vehicles.penetration > 0 &&
+      s.vehicles.penetration < 1)
+    fail(where, "vehicles.penetration", num(s.vehicles.penetration),
+         "which followers are connected " + why);
+  if (s.vehicles.lag == LagModel::uniform && s.vehicles.tau_max_s > s.vehicles.tau_min_s)
+    fail(where, "vehicles.tau", "uniform", "each follower's lag " + why);
+  const std::size_t J = Pmf(s.decel).values().size();
+  const std::int64_t count = enumeration_count(static_cast<int>(J), s.followers);
+  if (count > kMaxEnumeratedPlatoons) {
+    const double exact = std::pow(static_cast<double>(J), s.followers);
+    fail(where, "sampling.method", "exact",
+         fmt::format("exact enumeration would run {} = {}^{} platoons (the pmf's {} values over {} "
+                     "followers), more than {}: sample them (crude or importance) instead",
+                     fmt::format("{:.4g}", exact), J, s.followers, J, s.followers,
+                     kMaxEnumeratedPlatoons));
+  }
+}
+
+//! The largest weight the proposal can give must keep its square inside the weighted sums'
+//! range (model/proposal.h, kMaxLog2Weight): else a run would stop on an overflow, or sums of
+//! squares would not be exact.
+void validate_weight_bound(const Scenario& s, const std::string& where) {
+  const SamplingSpec& p = s.sampling;
+  const Pmf pmf(s.decel);
+  const double bound = p.proposal == ProposalKind::cross_entropy
+                           ? Proposal::tuned_max_log2_weight(pmf, p.alpha, s.followers)
+                           : Proposal::from_spec(pmf, p, s.followers).max_log2_weight();
+  if (!(bound <= kMaxLog2Weight)) {
+    const std::string field = p.proposal == ProposalKind::tilt    ? "sampling.tilt"
+                              : p.proposal == ProposalKind::table ? "sampling.table"
+                                                                  : "sampling.alpha";
+    const std::string value = field == "sampling.tilt"    ? num(p.tilt_per_mps2)
+                              : field == "sampling.alpha" ? num(p.alpha)
+                                                          : "the rows given";
+    fail(where, field, value,
+         fmt::format("the proposal gives weights up to 2^{:.1f} over {} followers, beyond 2^{:g} "
+                     "(the weighted sums hold squares of weights below 2^101): raise "
+                     "sampling.alpha (weights <= alpha^-N), soften the proposal or take fewer "
+                     "followers",
+                     bound, s.followers, kMaxLog2Weight));
+  }
+}
+
 //! Importance sampling's proposal and the event (docs/MODEL.md, "Rare events").
 void validate_sampling(const Scenario& s, const std::string& where) {
   if (s.event.at_or_behind < 1 || s.event.at_or_behind > s.followers)
     fail(where, "event.at_or_behind", std::to_string(s.event.at_or_behind),
          fmt::format("event.at_or_behind names a follower: 1..followers (1..{})", s.followers));
   const SamplingSpec& p = s.sampling;
+  if (p.exact()) return validate_enumeration(s, where);
   if (!p.importance()) return;
   finite(where, "sampling.alpha", p.alpha);
   if (!(p.alpha > 0 && p.alpha <= 1))
@@ -249,6 +308,7 @@ void validate_sampling(const Scenario& s, const std::string& where) {
              "each row of sampling.table must have a positive sum");
     }
   }
+  validate_weight_bound(s, where);
 }
 
 //! Bounds on what the kernel derives from the fields, so nothing overflows or loses precision.

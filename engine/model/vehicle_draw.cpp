@@ -28,19 +28,26 @@ FollowerDraw::FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed
   assert(proposal.followers() == followers_);
   proposal_ = std::move(proposal);
   importance_ = true;
+  if (s.sampling.exact()) {
+    enumeration_ = Enumeration(pmf_, followers_);
+    enumerates_ = true;
+  }
 }
 
 FollowerParams FollowerDraw::draw(std::uint64_t sample, int l) const {
   assert(l >= 1 && l <= followers_);
   const auto vehicle = static_cast<std::uint32_t>(l);
   FollowerParams p;
-  const double u = uniform01(seed_, sample, vehicle, Stream::max_decel);
-  if (importance_) {
-    const int j = proposal_.index(l, u);
+  if (enumerates_) {  // exact enumeration: the sample's l-th digit, no uniform drawn
+    const int j = enumeration_.index(sample, l);
     p.max_decel_mps2 = pmf_.values()[static_cast<std::size_t>(j)];
-    p.weight = proposal_.ratio(l, j);
+    p.weight = enumeration_.factor(j);
+  } else if (importance_) {  // the proposal draws (model/proposal.h: a mixture's weight too)
+    const ProposalDraw d = proposal_.draw(seed_, sample, l);
+    p.max_decel_mps2 = pmf_.values()[static_cast<std::size_t>(d.index)];
+    p.weight = d.weight;
   } else {
-    p.max_decel_mps2 = pmf_.sample(u);
+    p.max_decel_mps2 = pmf_.sample(uniform01(seed_, sample, vehicle, Stream::max_decel));
   }
   p.tau_s = lag_ == LagModel::fixed
                 ? tau_s_

@@ -12,7 +12,10 @@
 //!            u = uniform01(seed, i, l, Stream::connected) (penetration: 1 connects every
 //!            follower, 0 none). The leader (vehicle 0) is always connected and draws nothing.
 //! Under importance sampling (model/sampling.h) D_l = the support value whose interval of the
-//! proposal's CDF holds the same uniform (model/proposal.h), and `weight` = p(D_l) / q_l(D_l).
+//! proposal's CDF holds the same uniform (model/proposal.h), and `weight` = p(D_l) / q_l(D_l); for
+//! a mixture proposal, follower 1's weight is the whole platoon's p(x) / q(x) and the others' 1.
+//! Under exact enumeration (model/enumeration.h) no uniform is drawn: D_l = the support value of
+//! sample i's l-th mixed-radix digit j, and `weight` = p_j J (the uniform proposal's ratio).
 //! A stream is drawn only when its model needs it; each has its own counter, so adding one never
 //! shifts another.
 
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "core/pmf.h"
+#include "model/enumeration.h"
 #include "model/proposal.h"
 #include "model/scenario.h"
 
@@ -39,7 +43,8 @@ struct FollowerParams {
 class FollowerDraw {
  public:
   FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed);
-  //! The same under importance sampling from `proposal` (its followers must be s.followers).
+  //! The same under importance sampling from `proposal` (its followers must be s.followers); when
+  //! s.sampling is exact, the enumeration instead (the proposal is then the uniform one).
   FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed, Proposal proposal);
   //! Follower l (1..N) of sample `sample`: a pure function of (seed, sample, l).
   FollowerParams draw(std::uint64_t sample, int l) const;
@@ -50,6 +55,8 @@ class FollowerDraw {
   Pmf pmf_;
   Proposal proposal_;
   bool importance_ = false;
+  bool enumerates_ = false;  //!< exact enumeration: D_l from the sample's digits, not a uniform
+  Enumeration enumeration_;
   std::uint64_t seed_;
   int followers_;
   LagModel lag_;

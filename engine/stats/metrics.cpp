@@ -82,6 +82,17 @@ void summarize_weighted(const Tally& t, double z, double confidence, Metrics& m)
   d.event_samples = w.event_samples;
   d.pilot_samples = w.pilot_samples;
   d.proposal = w.proposal;
+  if (w.exact) {  // every combination once: no sampling error
+    m.exact = true;
+    for (Estimate* e : {&m.p_collision, &m.expected_collisions, &m.severity})
+      *e = {e->mean, 0.0, e->mean, e->mean};
+    for (Estimate& e : m.link_p) e = {e.mean, 0.0, e.mean, e.mean};
+    if (std::isfinite(m.severity_given_collision.mean))
+      m.severity_given_collision = {m.severity_given_collision.mean, 0.0,
+                                    m.severity_given_collision.mean,
+                                    m.severity_given_collision.mean};
+    d.relative_error = m.p_collision.mean > 0 ? 0.0 : nan;
+  }
 }
 
 }  // namespace
@@ -103,9 +114,14 @@ Metrics summarize(const Tally& t, double confidence) {
   return m;
 }
 
+const char* interval_kind_name(const Metrics& m) {
+  if (m.exact) return "exact";
+  return m.importance.on ? "weighted-normal" : "wilson";
+}
+
 std::string importance_warning(const Metrics& m) {
   const WeightDiagnostics& d = m.importance;
-  if (!d.on) return "";
+  if (!d.on || m.exact) return "";
   if (d.event_samples == 0)
     return "importance sampling saw no sample in the event: P = 0 says only that the proposal "
            "missed it (more pilot or final samples, or another proposal)";

@@ -25,6 +25,11 @@ struct WeightDiagnostics {
   std::vector<double> proposal;    //!< q_lj, N rows of the pmf's count
 };
 
+//! How a Metrics' intervals were made: "wilson" (P) and "normal" (N, S) from sampled
+//! platoons, "weighted-normal" under importance sampling, "exact" for an exact enumeration
+//! (se = 0, lo = hi = the mean).
+const char* interval_kind_name(const struct Metrics& m);
+
 struct Metrics {
   std::int64_t samples = 0;
   std::int64_t colliding_samples = 0;
@@ -37,6 +42,9 @@ struct Metrics {
   //! diagnostics. P, N, S and these are then weighted means with normal intervals.
   std::vector<Estimate> link_p;
   WeightDiagnostics importance;
+  //! The samples were an exact enumeration (model/enumeration.h): every estimate is exact, its se
+  //! 0 and its interval the point.
+  bool exact = false;
 };
 
 //! Two-sided standard normal quantile for a confidence level, e.g. 1.95996 for 0.95.
@@ -47,7 +55,8 @@ Estimate wilson(std::int64_t successes, std::int64_t n, double confidence = 0.95
 //! (EventSpec): Wilson on the event's count under crude sampling; under importance sampling P, N,
 //! S and each link's P are weighted means sum(w x) / n with normal intervals (P's clamped to
 //! [0, 1]), and severity_given_collision is S / P where the event is any collision (NaN
-//! otherwise: the weighted count of colliding samples is not kept).
+//! otherwise: the weighted count of colliding samples is not kept). For an exact enumeration
+//! (WeightedTally::exact) the same weighted means are exact: se 0 and lo = hi = mean.
 Metrics summarize(const Tally& t, double confidence = 0.95);
 //! Thresholds of importance_warning: the effective sample size below which the standard error
 //! is not to be trusted, and the share of P one sample may carry.

@@ -42,6 +42,8 @@ void WeightedTally::merge(const WeightedTally& o) {
   }
   if (link.size() != o.link.size() || event_from != o.event_from)
     throw std::invalid_argument("WeightedTally::merge: tallies of platoons of different sizes");
+  if (exact != o.exact)
+    throw std::invalid_argument("WeightedTally::merge: an enumeration with sampled platoons");
   event_samples += o.event_samples;
   for (auto [a, b] : {std::pair{&weight, &o.weight},
                       {&weight_sq, &o.weight_sq},

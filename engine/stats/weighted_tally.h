@@ -27,6 +27,9 @@ struct WeightedTally {
   //! and the cross-entropy pilot's platoons; the same in every part of one grid point.
   std::vector<double> proposal;
   std::int64_t pilot_samples = 0;
+  //! The samples are an exact enumeration (model/enumeration.h): every combination once, so the
+  //! weighted means are exact and their standard errors 0 (stats/metrics.h).
+  bool exact = false;
 
   WeightedTally() = default;
   //! A tally that is kept, for a platoon of `followers` and the event of links event_from..N.

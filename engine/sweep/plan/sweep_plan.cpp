@@ -9,6 +9,7 @@
 #include "io/json_text.h"
 #include "kernel/simulate.h"
 #include "model/burst_spelling.h"
+#include "model/enumeration.h"
 #include "model/validate.h"
 #include "sweep/plan/job_id.h"
 #include "sweep/spec/json_path.h"
@@ -84,6 +85,7 @@ bool same_error(const nlohmann::json& doc, const SweepSpec& spec, const FieldErr
   try {
     Experiment x = experiment_from_json(doc, spec.where);
     resolve_burst_spelling(x, spec.where);  // as plan_sweep does, with this job's beacon period
+    resolve_enumeration(x);
     validate(x, spec.where);
   } catch (const FieldError& other) {
     return other.field() == e.field() && other.detail() == e.detail();
@@ -186,11 +188,16 @@ SweepPlan plan_sweep(const SweepSpec& spec, const std::atomic<bool>* cancel) {
     try {
       job.experiment = experiment_from_json(doc, spec.where);
       resolve_burst_spelling(job.experiment, spec.where);  // with this job's beacon period
+      resolve_enumeration(job.experiment);                 // n = the combinations under exact
       validate(job.experiment, spec.where);
     } catch (const FieldError& e) {
       throw attributed_error(spec, base, point, e);
     }
-    if (spec.precision && job.experiment.scenario.sampling.importance())
+    if ((spec.precision || spec.threshold || !spec.searches.empty()) &&
+        job.experiment.scenario.sampling.exact())
+      throw ValidationError(fmt::format("{}: job {} (sampling.method exact): {}", spec.where, n,
+                                        kExactTargetRefusal));
+    if (spec.precision && job.experiment.scenario.sampling.draws_proposal())
       if (const std::string why = importance_precision_refusal(*spec.precision); !why.empty())
         throw ValidationError(
             fmt::format("{}: job {} (sampling.method importance): {}", spec.where, n, why));
