@@ -6,7 +6,7 @@
 //! importance sampling (weights of 1e-12 and their squares of 1e-24). WideSum holds every double
 //! in [2^-kFractionBits, 2^kIntegerBits) exactly: a term is split into its 53-bit significand and
 //! its exponent and added into the limbs at its place, so every order and every split of the
-//! terms gives the same bits. Only the part of a term below 2^-kFractionBits (~ 7e-332) is
+//! terms gives the same bits. Only the part of a term below 2^-kFractionBits (~ 1.6e-330) is
 //! rounded away, per term (to nearest), which does not depend on the order either.
 //!
 //! The numerically valid domain of a weight w (docs/MODEL.md, "Rare events"): w and w^2 are both
@@ -26,8 +26,10 @@ namespace platoon {
 class WideSum {
  public:
   static constexpr int kLimbs = 21;           //!< 1344 bits
-  static constexpr int kFractionBits = 1100;  //!< resolution 2^-1100
-  //! Largest magnitude of a term (2^202): 2^(1344 - 1100 - 2) leaves room for 2^40 terms.
+  //! Resolution 2^-1096: 200 + 14 limbs, so the limbs split the bits where the old layout's did
+  //! and value(), read off the top two limbs, gives the old layout's doubles for its sums.
+  static constexpr int kFractionBits = 1096;
+  //! Largest magnitude of a term (2^206): 2^(1344 - 1096 - 2) leaves room for 2^40 terms.
   static constexpr int kIntegerBits = kLimbs * 64 - kFractionBits - 2 - 40;
   //! The layout before 2026-12 (6 limbs, 2^-200), still read and, where it is exact, written.
   static constexpr int kCompactLimbs = 6;

@@ -37,6 +37,7 @@ nlohmann::json metrics_to_json(const Metrics& m) {
       rows.push_back(std::vector<double>(d.proposal.begin() + static_cast<std::ptrdiff_t>(l * c),
                                          d.proposal.begin() + static_cast<std::ptrdiff_t>((l + 1) * c)));
     }
+    j["interval"] = interval_kind_name(m);  // weighted-normal, or exact for an enumeration
     j["importance"] = {{"effective_samples", number(d.effective_samples)},
                        {"max_weight_share", number(d.max_weight_share)},
                        {"relative_error", number(d.relative_error)},

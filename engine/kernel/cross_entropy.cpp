@@ -1,6 +1,9 @@
 #include "kernel/cross_entropy.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -23,10 +26,161 @@ namespace {
 constexpr double kSmoothing = 0.7;
 //! Share of the uniform pmf over the support mixed into g after each round: the elite of a round
 //! can be a handful of platoons, and without it g would collapse onto their values and the
-//! levels would stall.
-constexpr double kUniformShare = 0.05;
+//! levels would stall. It also bounds the tuned proposal's weights (model/proposal.h).
+constexpr double kUniformShare = kTunedUniformShare;
+//! A mixture's shares: each mode's estimated P, plus this fraction of their sum spread evenly,
+//! so that no mode the pilot reached is starved.
+constexpr double kSpreadShare = 0.1;
+//! Rounds a mixture's pilot waits for its other modes once one has reached the event: each
+//! round's level is rho of the last, so a mode rho^2 as likely as the first is still tuned; one
+//! rarer than that adds little to P, and the pilot costs at most two rounds more than a single
+//! proposal's.
+constexpr int kExtraRounds = 2;
+
+//! One round's platoons drawn from a proposal: support indices (platoon-major) and weights.
+struct PilotDraws {
+  std::vector<int> index;
+  std::vector<double> weight;
+};
+
+//! Platoon i of round `round` draws follower l's index from the uniform of (seed, i, l,
+//! Stream::pilot, round) and a mixture's component from vehicle 0's; its weight is p / q.
+PilotDraws draw_round(const Proposal& q, std::uint64_t seed, int round, std::int64_t n, int threads,
+                      const std::atomic<bool>* cancel) {
+  const int N = q.followers();
+  PilotDraws d;
+  d.index.assign(static_cast<std::size_t>(n * N), 0);
+  d.weight.assign(static_cast<std::size_t>(n), 1.0);
+  parallel_for(
+      n, threads,
+      [&](std::int64_t i) {
+        const auto sample = static_cast<std::uint64_t>(i);
+        const auto index = static_cast<std::uint64_t>(round);
+        const int k =
+            q.components() == 1 ? 0 : q.component(uniform01(seed, sample, 0, Stream::pilot, index));
+        int* j = d.index.data() + static_cast<std::size_t>(i * N);
+        for (int l = 1; l <= N; ++l)
+          j[l - 1] = q.index(
+              k, l, uniform01(seed, sample, static_cast<std::uint32_t>(l), Stream::pilot, index));
+        d.weight[static_cast<std::size_t>(i)] = q.platoon_weight(j);
+      },
+      cancel);
+  if (cancel && cancel->load()) throw Cancelled();
+  return d;
+}
+
+//! The multilevel step of one round on its scores: the (1 - rho) quantile, or when that is not
+//! above the last level (a discrete pmf ties scores) the smallest score above it; capped at 0.
+double next_level(const std::vector<double>& score, double rho, const std::vector<double>& levels) {
+  const auto n = static_cast<std::int64_t>(score.size());
+  std::vector<double> sorted = score;
+  const auto at = static_cast<std::ptrdiff_t>(
+      std::min<double>(static_cast<double>(n - 1), std::floor((1 - rho) * static_cast<double>(n))));
+  std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
+  double level = sorted[static_cast<std::size_t>(at)];
+  if (!levels.empty() && level <= levels.back()) {
+    double above = std::numeric_limits<double>::infinity();
+    for (double x : score)
+      if (x > levels.back()) above = std::min(above, x);
+    if (above < std::numeric_limits<double>::infinity()) level = above;
+  }
+  return std::min(level, 0.0);
+}
+
+//! g updated from the weighted frequencies of the platoons whose score is >= level; false (g
+//! unchanged) when their weights sum to 0.
+bool update_rows(std::vector<std::vector<double>>& g, const PilotDraws& d,
+                 const std::vector<double>& score, double level) {
+  const int N = static_cast<int>(g.size()), J = static_cast<int>(g.front().size());
+  std::vector<std::vector<double>> freq(static_cast<std::size_t>(N),
+                                        std::vector<double>(static_cast<std::size_t>(J), 0.0));
+  double total = 0;
+  for (std::size_t i = 0; i < score.size(); ++i) {
+    if (!(score[i] >= level)) continue;
+    const double w = d.weight[i];
+    total += w;
+    for (int l = 0; l < N; ++l)
+      freq[static_cast<std::size_t>(l)]
+          [static_cast<std::size_t>(d.index[i * static_cast<std::size_t>(N) + l])] += w;
+  }
+  if (!(total > 0)) return false;
+  for (int l = 0; l < N; ++l)
+    for (int j = 0; j < J; ++j) {
+      double& gj = g[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)];
+      gj = kSmoothing * freq[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)] / total +
+           (1 - kSmoothing) * gj;
+      gj = (1 - kUniformShare) * gj + kUniformShare / J;  // no value is ever ruled out
+    }
+  return true;
+}
+
+//! Column l (0-based) of platoon-major per-link scores, or the event's score (the largest over
+//! links from..N) with l < 0.
+std::vector<double> score_of(const std::vector<double>& per_link, int N, int l, int from) {
+  const std::size_t n = per_link.size() / static_cast<std::size_t>(N);
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* s = per_link.data() + i * static_cast<std::size_t>(N);
+    if (l >= 0) {
+      out[i] = s[l];
+      continue;
+    }
+    double worst = -std::numeric_limits<double>::infinity();
+    for (int m = from; m <= N; ++m) worst = std::max(worst, s[m - 1]);
+    out[i] = worst;
+  }
+  return out;
+}
+
+//! Followers whose link collided in a pilot platoon with no collision ahead of it (a way of the
+//! event of its own): their count, per follower, added up over the rounds.
+void count_own_collisions(const std::vector<double>& per_link, int N, int from,
+                          std::vector<std::int64_t>& own) {
+  for (std::size_t i = 0; i < per_link.size() / static_cast<std::size_t>(N); ++i) {
+    const double* s = per_link.data() + i * static_cast<std::size_t>(N);
+    for (int l = 1; l <= N; ++l)
+      if (s[l - 1] >= 0) {
+        if (l >= from) ++own[static_cast<std::size_t>(l - 1)];
+        break;  // the first colliding link only
+      }
+  }
+}
 
 }  // namespace
+
+std::vector<double> score_platoons(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                                   const std::vector<int>& indices, int threads,
+                                   const std::atomic<bool>* cancel) {
+  const int N = s.followers;
+  if (N < 1 || indices.size() % static_cast<std::size_t>(N) != 0)
+    throw std::invalid_argument("score_platoons: indices must hold N per platoon");
+  const Pmf p(s.decel);
+  const FollowerDraw crude(s, p, seed);  // lags and connectivity keep their true law
+  const auto n = static_cast<std::int64_t>(indices.size() / static_cast<std::size_t>(N));
+  std::vector<double> score(indices.size(), -std::numeric_limits<double>::infinity());
+  parallel_for(
+      n, threads,
+      [&](std::int64_t i) {
+        std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
+        for (int l = 1; l <= N; ++l)
+          f[static_cast<std::size_t>(l - 1)].max_decel_mps2 = p.values()[static_cast<std::size_t>(
+              indices[static_cast<std::size_t>(i * N + l - 1)])];
+        double* mine = score.data() + static_cast<std::size_t>(i * N);
+        ReferenceHooks hooks;
+        hooks.observer = [&](std::int64_t, const std::vector<double>& x, const std::vector<double>&,
+                             const std::vector<double>&) {
+          for (int l = 1; l <= N; ++l)
+            mine[l - 1] = std::max(
+                mine[l - 1], x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
+          // Every step sees the flag, so a signal ends even a long platoon at once (issue 36).
+          if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+        };
+        reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
+      },
+      cancel);
+  if (cancel && cancel->load()) throw Cancelled();
+  return score;
+}
 
 CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
                                       int threads, const std::atomic<bool>* cancel) {
@@ -36,99 +190,133 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
   const Pmf p(s.decel);
   const int N = s.followers, J = static_cast<int>(p.values().size());
   const int from = std::max(1, s.event.at_or_behind);
-  std::vector<std::vector<double>> g(static_cast<std::size_t>(N), p.probabilities());
-  const FollowerDraw crude(s, p, seed);  // lags and connectivity keep their true law
   const std::int64_t n = std::max<std::int64_t>(1, sp.pilot_samples);
+  const bool links = sp.modes == ProposalModes::links;
+  // The ways of the event the pilot tunes for: the event as a whole (single), or each of its
+  // links (links); g[m] is mode m's rows.
+  const int modes = links ? N - from + 1 : 1;
+  std::vector<std::vector<std::vector<double>>> g(
+      static_cast<std::size_t>(modes),
+      std::vector<std::vector<double>>(static_cast<std::size_t>(N), p.probabilities()));
+  std::vector<std::vector<double>> levels(static_cast<std::size_t>(modes));
+  std::vector<char> reached(static_cast<std::size_t>(modes), 0), stalled = reached;
+  std::vector<double> estimate(static_cast<std::size_t>(modes), 0.0);
+  std::vector<std::int64_t> own(static_cast<std::size_t>(N), 0);
+  const auto proposal_of = [&](const std::vector<char>* only) {
+    std::vector<Proposal> parts;
+    std::vector<double> shares;
+    for (int m = 0; m < modes; ++m) {
+      if (only && !(*only)[static_cast<std::size_t>(m)]) continue;
+      parts.emplace_back(p, g[static_cast<std::size_t>(m)], sp.alpha, N);
+      shares.push_back(1.0);
+    }
+    return Proposal::mixture(parts, shares);
+  };
   CrossEntropyResult out;
-  std::vector<double> score(static_cast<std::size_t>(n)), weight(static_cast<std::size_t>(n));
-  std::vector<int> index(static_cast<std::size_t>(n * N));
-  for (int round = 0; round < sp.pilot_rounds && !out.reached; ++round) {
-    const Proposal q(p, g, sp.alpha, N);
-    // Each platoon writes only its own score, weight and draws (by index i), so the threads
-    // that simulate them change no bit of what follows.
-    parallel_for(
-        n, threads,
-        [&](std::int64_t i) {
-          std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
-          double w = 1;
-          for (int l = 1; l <= N; ++l) {
-            const double u =
-                uniform01(seed, static_cast<std::uint64_t>(i), static_cast<std::uint32_t>(l),
-                          Stream::pilot, static_cast<std::uint64_t>(round));
-            const int j = q.index(l, u);
-            index[static_cast<std::size_t>(i * N + l - 1)] = j;
-            f[static_cast<std::size_t>(l - 1)].max_decel_mps2 =
-                p.values()[static_cast<std::size_t>(j)];
-            w *= q.ratio(l, j);
-          }
-          double worst = -std::numeric_limits<double>::infinity();
-          ReferenceHooks hooks;
-          hooks.observer = [&](std::int64_t, const std::vector<double>& x,
-                               const std::vector<double>&, const std::vector<double>&) {
-            for (int l = from; l <= N; ++l)
-              worst = std::max(worst,
-                               x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(l - 1)]);
-          };
-          reference_run(s, D0_mps2, f, seed, static_cast<std::uint64_t>(i), hooks);
-          score[static_cast<std::size_t>(i)] = worst;
-          weight[static_cast<std::size_t>(i)] = w;
-        },
-        cancel);
-    if (cancel && cancel->load()) throw Cancelled();
+  int first_reached = -1;  // the round in which the first mode reached the event
+  const auto waiting = [&](int round) {
+    if (links && first_reached >= 0 && round > first_reached + kExtraRounds) return false;
+    for (int m = 0; m < modes; ++m)
+      if (!reached[static_cast<std::size_t>(m)] && !stalled[static_cast<std::size_t>(m)])
+        return true;
+    return false;
+  };
+  for (int round = 0; round < sp.pilot_rounds && waiting(round); ++round) {
+    const Proposal q = proposal_of(nullptr);  // every mode, equal shares, while tuning
+    const PilotDraws d = draw_round(q, seed, round, n, threads, cancel);
+    const std::vector<double> per_link = score_platoons(s, D0_mps2, seed, d.index, threads, cancel);
     out.pilot_samples += n;
-    std::vector<double> sorted = score;
-    const auto at = static_cast<std::ptrdiff_t>(std::min<double>(
-        static_cast<double>(n - 1), std::floor((1 - sp.rho) * static_cast<double>(n))));
-    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
-    double level = sorted[static_cast<std::size_t>(at)];
-    // A discrete pmf ties many scores: when the quantile does not rise above the last level,
-    // the level becomes the smallest score above it (the multilevel step that always advances).
-    if (!out.levels.empty() && level <= out.levels.back()) {
-      double above = std::numeric_limits<double>::infinity();
-      for (double x : score)
-        if (x > out.levels.back()) above = std::min(above, x);
-      if (above < std::numeric_limits<double>::infinity()) level = above;
-    }
-    if (level >= 0) {
-      level = 0;
-      out.reached = true;
-    }
-    out.levels.push_back(level);
-    std::vector<std::vector<double>> freq(static_cast<std::size_t>(N),
-                                          std::vector<double>(static_cast<std::size_t>(J), 0.0));
-    double total = 0;
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (!(score[static_cast<std::size_t>(i)] >= level)) continue;
-      const double w = weight[static_cast<std::size_t>(i)];
-      total += w;
-      for (int l = 0; l < N; ++l)
-        freq[static_cast<std::size_t>(l)]
-            [static_cast<std::size_t>(index[static_cast<std::size_t>(i * N + l)])] += w;
-    }
-    if (!(total > 0)) break;
-    for (int l = 0; l < N; ++l)
-      for (int j = 0; j < J; ++j) {
-        double& gj = g[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)];
-        gj = kSmoothing * freq[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)] / total +
-             (1 - kSmoothing) * gj;
-        gj = (1 - kUniformShare) * gj + kUniformShare / J;  // no value is ever ruled out
+    count_own_collisions(per_link, N, from, own);
+    double lowest = 0;
+    for (int m = 0; m < modes; ++m) {
+      const auto mi = static_cast<std::size_t>(m);
+      const std::vector<double> score = score_of(per_link, N, links ? from - 1 + m : -1, from);
+      if (reached[mi] || stalled[mi]) {  // kept as it is; its estimate from this round's draws
+        double hit = 0;
+        for (std::size_t i = 0; i < score.size(); ++i) hit += score[i] >= 0 ? d.weight[i] : 0.0;
+        estimate[mi] = hit / static_cast<double>(n);
+        lowest = std::min(lowest, levels[mi].empty() ? 0.0 : levels[mi].back());
+        continue;
       }
+      const double level = next_level(score, sp.rho, levels[mi]);
+      // A mode of a mixture whose level cannot rise (no score above the last) is not waited for;
+      // the single proposal keeps its rounds as it always did.
+      if (links && !levels[mi].empty() && level <= levels[mi].back()) stalled[mi] = 1;
+      levels[mi].push_back(level);
+      reached[mi] = level >= 0;
+      lowest = std::min(lowest, level);
+      if (!update_rows(g[mi], d, score, level)) stalled[mi] = 1;  // no weight at the level
+      double hit = 0;
+      for (std::size_t i = 0; i < score.size(); ++i) hit += score[i] >= 0 ? d.weight[i] : 0.0;
+      estimate[mi] = hit / static_cast<double>(n);
+    }
+    out.levels.push_back(lowest);
+    if (first_reached < 0 && std::any_of(reached.begin(), reached.end(), [](char r) { return r; }))
+      first_reached = round;
   }
-  for (const auto& row : g) out.table.insert(out.table.end(), row.begin(), row.end());
+  out.reached = std::any_of(reached.begin(), reached.end(), [](char r) { return r != 0; });
+  // The mixture: the modes the pilot reached (all when none did), shared by their estimated P.
+  std::vector<int> keep;
+  for (int m = 0; m < modes; ++m)
+    if (reached[static_cast<std::size_t>(m)] || !out.reached) keep.push_back(m);
+  double sum = 0;
+  for (int m : keep) sum += estimate[static_cast<std::size_t>(m)];
+  for (int m : keep) {
+    for (const auto& row : g[static_cast<std::size_t>(m)])
+      out.table.insert(out.table.end(), row.begin(), row.end());
+    if (keep.size() > 1)
+      out.shares.push_back(sum > 0 ? estimate[static_cast<std::size_t>(m)] +
+                                         kSpreadShare * sum / static_cast<double>(keep.size())
+                                   : 1.0);
+  }
+  if (links) {
+    out.modes.reserve(keep.size());
+    for (int m : keep) out.modes.push_back(from + m);
+  }
+  // A follower that collides of its own in the pilot but whose proposal is hardly tilted: the
+  // product form may have tuned for another way of the event and can miss this one.
+  SamplingSpec tuned = sp;
+  tuned.proposal = ProposalKind::table;
+  tuned.table = out.table;
+  tuned.shares = out.shares;
+  const std::vector<std::vector<double>> rows = Proposal::from_spec(p, tuned, N).rows();
+  for (int l = from; l <= N; ++l) {
+    const auto li = static_cast<std::size_t>(l - 1);
+    if (own[li] == 0) continue;
+    double tv = 0;
+    for (int j = 0; j < J; ++j)
+      tv += std::abs(rows[li][static_cast<std::size_t>(j)] -
+                     p.probabilities()[static_cast<std::size_t>(j)]);
+    tv /= 2;
+    if (tv < kUntiltedDistance)
+      out.warnings.push_back(fmt::format(
+          "cross-entropy pilot: follower {} collided of its own (no collision ahead of it) in {} "
+          "pilot platoon(s), but its proposal is hardly tilted (total variation {:.3f} from the "
+          "pmf): the estimate may miss that way of the event; sampling.modes = links tunes one "
+          "proposal per colliding link",
+          l, own[li], tv));
+  }
   return out;
 }
 
 Scenario tuned_scenario(const Scenario& s, double D0_mps2, std::uint64_t seed, int threads,
-                        const std::atomic<bool>* cancel) {
+                        const std::atomic<bool>* cancel, std::vector<std::string>* warnings) {
   if (!s.sampling.tunes_proposal()) return s;
-  return with_tuned_table(s, tune_cross_entropy(s, D0_mps2, seed, threads, cancel));
+  const CrossEntropyResult r = tune_cross_entropy(s, D0_mps2, seed, threads, cancel);
+  if (warnings) warnings->insert(warnings->end(), r.warnings.begin(), r.warnings.end());
+  return with_tuned_table(s, r);
 }
 
 std::vector<Scenario> tuned_scenarios(const Experiment& e, int threads,
-                                      const std::atomic<bool>* cancel) {
+                                      const std::atomic<bool>* cancel,
+                                      std::vector<std::string>* warnings) {
   std::vector<Scenario> out;
-  for (double D0 : e.D0_mps2)
-    out.push_back(tuned_scenario(e.scenario, D0, e.seed, threads, cancel));
+  for (double D0 : e.D0_mps2) {
+    std::vector<std::string> mine;
+    out.push_back(tuned_scenario(e.scenario, D0, e.seed, threads, cancel, &mine));
+    if (warnings)
+      for (const std::string& w : mine) warnings->push_back(fmt::format("D0 = {:g}: {}", D0, w));
+  }
   return out;
 }
 
@@ -136,12 +324,13 @@ Scenario with_tuned_table(const Scenario& s, const CrossEntropyResult& r) {
   Scenario t = s;
   t.sampling.proposal = ProposalKind::table;
   t.sampling.table = r.table;
+  t.sampling.shares = r.shares;
   t.sampling.pilot_samples_used = r.pilot_samples;
   return t;
 }
 
 Scenario tuned_scenario_cached(const std::string& key, const Scenario& s, double D0_mps2,
-                               std::uint64_t seed) {
+                               std::uint64_t seed, const std::atomic<bool>* cancel) {
   if (!s.sampling.tunes_proposal()) return s;
   static std::mutex mutex;
   static std::map<std::pair<std::string, double>, Scenario> cache;
@@ -150,7 +339,7 @@ Scenario tuned_scenario_cached(const std::string& key, const Scenario& s, double
     const auto it = cache.find({key, D0_mps2});
     if (it != cache.end()) return it->second;
   }
-  Scenario t = tuned_scenario(s, D0_mps2, seed);  // outside the lock: others keep running
+  Scenario t = tuned_scenario(s, D0_mps2, seed, 1, cancel);  // outside the lock
   std::lock_guard<std::mutex> lock(mutex);
   return cache.emplace(std::make_pair(key, D0_mps2), std::move(t)).first->second;
 }

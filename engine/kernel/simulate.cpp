@@ -16,7 +16,12 @@ BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t see
   // A cross_entropy proposal is tuned here when the caller has not (simulate_range, a sweep's
   // blocks): the same proposal either way, only the pilot's time differs.
   const bool tune = s.sampling.tunes_proposal();
-  const Scenario tuned = tune ? tuned_scenario(s, D0_mps2, seed) : Scenario{};
+  std::vector<std::string> warnings;
+  const Scenario tuned = tune ? tuned_scenario(s, D0_mps2, seed, std::max(1, control.pilot_threads),
+                                               control.cancel, &warnings)
+                              : Scenario{};
+  if (control.on_warning)
+    for (const std::string& w : warnings) control.on_warning(w);
   BatchKernel kernel(tune ? tuned : s, D0_mps2, seed, lanes);
   kernel.set_cancel(control.cancel);
   BlockOutcome out{Tally(s.followers), {}};
@@ -27,6 +32,9 @@ BlockOutcome simulate_block(const Scenario& s, double D0_mps2, std::uint64_t see
     if (!kernel.run(static_cast<std::uint64_t>(b), n)) throw Cancelled();
     kernel.add_to(out.tally, keep_samples ? &out.samples : nullptr);
   }
+  // An exact enumeration is the kernel's importance tally of the uniform proposal
+  // (model/enumeration.h); the tally says so, for its standard errors (stats/metrics.h).
+  if (s.sampling.exact() && out.tally.weighted.on) out.tally.weighted.exact = true;
   return out;
 }
 
@@ -39,7 +47,11 @@ std::vector<Tally> simulate_range(const Experiment& e, std::int64_t first, std::
   std::vector<Tally> out(static_cast<std::size_t>(points), Tally(s.followers));
   std::mutex merge_mutex;
   // Every D0's proposal tuned once, before its chunks (kernel/cross_entropy.h).
-  const std::vector<Scenario> tuned = tuned_scenarios(e, control.threads, control.cancel);
+  std::vector<std::string> warnings;
+  const std::vector<Scenario> tuned =
+      tuned_scenarios(e, control.threads, control.cancel, &warnings);
+  if (control.on_warning)
+    for (const std::string& w : warnings) control.on_warning(w);
 
   // One pool of (D0, chunk) tasks. Each task tallies its chunk, then adds it to its D0's total:
   // tallies are exact sums, so neither the split nor the order in which tasks finish changes a

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "model/scenario.h"
@@ -25,6 +26,9 @@ struct RunControl {
   const std::atomic<bool>* cancel = nullptr;  //!< set it to stop; simulate then throws Cancelled
   //! Called from worker threads (serialised by simulate) with the samples just finished.
   std::function<void(std::int64_t)> on_samples_done;
+  //! Called with each warning of a cross-entropy pilot tuned for the run (kernel/cross_entropy.h),
+  //! from the calling thread.
+  std::function<void(const std::string&)> on_warning;
 };
 
 //! Thrown by simulate when RunControl::cancel was set before it finished.

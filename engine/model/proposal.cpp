@@ -12,22 +12,26 @@ namespace platoon {
 
 namespace {
 
-//! row / sum(row), computed on the row scaled by the power of two of its largest entry: exact
-//! scaling, so the same bits as the plain quotient wherever that neither overflows nor
-//! underflows, and a sum of at most row.size() where it would (1e308 x 11, subnormal entries).
-std::vector<double> normalised(const std::vector<double>& row) {
+//! The row scaled by the power of two of its largest entry, and the scaled row's sum: exact
+//! scaling, so y_j / sum and every product with it round as x_j / sum(x) did wherever that
+//! neither overflows nor underflows, and the sum is at most row.size() where it would (1e308 x
+//! 11, subnormal entries).
+struct ScaledRow {
+  std::vector<double> y;
+  double total = 0;
+};
+
+ScaledRow scaled(const std::vector<double>& row) {
   double top = 0;
   for (double x : row) top = std::max(top, x);
   int e = 0;
   std::frexp(top, &e);
-  std::vector<double> y;
-  double total = 0;
+  ScaledRow r;
   for (double x : row) {
-    y.push_back(std::ldexp(x, -e));
-    total += y.back();
+    r.y.push_back(std::ldexp(x, -e));
+    r.total += r.y.back();
   }
-  for (double& x : y) x /= total;
-  return y;
+  return r;
 }
 
 }  // namespace
@@ -51,11 +55,11 @@ Proposal::Proposal(const Pmf& p, const std::vector<std::vector<double>>& g, doub
       positive = positive || x > 0;
     }
     if (!positive) throw std::invalid_argument("proposal: a row of weights sums to 0");
-    const std::vector<double> gl = normalised(row);
+    const ScaledRow g = scaled(row);
     std::vector<double> q;
-    for (int j = 0; j < count_; ++j)
+    for (int j = 0; j < count_; ++j)  // in the order of operations it always had
       q.push_back(alpha * probs[static_cast<std::size_t>(j)] +
-                  (1 - alpha) * gl[static_cast<std::size_t>(j)]);
+                  (1 - alpha) * g.y[static_cast<std::size_t>(j)] / g.total);
     add_row(probs, q);
   }
 }

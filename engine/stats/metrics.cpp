@@ -92,6 +92,8 @@ void summarize_weighted(const Tally& t, double z, double confidence, Metrics& m)
                                     m.severity_given_collision.mean,
                                     m.severity_given_collision.mean};
     d.relative_error = m.p_collision.mean > 0 ? 0.0 : nan;
+    d.effective_samples = nan;  // no sampling: the weights' spread means nothing here
+    d.max_weight_share = nan;
   }
 }
 

@@ -56,7 +56,8 @@ Estimate wilson(std::int64_t successes, std::int64_t n, double confidence = 0.95
 //! S and each link's P are weighted means sum(w x) / n with normal intervals (P's clamped to
 //! [0, 1]), and severity_given_collision is S / P where the event is any collision (NaN
 //! otherwise: the weighted count of colliding samples is not kept). For an exact enumeration
-//! (WeightedTally::exact) the same weighted means are exact: se 0 and lo = hi = mean.
+//! (WeightedTally::exact) the same weighted means are exact: se 0 and lo = hi = mean, relative
+//! error 0, and the effective sample size and largest weight's share not applicable (NaN).
 Metrics summarize(const Tally& t, double confidence = 0.95);
 //! Thresholds of importance_warning: the effective sample size below which the standard error
 //! is not to be trusted, and the share of P one sample may carry.

@@ -154,7 +154,7 @@ TEST_CASE("a table row is normalised without overflow or loss, whatever its scal
   }
 }
 
-TEST_CASE("a tilt of any size gives a finite proposal; moderate tilts keep their bits",
+TEST_CASE("a tilt of any size gives a finite proposal, and moderate tilts keep their bits",
           "[proposal][numerical_domain]") {
   const Pmf p(PmfSpec{});
   SamplingSpec spec;

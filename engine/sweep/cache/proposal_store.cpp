@@ -45,6 +45,7 @@ std::string proposal_to_text(const std::string& unit_id, double D0_mps2, int fol
               {"levels", r.levels},
               {"pilot_samples", r.pilot_samples},
               {"reached", r.reached}};
+  if (!r.shares.empty()) doc["shares"] = r.shares;  // a mixture (sampling.modes = links) only
   doc["checksum"] = document_checksum(doc);
   return doc.dump() + "\n";
 }
@@ -77,9 +78,18 @@ std::optional<CrossEntropyResult> proposal_from_text(const std::string& text,
   const json& levels = doc.value("levels", json());
   const json& pilot = doc.value("pilot_samples", json());
   const json& reached = doc.value("reached", json());
-  if (!table.is_array() ||
-      table.size() != static_cast<std::size_t>(followers) * static_cast<std::size_t>(pmf_count))
-    return fail(fmt::format("its table is not {} x {} numbers", followers, pmf_count));
+  const json& shares = doc.value("shares", json::array());
+  if (!shares.is_array() || shares.size() == 1)
+    return fail("its shares are not a list of at least two numbers");
+  for (const json& x : shares)
+    if (!x.is_number() || !(x.get<double>() > 0) || !std::isfinite(x.get<double>()))
+      return fail("its shares hold a value that is not a positive number");
+  const std::size_t parts = std::max<std::size_t>(1, shares.size());
+  if (!table.is_array() || table.size() != parts * static_cast<std::size_t>(followers) *
+                                               static_cast<std::size_t>(pmf_count))
+    return fail(parts == 1 ? fmt::format("its table is not {} x {} numbers", followers, pmf_count)
+                           : fmt::format("its table is not {} x {} x {} numbers", parts, followers,
+                                         pmf_count));
   if (!levels.is_array() || !pilot.is_number_integer() || pilot.get<std::int64_t>() < 0 ||
       !reached.is_boolean())
     return fail("its levels, pilot_samples or reached are missing or malformed");
@@ -89,12 +99,14 @@ std::optional<CrossEntropyResult> proposal_from_text(const std::string& text,
       return fail("its table holds a value that is not a non-negative number");
     r.table.push_back(x.get<double>());
   }
-  for (int l = 0; l < followers; ++l) {
+  for (const json& x : shares) r.shares.push_back(x.get<double>());
+  for (std::size_t l = 0; l < parts * static_cast<std::size_t>(followers); ++l) {
     double row = 0;
     for (int j = 0; j < pmf_count; ++j)
-      row += r.table[static_cast<std::size_t>(l) * static_cast<std::size_t>(pmf_count) +
-                     static_cast<std::size_t>(j)];
-    if (!(row > 0)) return fail(fmt::format("its row for follower {} sums to 0", l + 1));
+      row += r.table[l * static_cast<std::size_t>(pmf_count) + static_cast<std::size_t>(j)];
+    if (!(row > 0))
+      return fail(fmt::format("its row for follower {} sums to 0",
+                              l % static_cast<std::size_t>(followers) + 1));
   }
   for (const json& x : levels) {
     if (!x.is_number()) return fail("its levels hold a value that is not a number");
@@ -165,6 +177,8 @@ Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, dou
       sweep_log().info("job {} D0 = {}: proposal tuned, {} pilot round(s), {} platoons in {:.1f} s{}",
                        unit_id, D0_mps2, r->levels.size(), r->pilot_samples, seconds_since(t0),
                        r->reached ? "" : " (no round reached the event)");
+      for (const std::string& w : r->warnings)
+        sweep_log().warn("job {} D0 = {}: {}", unit_id, D0_mps2, w);
       {
         std::lock_guard<std::mutex> lock(state_->mutex);
         ++state_->tunings;

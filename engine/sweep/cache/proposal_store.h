@@ -8,7 +8,9 @@
 //! beside the unit's blocks at that D0 (block_store.h). One line of compact JSON (keys sorted):
 //!   {"format": "platoon-proposal", "layout_version", "model_version", "unit_id", "D0",
 //!    "followers", "pmf_count", "table" (g: `followers` rows of `pmf_count`, row-major),
-//!    "levels" (each pilot round's level), "pilot_samples", "reached",
+//!    "levels" (each pilot round's level), "pilot_samples", "reached", and for a mixture
+//!    (sampling.modes = links) "shares" (its K >= 2 components' shares; "table" then holds K
+//!    components of `followers` rows each),
 //!    "checksum": "fnv1a64:<16 hex digits>" (block_file.h's document_checksum)}
 //! written atomically once, by whichever thread or process tunes first (every one would tune the
 //! same proposal: kernel/cross_entropy.h). A file that is not a regular file, is damaged (its

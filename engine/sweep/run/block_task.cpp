@@ -32,9 +32,10 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
   // A cross_entropy proposal is read from the cache or tuned once there; without a store, tuned
   // once per (job, D0) in this process (every process tunes the same one: kernel/cross_entropy.h).
   const double D0 = e.D0_mps2.at(task.point);
-  const Scenario s = proposals ? proposals->tuned(job.id, e.scenario, D0, e.seed,
-                                                  control.pilot_threads, control.cancel)
-                               : tuned_scenario_cached(job.id, e.scenario, D0, e.seed);
+  const Scenario s =
+      proposals
+          ? proposals->tuned(job.id, e.scenario, D0, e.seed, control.pilot_threads, control.cancel)
+          : tuned_scenario_cached(job.id, e.scenario, D0, e.seed, control.cancel);
   out.outcome =
       simulate_block(s, D0, e.seed, task.begin(), task.samples(), control, /*keep_samples=*/true);
   finish_run(info);

@@ -33,7 +33,11 @@ PolicyRun run_under_policy(const Experiment& e, const SamplePolicy& policy,
   // A cross_entropy proposal is tuned once per D0 here, before the rounds, its pilot on every
   // thread: simulate_block would otherwise run the pilot again in every block (the same
   // proposal, 40 pilots for 20,000 samples).
-  const std::vector<Scenario> tuned = tuned_scenarios(e, control.threads, control.cancel);
+  std::vector<std::string> warnings;
+  const std::vector<Scenario> tuned =
+      tuned_scenarios(e, control.threads, control.cancel, &warnings);
+  if (control.on_warning)
+    for (const std::string& w : warnings) control.on_warning(w);
   for (;;) {
     std::vector<Ask> asks;
     std::vector<std::int64_t> ends;  // pieces of asks [0, i] together

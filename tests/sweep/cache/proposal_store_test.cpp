@@ -82,6 +82,35 @@ TEST_CASE("proposal file: read back exactly, refused for another job, D0, size o
   CHECK_THAT(refused("[1, 2]", "00aa", 7.25, 2, 3), Catch::Contains("not a JSON object"));
 }
 
+TEST_CASE("proposal file: a mixture's shares and components read back exactly",
+          "[sweep][cache][proposal][modes]") {
+  CrossEntropyResult r;
+  r.table = {0.1, 0.2, 0.7, 1.0 / 3, 1.0 / 3, 1.0 / 3, 0.5, 0.25, 0.25, 0.6, 0.3, 0.1};
+  r.shares = {0.75, 0.25};
+  r.levels = {-1, 0};
+  r.pilot_samples = 40;
+  r.reached = true;
+  const std::string text = proposal_to_text("00aa", 7.25, 2, 3, r);
+  CHECK_THAT(text, Catch::Contains("\"shares\""));
+  std::string why;
+  const auto back = proposal_from_text(text, "00aa", 7.25, 2, 3, &why);
+  REQUIRE(back);
+  CHECK(back->table == r.table);
+  CHECK(back->shares == r.shares);
+  // A single proposal writes no shares: its file is the one it always was.
+  CrossEntropyResult one = r;
+  one.shares.clear();
+  one.table.resize(6);
+  CHECK_THAT(proposal_to_text("00aa", 7.25, 2, 3, one), !Catch::Contains("shares"));
+  // Shares that do not match the table are refused.
+  CrossEntropyResult bad = r;
+  bad.shares = {0.5, 0.25, 0.25};
+  std::string reason;
+  CHECK_FALSE(
+      proposal_from_text(proposal_to_text("00aa", 7.25, 2, 3, bad), "00aa", 7.25, 2, 3, &reason));
+  CHECK_THAT(reason, Catch::Contains("3 x 2 x 3"));
+}
+
 TEST_CASE("proposal store: tuned once, then read by another store instead of tuned",
           "[sweep][cache][proposal]") {
   sweep_test::TempDir dir("proposal");
