@@ -34,6 +34,7 @@
 #include "io/provenance.h"
 #include "io/result_json.h"
 #include "kernel/simulate.h"
+#include "model/enumeration.h"
 #include "model/validate.h"
 #include "stability/string_stability_region.h"
 #include "sweep/output/precision_table.h"
@@ -69,7 +70,9 @@ int run(const RunFlags& f) {
   if (threshold) e.samples = threshold->max_samples;
   const std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
   validate_with_origins(e, where, config_text, origins, pmf_text);
-  if (target && e.scenario.sampling.importance())
+  if ((target || threshold) && e.scenario.sampling.exact())
+    throw FieldError("sampling.method", kCommandLine, kExactTargetRefusal);
+  if (target && e.scenario.sampling.draws_proposal())
     if (const std::string why = importance_precision_refusal(*target); !why.empty())
       throw FieldError("sampling.method", kCommandLine, why);
   if (dump) {
@@ -98,9 +101,10 @@ int run(const RunFlags& f) {
   control.threads = threads;
   control.cancel = &interrupt_flag();
   control.on_samples_done = [&progress](std::int64_t n) { progress.add(n); };
+  control.on_warning = [log](const std::string& w) { log->warn("{}", w); };
   if (search) {
     CsvTable probes({"D0", "probe", search->field->key, "verdict", "met", "n", "cs_lo", "cs_hi",
-                     "answer", "sequence"});
+                     "answer", "sequence", "estimate", "stopped_by", "crude_fallback"});
     nlohmann::json doc = {{"search", run_search(e, *search, *threshold, control, probes)}};
     progress.finish();
     finish_run(info);
@@ -133,9 +137,9 @@ int run(const RunFlags& f) {
   const CsvTable csv = target      ? precision_experiment_table(*target, e, tallies, blocks)
                        : threshold ? threshold_experiment_table(*threshold, e, tallies, blocks)
                                    : experiment_table(e, tallies);
-  if (target) precision = report_precision(e, *target, blocks);
+  if (target) precision = report_precision(e, *target, blocks, pilot_platoons(tallies));
   nlohmann::json threshold_json = nullptr;
-  if (threshold) threshold_json = report_threshold(e, *threshold, blocks);
+  if (threshold) threshold_json = report_threshold(e, *threshold, blocks, pilot_platoons(tallies));
   if (files) {
     nlohmann::json doc = result_to_json(e, tallies, info);
     doc["string_stable_region"] = stable ? nlohmann::json(*stable) : nlohmann::json(nullptr);

@@ -102,6 +102,10 @@ void add_run_flags(CLI::App* cmd, RunFlags& f) {
       "confidence sequence of P excludes P0 (or --max-samples), and say below / above / "
       "undecided; replaces --samples");
   o["at-least"] = add_value(cmd, "--at-least", "threshold target: is P >= P0? (as --at-most)");
+  o["zone"] = add_value(
+      cmd, "--zone",
+      "indifference zone of --at-most / --at-least: a D0 (or search probe) whose sequence lies "
+      "inside [P0 - ZONE, P0 + ZONE] stops there, within the zone; in [0, min(P0, 1 - P0)) (0)");
   o["search"] = add_value(
       cmd, "--search",
       "design search: the field (a JSON key, e.g. d or hw) whose --search-values are bisected, "
@@ -134,7 +138,7 @@ void add_run_flags(CLI::App* cmd, RunFlags& f) {
   }
   for (const char* name : {"config", "out", "threads", "pmf", "halfwidth", "relative-halfwidth",
                            "precision-metric", "max-samples", "target-confidence", "at-most",
-                           "at-least", "search", "search-values", "search-want"})
+                           "at-least", "zone", "search", "search-values", "search-want"})
     o[name]->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->allow_extras();  // reject_extras names what is left over
 }

@@ -60,11 +60,12 @@ int run_search_sweep_command(const SearchSweepFlags& f, const SweepPlan& plan) {
   const SearchSweepRun run = run_search_sweep(plan, std::move(cases), options);
   finish_run(info);
   for (std::size_t k = 0; k < spec.searches.size(); ++k) {
-    std::size_t cases_k = 0, answered = 0;
+    std::size_t cases_k = 0, answered = 0, none = 0;
     for (const SearchCase& c : run.cases) {
       if (c.search != k) continue;
       ++cases_k;
       answered += c.result.answer ? 1 : 0;
+      none += !c.result.answer && c.result.none_shown ? 1 : 0;
       for (const auto& [i, j] : c.result.contradictions)
         log->warn(
             "search {} ({}, D0 = {:g}): probes at {} = {:g} and {:g} contradict the monotone "
@@ -72,14 +73,18 @@ int run_search_sweep_command(const SearchSweepFlags& f, const SweepPlan& plan) {
             spec.searches[k].name, plan.jobs.at(c.job).label(), c.D0, spec.searches[k].field,
             c.result.probes[i].value, c.result.probes[j].value);
     }
-    log->info("search {}: an answer at {} of {} (combination, D0), none in the grid at {}",
-              spec.searches[k].name, answered, cases_k, cases_k - answered);
+    log->info(
+        "search {}: an answer at {} of {} (combination, D0), none in the grid at {}, undecided "
+        "at {}",
+        spec.searches[k].name, answered, cases_k, none, cases_k - answered - none);
   }
   log->info(
-      "searches: {} round(s), {} probe job(s), {} samples read by the probes, {} computed now "
+      "searches: {} round(s), {} probe job(s), {} samples read by the probes{}, {} computed now "
       "({} block(s) reused) in {:.1f} s",
-      run.rounds, run.probe_jobs, run.samples_used, run.blocks.samples_computed, run.blocks.reused,
-      run.wall_s);
+      run.rounds, run.probe_jobs, run.samples_used,
+      run.pilot_platoons > 0 ? fmt::format(" + {} cross-entropy pilot platoons", run.pilot_platoons)
+                             : std::string(),
+      run.blocks.samples_computed, run.blocks.reused, run.wall_s);
   const fs::path sweep_file = f.file == "-" ? fs::path("sweep.json") : fs::path(f.file);
   write_search_outputs(plan, run, layout, sweep_file.string(), info);
   log->info("wrote {}, probes.csv and search.json", (layout.sweep_dir() / "table.csv").string());

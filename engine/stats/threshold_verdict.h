@@ -13,14 +13,18 @@
 
 namespace platoon {
 
-//! Where a confidence sequence puts a mean against a threshold.
-enum class ThresholdVerdict { below, above, undecided };
+//! Where a confidence sequence puts a mean against a threshold: below or above p0, or, with an
+//! indifference zone [p0 - zone, p0 + zone], within it (the sequence lies inside the zone: the
+//! mean is, with the same error control, too close to p0 for the question to matter).
+enum class ThresholdVerdict { below, above, undecided, within_zone };
 
-//! "below", "above" or "undecided".
+//! "below", "above", "undecided" or "within_zone".
 const char* threshold_verdict_name(ThresholdVerdict v);
 
-//! below iff cs.hi < p0, above iff cs.lo > p0, else undecided (a sequence that touches p0 has
-//! not excluded it).
-ThresholdVerdict threshold_verdict(const Interval& cs, double p0);
+//! below iff cs.hi < p0, above iff cs.lo > p0; else within_zone iff zone > 0 and
+//! p0 - zone <= cs.lo and cs.hi <= p0 + zone; else undecided (a sequence that touches p0 has
+//! not excluded it). A wrong within_zone needs the sequence to exclude the mean, as a wrong
+//! below or above does: the error control is the same (at most 1 - confidence).
+ThresholdVerdict threshold_verdict(const Interval& cs, double p0, double zone = 0);
 
 }  // namespace platoon

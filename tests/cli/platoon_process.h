@@ -1,6 +1,8 @@
 #pragma once
 //! Running the real `platoon` binary from a test: through a shell, with its output captured.
 
+#include <signal.h>
+#include <sys/types.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -30,6 +32,18 @@ inline int run_platoon(const std::filesystem::path& dir, const std::string& args
   std::filesystem::remove(o);
   std::filesystem::remove(e);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+//! Whether process `pid` has a SIGINT handler installed (SigCgt in /proc/<pid>/status): after
+//! its exec, so a signal sent then reaches the binary's own handler (the forked child first has
+//! the test's, Catch2 catches SIGINT).
+inline bool catches_sigint(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) & (1ull << (SIGINT - 1))) != 0;
+  return false;
 }
 
 }  // namespace platoon::test

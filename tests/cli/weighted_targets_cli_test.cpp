@@ -76,7 +76,7 @@ TEST_CASE("run --at-most under importance sampling gives a verdict from the weig
         "beta-binomial");
 }
 
-TEST_CASE("run --search under importance sampling decides every probe on the weighted sequence",
+TEST_CASE("run --search under importance sampling decides its probes on the weighted sequence",
           "[cli][importance][search]") {
   platoon::test::TempDir dir("search");
   std::string out, err;
@@ -89,7 +89,20 @@ TEST_CASE("run --search under importance sampling decides every probe on the wei
   const json doc = json::parse(slurp(dir.path / "s.json"));
   const json& point = doc.at("search").at("points").at(0);
   REQUIRE_FALSE(point.at("probes").empty());
-  for (const json& p : point.at("probes")) CHECK(p.at("sequence") == "asymptotic-weighted");
+  // Every probe is decided on the weighted sequence, but for the crude fall-back of a probe that
+  // saw no event (issue 36), which directly follows it at the same value.
+  const json& probes = point.at("probes");
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    const json& p = probes[k];
+    if (p.at("crude_fallback").get<bool>()) {
+      REQUIRE(k > 0);
+      CHECK(probes[k - 1].at("stopped_by") == "no event");
+      CHECK(probes[k - 1].at("value") == p.at("value"));
+      CHECK(p.at("sequence") == "beta-binomial");
+    } else {
+      CHECK(p.at("sequence") == "asymptotic-weighted");
+    }
+  }
   CHECK(slurp(dir.path / "s.csv").find(",asymptotic-weighted") != std::string::npos);
 }
 

@@ -177,10 +177,19 @@ nlohmann::json figure_fields(const SweepPlan& plan) {
 
 }  // namespace
 
+namespace {
+
+//! " + N cross-entropy pilot platoons" beside a cost line's samples, or "" without a pilot.
+std::string pilot_text(std::int64_t pilot) {
+  return pilot > 0 ? fmt::format(" + {} cross-entropy pilot platoons", pilot) : std::string();
+}
+
+}  // namespace
+
 nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRecord>& records) {
   const PrecisionSpec& target = *plan.spec.precision;
   nlohmann::json points = nlohmann::json::array();
-  std::int64_t used = 0, reached = 0, count = 0;
+  std::int64_t used = 0, reached = 0, count = 0, pilot = 0;
   for (const JobRecord& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
     std::string line;
@@ -188,6 +197,8 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
       const double D0 = job.experiment.D0_mps2[p];
       const PrecisionPoint pp = precision_point(target, job.experiment, D0, rec.block_sums.at(p));
       used += pp.samples;
+      const Tally& t = rec.tallies.at(p);
+      pilot += t.weighted.on ? t.weighted.pilot_samples : 0;
       reached += pp.reached ? 1 : 0;
       ++count;
       nlohmann::json point = precision_point_json(target, job.experiment, D0, rec.block_sums.at(p));
@@ -204,6 +215,7 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
   nlohmann::json out = precision_to_json(target);
   out["points"] = points;
   out["samples_used"] = used;
+  out["pilot_platoons"] = pilot;
   out["points_reached"] = reached;
   out["points_total"] = count;
   if (target.metric == PrecisionMetric::p_collision && !target.relative) {
@@ -211,13 +223,13 @@ nlohmann::json precision_summary(const SweepPlan& plan, const std::vector<JobRec
     out["wilson_worst_case_n"] = fixed;
     out["fixed_n_samples"] = fixed * count;
     sweep_log().info(
-        "precision: {} of {} point(s) reached half-width {:g} with {} samples in all; a fixed n "
+        "precision: {} of {} point(s) reached half-width {:g} with {} samples{} in all; a fixed n "
         "guaranteeing it everywhere (Wilson worst case z^2 / (4 h^2) = {}) would take {}",
-        reached, count, target.halfwidth, used, fixed, fixed * count);
+        reached, count, target.halfwidth, used, pilot_text(pilot), fixed, fixed * count);
   } else {
     sweep_log().info(
-        "precision: {} of {} point(s) reached {}half-width {:g} with {} samples in all", reached,
-        count, target.relative ? "relative " : "", target.halfwidth, used);
+        "precision: {} of {} point(s) reached {}half-width {:g} with {} samples{} in all", reached,
+        count, target.relative ? "relative " : "", target.halfwidth, used, pilot_text(pilot));
   }
   return out;
 }

@@ -15,6 +15,7 @@ int search_max_probes(std::size_t grid_size) {
 ThresholdSpec probe_target(const ThresholdSpec& target, std::size_t grid_size) {
   ThresholdSpec t = target;
   t.confidence = 1 - (1 - target.confidence) / search_max_probes(grid_size);
+  t.crude_fallback = true;  // an importance probe that sees no event is sampled again, crude
   return t;
 }
 
@@ -58,14 +59,31 @@ void GridBisection::record(const ThresholdPoint& point) {
   p.value = grid_[p.index];
   p.point = point;
   p.met = point.met(probe_);
+  p.crude = crude_pending_;
   r_.probes.push_back(p);
+  if (point.no_event && !crude_pending_) {  // no claim: the same value again, crude
+    crude_pending_ = true;
+    return;
+  }
+  crude_pending_ = false;
+  ++steps_;
   const std::ptrdiff_t g = static_cast<std::ptrdiff_t>(grid_.size());
-  if (r_.probes.size() == 1 && !p.met) {
-    // Even the favourable end fails: no grid value is shown to meet the target.
-    r_.last_failing = index_of(static_cast<std::size_t>(g - 1));
+  if (point.verdict == ThresholdVerdict::within_zone) {
+    // P here is within the zone around p0: as far as the user cares, the boundary is here. With
+    // P monotone, every value on the favourable side has P <= p0 + zone and every value on the
+    // other side P >= p0 - zone: the search stops, its answer within the zone.
+    r_.answer = r_.first_passing = p.index;
+    r_.answer_in_zone = true;
+    if (lo_ >= 0) r_.last_failing = index_of(static_cast<std::size_t>(lo_));
     done_ = true;
-  } else if (r_.probes.size() > 1) {
-    (p.met ? hi_ : lo_) = next_;
+  } else if (steps_ == 1 && !p.passes()) {
+    // Even the favourable end fails: no grid value is shown to meet the target; "none in the
+    // grid" only if that probe showed the claim false.
+    r_.last_failing = index_of(static_cast<std::size_t>(g - 1));
+    r_.none_shown = point.refuted(probe_);
+    done_ = true;
+  } else if (steps_ > 1) {
+    (p.passes() ? hi_ : lo_) = next_;
   }
   if (!done_ && hi_ - lo_ <= 1) {
     r_.answer = r_.first_passing = index_of(static_cast<std::size_t>(hi_));

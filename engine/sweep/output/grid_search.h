@@ -14,6 +14,16 @@
 //! Monotonicity is assumed (a larger spacing is no less safe, for example) and checked: two
 //! probes whose sequences say the opposite (for the smallest value meeting P <= p0: a smaller
 //! value with its sequence wholly below that of a larger value) are reported as contradictions.
+//!
+//! An indifference zone (ThresholdSpec::zone, issue 34): a probe whose sequence lies inside
+//! [p0 - zone, p0 + zone] stops there, and so does the search: P there is within the zone, so
+//! (P monotone) every value on the favourable side has P <= p0 + zone and every value on the
+//! other side P >= p0 - zone. Its value is the answer, "within the zone"
+//! (SearchResult::answer_in_zone), and the bracket's first passing value. A probe
+//! under importance sampling that sees no event (ThresholdPoint::no_event) claims nothing: the
+//! same value is probed again by crude sampling (next_crude), whose verdict counts (issue 36).
+//! "None in the grid" is said only when a probe has shown the claim false (none_shown); when
+//! the favourable end is undecided the search says it could not decide.
 
 #include <cstddef>
 #include <functional>
@@ -33,12 +43,20 @@ struct SearchProbe {
   double value = 0;       //!< the grid value
   ThresholdPoint point;   //!< verdict, sequence and n
   bool met = false;       //!< point.met(target at the probe confidence)
+  bool crude = false;     //!< the crude fall-back of an importance probe that saw no event
+  //! Whether the bisection counts it as passing: met, or within the zone.
+  bool passes() const { return met || point.verdict == ThresholdVerdict::within_zone; }
 };
 
 struct SearchResult {
   std::optional<std::size_t> answer;         //!< grid index of the answer; none when no value met
   std::optional<std::size_t> last_failing;   //!< grid index next to the answer that failed
   std::optional<std::size_t> first_passing;  //!< = answer
+  //! The answer is a zone verdict's value: P there lies within [p0 - zone, p0 + zone].
+  bool answer_in_zone = false;
+  //! No answer, and a probe showed the claim false at the grid's favourable end: "none in the
+  //! grid". No answer without it: undecided (the end's probe was capped or claimed nothing).
+  bool none_shown = false;
   std::vector<SearchProbe> probes;           //!< in the order they ran
   int max_probes = 0;                        //!< K
   double probe_confidence = 0;               //!< 1 - alpha / K
@@ -64,6 +82,8 @@ class GridBisection {
   bool done() const { return done_; }
   //! The grid index of the next probe; only while !done().
   std::size_t next() const;
+  //! Whether the next probe is the crude fall-back of the one before (the same value).
+  bool next_crude() const { return crude_pending_; }
   //! The threshold test every probe runs (probe_target).
   const ThresholdSpec& probe() const { return probe_; }
   //! Records the point of the probe next() named.
@@ -78,6 +98,8 @@ class GridBisection {
   ThresholdSpec target_, probe_;
   SearchResult r_;
   bool done_ = false;
+  bool crude_pending_ = false;
+  int steps_ = 0;  //!< probes that moved the bisection (a no-event probe does not)
   // Ranks from the unfavourable end: the claim holds for rank >= answer. lo_ fails, hi_ passes.
   std::ptrdiff_t lo_ = -1, hi_ = 0, next_ = 0;
 };

@@ -15,8 +15,36 @@ namespace platoon {
 
 namespace {
 
-//! The text of "none in the grid": no grid value was shown to meet the target.
+//! The text of "none in the grid": no grid value was shown to meet the target, and the grid's
+//! favourable end was shown to fail it.
 constexpr const char* kNone = "none in the grid";
+
+//! The result column: answer, "within the zone" (the answer passed by a zone verdict), "none in
+//! the grid", or "undecided" (no answer, and nothing shown to fail: the favourable end's probe
+//! was capped or claimed nothing).
+std::string result_text(const SearchResult& r) {
+  if (r.answer) return r.answer_in_zone ? "within the zone" : "answer";
+  return r.none_shown ? kNone : "undecided";
+}
+
+//! The estimate of P at a bracket end: the last probe at that grid value (its deciding one).
+std::optional<double> bracket_p(const SearchResult& r, const std::optional<std::size_t>& i) {
+  std::optional<double> out;
+  if (i)
+    for (const SearchProbe& p : r.probes)
+      if (p.index == *i) out = p.point.estimate;
+  return out;
+}
+
+std::string bracket_estimate(const SearchResult& r, const std::optional<std::size_t>& i) {
+  const std::optional<double> p = bracket_p(r, i);
+  return p ? CsvTable::number(*p) : "";
+}
+
+nlohmann::json bracket_json(const SearchResult& r, const std::optional<std::size_t>& i) {
+  const std::optional<double> p = bracket_p(r, i);
+  return p ? nlohmann::json(*p) : nlohmann::json(nullptr);
+}
 
 //! The CSV column of a varying field (the registry's, else the path with '.' as '_').
 std::string field_column(const std::string& field) {
@@ -115,7 +143,8 @@ CsvTable search_answer_table(const SweepPlan& plan, const SearchSweepRun& run) {
       joined({"search", "field", "want", "claim", "p0", "confidence"}, combination_columns(plan)),
       {"D0", "answer", "result", "last_failing", "first_passing", "grid_min", "grid_max", "probes",
        "probe_samples", "max_probes", "probe_confidence", "max_samples", "contradictions",
-       "probe_path", "contradicting_probes", "combination_id", "error_control"}));
+       "probe_path", "contradicting_probes", "combination_id", "error_control", "p_last_failing",
+       "p_first_passing"}));
   for (const SearchCase& c : run.cases) {
     const SearchSpec& s = plan.spec.searches.at(c.search);
     const SearchResult& r = c.result;
@@ -124,13 +153,14 @@ CsvTable search_answer_table(const SweepPlan& plan, const SearchSweepRun& run) {
         joined(joined({s.name, s.field, search_want_name(s.want), claim_text(s.threshold),
                        CsvTable::number(s.threshold.p0), CsvTable::number(s.threshold.confidence)},
                       combination_cells(plan, combo)),
-               {CsvTable::number(c.D0), index_cell(s.grid, r.answer), r.answer ? "answer" : kNone,
+               {CsvTable::number(c.D0), index_cell(s.grid, r.answer), result_text(r),
                 index_cell(s.grid, r.last_failing), index_cell(s.grid, r.first_passing),
                 CsvTable::number(s.grid.front()), CsvTable::number(s.grid.back()),
                 std::to_string(r.probes.size()), std::to_string(probe_samples(r)),
                 std::to_string(r.max_probes), CsvTable::number(r.probe_confidence),
                 std::to_string(s.threshold.max_samples), std::to_string(r.contradictions.size()),
-                probe_path(r), contradiction_text(r), combo.id, error_control(s, r)}));
+                probe_path(r), contradiction_text(r), combo.id, error_control(s, r),
+                bracket_estimate(r, r.last_failing), bracket_estimate(r, r.first_passing)}));
   }
   return t;
 }
@@ -154,6 +184,7 @@ CsvTable search_probe_table(const SweepPlan& plan, const SearchSweepRun& run) {
       "D0",    "probe", "value",      "verdict",          "met",   "n", "collided",
       "cs_lo", "cs_hi", "stopped_by", "probe_confidence", "job_id"};
   if (named) cols.push_back("sequence");
+  cols.push_back("estimate");
   CsvTable t(joined(joined({"search", "field"}, combination_columns(plan)), cols));
   for (const SearchCase& c : run.cases) {
     const SearchSpec& s = plan.spec.searches.at(c.search);
@@ -172,6 +203,7 @@ CsvTable search_probe_table(const SweepPlan& plan, const SearchSweepRun& run) {
                                         CsvTable::number(c.result.probe_confidence),
                                         c.probe_ids.at(k)};
       if (named) cells.push_back(p_sequence_name(p.point.sequence));
+      cells.push_back(CsvTable::number(p.point.estimate));
       t.add_row(
           joined(joined({s.name, s.field}, combination_cells(plan, plan.jobs.at(c.job))), cells));
     }
@@ -190,9 +222,17 @@ ColumnDoc search_column_doc(const std::string& column) {
        "the search's confidence: with probability at least this no probe's verdict is wrong"},
       {"D0", "m/s^2", "the leader's deceleration"},
       {"answer", "",
-       "the first grid value (from the unfavourable end) shown to meet the claim, in the field's "
-       "unit; empty when no grid value was (result: none in the grid)"},
-      {"result", "", "answer, or \"none in the grid\" when no grid value was shown to meet it"},
+       "the first grid value (from the unfavourable end) shown to meet the claim, or within the "
+       "zone, in the field's unit; empty when no grid value was (result: none in the grid, or "
+       "undecided)"},
+      {"result", "",
+       "answer; within the zone (the answer's probe ended inside [p0 - zone, p0 + zone]); none in "
+       "the grid (the grid's favourable end was shown to fail the claim); undecided (no value "
+       "shown to meet it and none shown to fail)"},
+      {"p_last_failing", "1", "the estimate of P at the bracket's last failing value"},
+      {"p_first_passing", "1", "the estimate of P at the bracket's first passing value"},
+      {"estimate", "1",
+       "P's estimate at the probe's n (the weighted mean under importance sampling)"},
       {"last_failing", "",
        "bracket: the grid value next to the answer that failed (undecided or the other side), in "
        "the field's unit; empty when the answer is the grid's first value"},
@@ -214,13 +254,17 @@ ColumnDoc search_column_doc(const std::string& column) {
       {"error_control", "", "how the error is controlled across the probes, in words"},
       {"probe", "1", "the probe's place in the bisection's order (1 = the grid's favourable end)"},
       {"value", "", "the grid value probed, in the field's unit"},
-      {"verdict", "", "below, above or undecided: where P lies against p0 at the probe's n"},
+      {"verdict", "",
+       "below, above, within_zone or undecided: where P lies against p0 at the probe's n"},
       {"met", "", "whether the probe met the claim (true/false)"},
       {"n", "1", "samples the probe's sequence has seen"},
       {"collided", "1", "samples with a collision among them"},
       {"cs_lo", "1", "lower end of the anytime-valid confidence sequence of P at n"},
       {"cs_hi", "1", "upper end of the anytime-valid confidence sequence of P at n"},
-      {"stopped_by", "", "decided (the sequence excluded p0) or max_samples (the cap came first)"},
+      {"stopped_by", "",
+       "decided (the sequence excluded p0), zone (inside the indifference zone), no event (an "
+       "importance probe that saw no event: the value is probed again by crude sampling) or "
+       "max_samples (the cap came first)"},
       {"job_id", "", "the probe's job id (the block cache's unit: the experiment at this value)"},
       {"sequence", "",
        "which sequence decided the probe: beta-binomial (crude) or asymptotic-weighted "
@@ -242,7 +286,7 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
     j["max_probes"] = search_max_probes(s.grid.size());
     j["probe_confidence"] = probe_target(s.threshold, s.grid.size()).confidence;
     j["cases"] = nlohmann::json::array();
-    std::size_t answered = 0, contradicted = 0, cases = 0;
+    std::size_t answered = 0, contradicted = 0, cases = 0, none = 0;
     for (const SearchCase& c : run.cases) {
       if (c.search != k) continue;
       const SearchResult& r = c.result;
@@ -251,6 +295,7 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
       };
       ++cases;
       answered += r.answer ? 1 : 0;
+      none += !r.answer && r.none_shown ? 1 : 0;
       contradicted += r.contradictions.empty() ? 0 : 1;
       j["error_control"] = error_control(s, r);
       nlohmann::json probes = nlohmann::json::array();
@@ -263,6 +308,8 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
                           {"collided", pr.point.collided},
                           {"cs", {pr.point.cs.lo, pr.point.cs.hi}},
                           {"stopped_by", pr.point.stopped_by()},
+                          {"estimate", pr.point.estimate},
+                          {"crude_fallback", pr.crude},
                           {"job_id", c.probe_ids.at(p)}});
         if (weighted) probes.back()["sequence"] = p_sequence_name(pr.point.sequence);
       }
@@ -274,15 +321,18 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
                             {"combination_id", combo.id},
                             {"D0", c.D0},
                             {"answer", value(r.answer)},
-                            {"result", r.answer ? "answer" : kNone},
+                            {"result", result_text(r)},
                             {"last_failing", value(r.last_failing)},
                             {"first_passing", value(r.first_passing)},
+                            {"p_last_failing", bracket_json(r, r.last_failing)},
+                            {"p_first_passing", bracket_json(r, r.first_passing)},
                             {"probes", probes},
                             {"contradictions", contradictions}});
     }
     j["counts"] = {{"cases", cases},
                    {"answered", answered},
-                   {"none_in_the_grid", cases - answered},
+                   {"none_in_the_grid", none},
+                   {"undecided", cases - answered - none},
                    {"with_contradictions", contradicted}};
     searches.push_back(j);
   }
@@ -291,6 +341,7 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
           {"rounds", run.rounds},
           {"probe_jobs", run.probe_jobs},
           {"samples_used", run.samples_used},
+          {"pilot_platoons", run.pilot_platoons},
           {"samples_computed", run.blocks.samples_computed},
           {"blocks",
            {{"reused", run.blocks.reused},
@@ -349,6 +400,7 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
         {"rounds", run.rounds},
         {"probe_jobs", run.probe_jobs},
         {"samples_used", run.samples_used},
+        {"pilot_platoons", run.pilot_platoons},
         {"samples_computed", run.blocks.samples_computed}}}};
   write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
 }

@@ -83,7 +83,7 @@ std::optional<ColumnDoc> threshold_column_doc(const std::string& column) {
 nlohmann::json threshold_summary(const SweepPlan& plan, const std::vector<JobRecord>& records) {
   const ThresholdSpec& target = *plan.spec.threshold;
   nlohmann::json points = nlohmann::json::array();
-  std::int64_t used = 0, below = 0, above = 0, undecided = 0;
+  std::int64_t used = 0, below = 0, above = 0, undecided = 0, zone = 0, pilot = 0;
   for (const JobRecord& rec : records) {
     const SweepJob& job = plan.jobs.at(rec.index);
     std::string line;
@@ -94,6 +94,9 @@ nlohmann::json threshold_summary(const SweepPlan& plan, const std::vector<JobRec
       below += tp.verdict == ThresholdVerdict::below;
       above += tp.verdict == ThresholdVerdict::above;
       undecided += tp.verdict == ThresholdVerdict::undecided;
+      zone += tp.verdict == ThresholdVerdict::within_zone;
+      const Tally& t = rec.tallies.at(p);
+      pilot += t.weighted.on ? t.weighted.pilot_samples : 0;
       points.push_back({{"job_id", job.id},
                         {"label", job.label()},
                         {"D0", D0},
@@ -111,15 +114,20 @@ nlohmann::json threshold_summary(const SweepPlan& plan, const std::vector<JobRec
                      job.id, line);
   }
   sweep_log().info(
-      "threshold: {} below, {} above, {} undecided (at the cap {}) with {} samples in all; each "
-      "verdict is wrong with probability at most {:g}",
-      below, above, undecided, target.max_samples, used, 1 - target.confidence);
+      "threshold: {} below, {} above, {}{} undecided (at the cap {}) with {} samples{} in all; "
+      "each verdict is wrong with probability at most {:g}",
+      below, above, target.zone > 0 ? fmt::format("{} within the zone, ", zone) : std::string(),
+      undecided, target.max_samples, used,
+      pilot > 0 ? fmt::format(" + {} cross-entropy pilot platoons", pilot) : std::string(),
+      1 - target.confidence);
   nlohmann::json out = threshold_to_json(target);
   out["points"] = points;
   out["samples_used"] = used;
   out["below"] = below;
   out["above"] = above;
   out["undecided"] = undecided;
+  if (target.zone > 0) out["within_zone"] = zone;
+  out["pilot_platoons"] = pilot;
   return out;
 }
 

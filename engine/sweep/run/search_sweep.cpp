@@ -5,15 +5,17 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "io/experiment_json.h"
 #include "model/burst_spelling.h"
+#include "model/enumeration.h"
 #include "model/validate.h"
 #include "sweep/plan/job_id.h"
+#include "sweep/run/threshold_target.h"
 #include "sweep/spec/json_path.h"
 #include "sweep/sweep_log.h"
-#include "sweep/run/threshold_target.h"
 
 namespace platoon {
 
@@ -46,15 +48,18 @@ struct Request {
 }  // namespace
 
 SweepJob search_probe_job(const SweepSpec& spec, const SearchSpec& search, const SweepJob& combo,
-                          double value, const std::vector<double>& D0, std::int64_t samples) {
+                          double value, const std::vector<double>& D0, std::int64_t samples,
+                          bool crude) {
   nlohmann::json doc = combo.canonical;
   set_path(doc, search.field, value);
+  if (crude) doc["sampling"] = {{"method", "crude"}};
   doc["D0"] = D0;
   doc["samples"] = samples;
   SweepJob job;
   try {
     job.experiment = experiment_from_json(doc, spec.where);
     resolve_burst_spelling(job.experiment, spec.where);
+    resolve_enumeration(job.experiment);
     validate(job.experiment, spec.where);
   } catch (const FieldError& e) {
     throw FieldError(search.origin + ".values", spec.where,
@@ -107,6 +112,7 @@ SearchSweepRun run_search_sweep(const SweepPlan& plan, std::vector<SearchCase> c
   const auto t0 = std::chrono::steady_clock::now();
   const SweepSpec& spec = plan.spec;
   SearchSweepRun run;
+  std::set<std::pair<std::string, double>> piloted;  // (probe id, D0) whose pilot is counted
   std::vector<GridBisection> bisections;
   for (const SearchCase& c : cases) {
     const SearchSpec& s = spec.searches.at(c.search);
@@ -124,8 +130,8 @@ SearchSweepRun run_search_sweep(const SweepPlan& plan, std::vector<SearchCase> c
       const SearchCase& c = cases[k];
       const SearchSpec& s = spec.searches[c.search];
       const double value = s.grid[bisections[k].next()];
-      SweepJob job =
-          search_probe_job(spec, s, plan.jobs.at(c.job), value, {c.D0}, s.threshold.max_samples);
+      SweepJob job = search_probe_job(spec, s, plan.jobs.at(c.job), value, {c.D0},
+                                      s.threshold.max_samples, bisections[k].next_crude());
       auto [it, fresh] = job_of.emplace(job.id, round.jobs.size());
       if (fresh) {
         job.index = round.jobs.size();
@@ -172,6 +178,14 @@ SearchSweepRun run_search_sweep(const SweepPlan& plan, std::vector<SearchCase> c
     run.blocks += summary.blocks;
     std::vector<const JobRecord*> record_of(round.jobs.size(), nullptr);
     for (const JobRecord& r : summary.records) record_of.at(r.index) = &r;
+    // Each probe experiment's pilot, once per (id, D0) over the rounds (a rerun reads it back).
+    for (std::size_t j = 0; j < round.jobs.size(); ++j)
+      for (std::size_t p = 0; p < record_of.at(j)->tallies.size(); ++p) {
+        const Tally& t = record_of.at(j)->tallies[p];
+        if (t.weighted.on &&
+            piloted.insert({round.jobs[j].id, round.jobs[j].experiment.D0_mps2.at(p)}).second)
+          run.pilot_platoons += t.weighted.pilot_samples;
+      }
     for (std::size_t j = 0; j < round.jobs.size(); ++j)
       for (std::size_t p = 0; p < requests[j].size(); ++p)
         for (const Request& r : requests[j][p]) {

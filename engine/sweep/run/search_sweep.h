@@ -41,9 +41,12 @@ struct SearchCase {
 //! The probe of `value` of `search`'s field in combination `combo` over the D0 list `D0`, with
 //! n capped by `samples`: a job of its own (index 0; id, canonical and unit as plan_sweep makes
 //! them; varying: the combination's and the field). Throws FieldError naming the search, the
-//! value and the combination when the experiment is not valid.
+//! value and the combination when the experiment is not valid. `crude`: sampled by crude Monte
+//! Carlo whatever the combination's sampling (the fall-back of an importance probe that saw no
+//! event, grid_search.h).
 SweepJob search_probe_job(const SweepSpec& spec, const SearchSpec& search, const SweepJob& combo,
-                          double value, const std::vector<double>& D0, std::int64_t samples);
+                          double value, const std::vector<double>& D0, std::int64_t samples,
+                          bool crude = false);
 
 //! Every case of the plan's searches (search-major, then combination, then D0), each probe
 //! experiment checked: every grid value is valid in every combination, before any work.
@@ -55,6 +58,9 @@ struct SearchSweepRun {
   int rounds = 0;                 //!< runner calls
   std::size_t probe_jobs = 0;     //!< jobs over all rounds
   std::int64_t samples_used = 0;  //!< the n of every probe, summed (blocks.samples_computed: new)
+  //! The cross-entropy pilot platoons of the probes' proposals (one pilot per probe experiment
+  //! and D0, counted once), beside samples_used in every cost line.
+  std::int64_t pilot_platoons = 0;
   BlockCounts blocks;             //!< over all rounds
   double wall_s = 0;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "stats/confidence_sequence.h"
+#include "sweep/cache/cache_layout.h"
 #include "sweep/run/block_step.h"
 
 namespace platoon {
@@ -12,8 +13,15 @@ bool ThresholdPoint::met(const ThresholdSpec& t) const {
          (t.side == ThresholdSide::at_most ? ThresholdVerdict::below : ThresholdVerdict::above);
 }
 
+bool ThresholdPoint::refuted(const ThresholdSpec& t) const {
+  return verdict ==
+         (t.side == ThresholdSide::at_most ? ThresholdVerdict::above : ThresholdVerdict::below);
+}
+
 std::string ThresholdPoint::stopped_by() const {
+  if (verdict == ThresholdVerdict::within_zone) return "zone";
   if (verdict != ThresholdVerdict::undecided) return "decided";
+  if (no_event) return "no event";
   if (capped) return "max_samples";
   return "";
 }
@@ -22,8 +30,8 @@ namespace {
 
 //! The verdict and the cap of a point whose samples, collided count and sequence are set.
 ThresholdPoint decided(const ThresholdSpec& target, ThresholdPoint out) {
-  out.verdict =
-      out.samples > 0 ? threshold_verdict(out.cs, target.p0) : ThresholdVerdict::undecided;
+  out.verdict = out.samples > 0 ? threshold_verdict(out.cs, target.p0, target.zone)
+                                : ThresholdVerdict::undecided;
   out.capped = out.samples >= target.max_samples;
   return out;
 }
@@ -35,6 +43,7 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, std::int64_t success
   ThresholdPoint out;
   out.samples = n;
   out.collided = successes;
+  out.estimate = n > 0 ? static_cast<double>(successes) / static_cast<double>(n) : 0.0;
   out.cs = bernoulli_cs(successes, n, target.confidence);
   return decided(target, out);
 }
@@ -49,8 +58,14 @@ ThresholdPoint threshold_point(const ThresholdSpec& target, const std::vector<Bl
   out.samples = n;
   out.collided = collided;
   out.sequence = PSequence::asymptotic_weighted;
-  out.cs = weighted_p_cs(weighted_sums(blocks), target.confidence, target.max_samples);
-  return decided(target, out);
+  const WeightedSums sums = weighted_sums(blocks);
+  out.estimate = n > 0 ? sums.event.value() / static_cast<double>(n) : 0.0;
+  out.cs = weighted_p_cs(sums, target.confidence, target.max_samples);
+  out = decided(target, out);
+  // A probe whose proposal never reached the event says so, and the search samples it crude.
+  out.no_event = target.crude_fallback && out.verdict == ThresholdVerdict::undecided &&
+                 collided == 0 && n >= no_event_samples(target, kBlockSamples);
+  return out;
 }
 
 ThresholdPoint threshold_stop(const ThresholdSpec& target, const std::vector<BlockSums>& blocks) {
@@ -69,7 +84,8 @@ ThresholdPoint threshold_stop(const ThresholdSpec& target, const std::vector<Blo
 std::int64_t threshold_samples_wanted(const ThresholdSpec& target, std::int64_t done,
                                       const std::vector<BlockSums>& blocks) {
   return next_block_or_close(done, target.max_samples, [&] {
-    return threshold_point(target, blocks).verdict != ThresholdVerdict::undecided;
+    const ThresholdPoint p = threshold_point(target, blocks);
+    return p.verdict != ThresholdVerdict::undecided || p.no_event;
   });
 }
 

@@ -33,13 +33,20 @@ namespace platoon {
 struct ThresholdPoint {
   std::int64_t samples = 0;   //!< n the sequence has seen
   std::int64_t collided = 0;  //!< samples in the event among them (any collision by default)
+  double estimate = 0;        //!< P's estimate at n (the weighted mean under importance sampling)
   Interval cs{0, 1};          //!< the confidence sequence of P at n
   PSequence sequence = PSequence::beta_binomial;  //!< which sequence cs is (p_sequence.h)
   ThresholdVerdict verdict = ThresholdVerdict::undecided;
   bool capped = false;  //!< n >= max_samples
+  //! A search probe under importance sampling that saw no event by no_event_samples
+  //! (ThresholdSpec::crude_fallback): it claims nothing, and the search samples the value crude.
+  bool no_event = false;
   //! Whether the claim of the target holds: below for at_most, above for at_least.
   bool met(const ThresholdSpec& t) const;
-  //! "decided" once the verdict is below or above, "max_samples" when capped first, "" before.
+  //! Whether the sequence showed the claim false: above for at_most, below for at_least.
+  bool refuted(const ThresholdSpec& t) const;
+  //! "decided" once the verdict is below or above, "zone" within the zone, "no event" (no_event),
+  //! "max_samples" when capped first, "" before.
   std::string stopped_by() const;
 };
 

@@ -198,8 +198,11 @@ std::string describe_work(const WorkEstimate& w) {
   if (w.precision_target)
     out += fmt::format(
         "a precision target: later rounds add blocks until each point is precise enough, at most "
-        "{} samples in all (every point at max_samples)\n",
-        w.samples_at_most);
+        "{} samples in all (every point at max_samples){}\n",
+        w.samples_at_most,
+        w.pilot_platoons_at_most > 0
+            ? fmt::format(", + at most {} cross-entropy pilot platoons", w.pilot_platoons_at_most)
+            : std::string());
   if (w.samples_left == 0) return out + "estimated time: nothing to compute\n";
   std::size_t from[4] = {};
   for (const JobWork& jw : w.jobs) ++from[static_cast<int>(jw.source)];

@@ -116,13 +116,19 @@ TEST_CASE("a search sweep's answers are those of a threshold test at every grid 
   }
   CHECK(answered >= 2);  // the case covers both outcomes
   CHECK(none >= 1);
-  // The table says "none in the grid" and leaves the answer empty there.
+  // The table says "none in the grid" where the favourable end's probe showed P above p0, and
+  // "undecided" where it did not (issue 36: never "none" without a failing probe), and leaves
+  // the answer empty there.
   const CsvTable t = search_answer_table(plan, run);
   const std::size_t a = t.column_index("answer"), res = t.column_index("result");
   REQUIRE(a < t.columns().size());
   for (std::size_t k = 0; k < t.rows().size(); ++k) {
-    CHECK((t.rows()[k][res] == "none in the grid") == !run.cases[k].result.answer);
-    CHECK(t.rows()[k][a].empty() == !run.cases[k].result.answer);
+    const SearchResult& r = run.cases[k].result;
+    if (!r.answer)
+      CHECK(r.none_shown == (r.probes.front().point.verdict == ThresholdVerdict::above));
+    const std::string want = r.answer ? "answer" : r.none_shown ? "none in the grid" : "undecided";
+    CHECK(t.rows()[k][res] == want);
+    CHECK(t.rows()[k][a].empty() == !r.answer);
   }
 }
 
