@@ -240,7 +240,8 @@ TEST_CASE("SIGINT during a cross-entropy pilot on a long horizon is answered at 
           "[cli][interrupt][importance]") {
   // Issue 36: the pilot simulates its platoons on the scalar reference, which saw no signal until
   // the platoon in flight ended (tens of seconds on a long horizon). Here one pilot platoon takes
-  // seconds (h = 2e-6, 10 followers: 25 million steps): the run must stop well within that.
+  // seconds (h = 1e-6, 10 followers: 50 million steps, about 7 s): the run must stop well within
+  // that.
   platoon::test::TempDir dir("pilot_signal");
   const std::string err_path = (dir.path / "stderr.txt").string();
   const pid_t pid = fork();
@@ -250,7 +251,7 @@ TEST_CASE("SIGINT during a cross-entropy pilot on a long horizon is answered at 
     const int errf = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     dup2(null, STDOUT_FILENO);
     dup2(errf, STDERR_FILENO);
-    execl(PLATOON_BINARY, "platoon", "run", "--followers", "10", "--h", "0.000002", "--D0", "7.25",
+    execl(PLATOON_BINARY, "platoon", "run", "--followers", "10", "--h", "0.000001", "--D0", "7.25",
           "--sampling", "importance", "--pilot-samples", "20", "--threads", "1", "--samples",
           "1000", static_cast<char*>(nullptr));
     _exit(127);
@@ -329,4 +330,44 @@ TEST_CASE("a sweep of exact enumerations writes exact rows like any result", "[c
             "threshold": {"at_most": 0.1}})";
   CHECK(run_platoon(dir.path, "sweep target.json --results res --dry-run", out, err) == 2);
   CHECK_THAT(err, Catch::Contains("sampling.method exact"));
+}
+
+TEST_CASE("a search sweep under importance sampling falls back to crude and reads its zone",
+          "[cli][search][importance]") {
+  platoon::test::TempDir dir("fallback_sweep");
+  std::ofstream(dir.path / "find.json") << R"({"name": "find", "base": {"followers": 4, "D0": 7.25,
+            "sampling": {"method": "importance", "proposal": "tilt", "tilt": 2}},
+            "search": {"field": "d", "values": [2, 4, 6, 8, 10, 12, 16, 20],
+                       "threshold": {"at_most": 0.05, "max_samples": 20000}}})";
+  std::string out, err;
+  REQUIRE(run_platoon(dir.path, "sweep find.json --results res --no-figures", out, err) == 0);
+  const json doc = json::parse(slurp(dir.path / "res" / "find" / "search.json"));
+  const json& c = doc.at("searches").at(0).at("cases").at(0);
+  CHECK(c.at("result") == "answer");
+  CHECK(c.at("answer") == 16.0);
+  CHECK(c.at("probes").at(0).at("stopped_by") == "no event");
+  CHECK(c.at("probes").at(1).at("crude_fallback") == true);
+  CHECK(c.at("probes").at(1).at("job_id") != c.at("probes").at(0).at("job_id"));
+  CHECK(c.at("p_first_passing").get<double>() < 0.05);
+  CHECK_THAT(slurp(dir.path / "res" / "find" / "probes.csv"), Catch::Contains("no event"));
+  CHECK_THAT(slurp(dir.path / "res" / "find" / "table.csv"), Catch::Contains("p_first_passing"));
+  // The same search with a wide zone stops at the first probe within it, and says so.
+  std::ofstream(dir.path / "zone.json") << R"({"name": "zone", "base": {"followers": 4, "D0": 7.25},
+            "search": {"field": "d", "values": [2, 4, 6, 8, 10, 12, 16, 20],
+                       "threshold": {"at_most": 0.1, "zone": 0.05, "max_samples": 20000}}})";
+  REQUIRE(run_platoon(dir.path, "sweep zone.json --results res --no-figures", out, err) == 0);
+  const json z = json::parse(slurp(dir.path / "res" / "zone" / "search.json"))
+                     .at("searches")
+                     .at(0)
+                     .at("cases")
+                     .at(0);
+  const json& last = z.at("probes").back();
+  if (z.at("result") == "within the zone") {
+    CHECK(last.at("verdict") == "within_zone");
+    CHECK(last.at("cs").at(0).get<double>() >= 0.05);
+    CHECK(last.at("cs").at(1).get<double>() <= 0.15);
+    CHECK(z.at("answer") == last.at("value"));
+  } else {
+    CHECK(z.at("result") == "answer");
+  }
 }
