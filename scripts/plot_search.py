@@ -177,15 +177,23 @@ def draw_sweep_probes(search, series, out_dir, k, formats):
                 continue
             draw_probes(ax, search["field"], search["grid"], search["threshold"], case,
                         numbers=False, small=True)
-            ax.set_title("%s, D0 = %g" % (combination_label(combination, {}), D0), fontsize=6)
+            result = case.get("result", "answer")
+            said = ("%s = %g" % (search["field"], case["answer"]) if result == "answer" else
+                    "zone at %g" % case["answer"] if result == "within the zone" else result)
+            ax.set_title("%s, D0 = %g: %s" % (combination_label(combination, {}), D0, said),
+                         fontsize=6)
             if r or c:
                 ax.set_ylabel("")
+    # The legend's shared entries (p0, the zone) once, below the panels.
     handles, labels = axes[0][0].get_legend_handles_labels()
-    if handles:
-        fig.legend(handles, labels, fontsize=7, loc="upper right")
-    fig.suptitle("%s: P against %s, every probe (bar: confidence sequence; marker: estimate)"
-                 % (search["name"], search["field"]), fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    keep = [(h, l) for h, l in zip(handles, labels) if l.startswith(("p0", "zone"))]
+    if keep:
+        fig.legend([h for h, _ in keep], [l for _, l in keep], fontsize=7, loc="lower center",
+                   ncol=len(keep))
+    fig.suptitle("%s: P against %s, every probe (bar: confidence sequence; marker: estimate;\n"
+                 "blue: the bracket and the answer)" % (search["name"], search["field"]),
+                 fontsize=8)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.94))
     for fmt in formats:
         fig.savefig(os.path.join(out_dir, "search_%d_probes.%s" % (k, fmt)), dpi=100)
     plt.close(fig)
