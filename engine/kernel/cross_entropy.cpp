@@ -192,9 +192,11 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
   const int from = std::max(1, s.event.at_or_behind);
   const std::int64_t n = std::max<std::int64_t>(1, sp.pilot_samples);
   const bool links = sp.modes == ProposalModes::links;
-  // The ways of the event the pilot tunes for: the event as a whole (single), or each of its
-  // links (links); g[m] is mode m's rows.
-  const int modes = links ? N - from + 1 : 1;
+  // The ways of the event the pilot tunes for: the event as a whole (mode 0, the single
+  // proposal's), and with links each of its links too (mode m >= 1: link from - 1 + m); g[m] is
+  // mode m's rows.
+  const int modes = links ? 1 + N - from + 1 : 1;
+  const auto link_of = [&](int m) { return m == 0 ? -1 : from - 2 + m; };  // score_of's column
   std::vector<std::vector<std::vector<double>>> g(
       static_cast<std::size_t>(modes),
       std::vector<std::vector<double>>(static_cast<std::size_t>(N), p.probabilities()));
@@ -230,7 +232,7 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
     double lowest = 0;
     for (int m = 0; m < modes; ++m) {
       const auto mi = static_cast<std::size_t>(m);
-      const std::vector<double> score = score_of(per_link, N, links ? from - 1 + m : -1, from);
+      const std::vector<double> score = score_of(per_link, N, link_of(m), from);
       if (reached[mi] || stalled[mi]) {  // kept as it is; its estimate from this round's draws
         double hit = 0;
         for (std::size_t i = 0; i < score.size(); ++i) hit += score[i] >= 0 ? d.weight[i] : 0.0;
@@ -255,10 +257,11 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
       first_reached = round;
   }
   out.reached = std::any_of(reached.begin(), reached.end(), [](char r) { return r != 0; });
-  // The mixture: the modes the pilot reached (all when none did), shared by their estimated P.
-  std::vector<int> keep;
-  for (int m = 0; m < modes; ++m)
-    if (reached[static_cast<std::size_t>(m)] || !out.reached) keep.push_back(m);
+  // The mixture: the event-wide proposal (what a single proposal would be, so the mixture covers
+  // whatever it covers) and each link the pilot reached, shared by their estimated P.
+  std::vector<int> keep = {0};
+  for (int m = 1; m < modes; ++m)
+    if (reached[static_cast<std::size_t>(m)]) keep.push_back(m);
   double sum = 0;
   for (int m : keep) sum += estimate[static_cast<std::size_t>(m)];
   for (int m : keep) {
@@ -271,7 +274,7 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
   }
   if (links) {
     out.modes.reserve(keep.size());
-    for (int m : keep) out.modes.push_back(from + m);
+    for (int m : keep) out.modes.push_back(m == 0 ? 0 : from - 1 + m);
   }
   // A follower that collides of its own in the pilot but whose proposal is hardly tilted: the
   // product form may have tuned for another way of the event and can miss this one.

@@ -16,14 +16,16 @@
 //!
 //! sampling.modes = links (issue 34): a product-form proposal tuned for the event as a whole can
 //! settle on one way the event happens and leave another (another follower's weak brake) hardly
-//! sampled. With links, the pilot tunes one g per link of the event (mode m: link m collides), all
-//! from the same rounds, drawn from their equal mixture and weighted by the mixture's likelihood
-//! ratio; a mode stops when its level reaches 0 or can no longer rise, and the others are waited
-//! for at most two rounds after the first mode reached the event. The proposal is then the
-//! mixture of the modes the pilot reached, each with a share of its estimated P plus 10 % of the
-//! total spread evenly (model/proposal.h: Proposal::mixture). Under either, a follower that
-//! collides in a pilot platoon with no collision ahead of it but whose proposal stays within
-//! kUntiltedDistance (total variation) of the pmf is named in a warning.
+//! sampled. With links, the pilot tunes, from the same rounds, the event-wide g above and one g
+//! per link of the event (mode m: link m collides), the rounds drawn from their equal mixture and
+//! weighted by the mixture's likelihood ratio; a mode stops when its level reaches 0 or can no
+//! longer rise, and the others are waited for at most two rounds after the first reached the
+//! event. The proposal is then the mixture of the event-wide g and of every link the pilot
+//! reached, each with a share of its estimated P plus 10 % of the total spread evenly
+//! (model/proposal.h: Proposal::mixture): it covers whatever the single proposal covers, and
+//! each way of the event it found. Under either, a follower that collides in a pilot platoon
+//! with no collision ahead of it but whose proposal stays within kUntiltedDistance (total
+//! variation) of the pmf is named in a warning.
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -43,7 +45,7 @@ struct CrossEntropyResult {
   //! components of N rows each.
   std::vector<double> table;
   std::vector<double> shares;      //!< a mixture's shares (SamplingSpec::shares); empty: one
-  std::vector<int> modes;          //!< modes = links: the link of each component
+  std::vector<int> modes;  //!< modes = links: each component's link (0: the event as a whole)
   std::vector<double> levels;      //!< each round's level (the lowest mode's; 0 once reached)
   std::int64_t pilot_samples = 0;  //!< platoons simulated, all rounds
   bool reached = false;            //!< some round's level was the event (some mode's)

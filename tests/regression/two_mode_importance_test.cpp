@@ -93,8 +93,8 @@ TEST_CASE("events with two modes: single and mixture proposals against exact enu
         }
       }
     }
-    // The mixture has a component for each mode the pilot reached (at least two here), each a
-    // link of the event, with positive shares.
+    // The mixture has the event-wide component and one for each link the pilot reached (at
+    // least one here), with positive shares.
     Scenario links = s;
     links.sampling.method = SamplingMethod::importance;
     links.sampling.modes = ProposalModes::links;
@@ -103,8 +103,9 @@ TEST_CASE("events with two modes: single and mixture proposals against exact enu
     REQUIRE(r.shares.size() == r.modes.size());
     INFO("mixture of " << r.modes.size() << " component(s), pilot " << r.pilot_samples);
     CHECK(r.modes.size() >= 2);
+    CHECK(r.modes.front() == 0);  // the event-wide proposal, always a component
     for (std::size_t k = 0; k < r.modes.size(); ++k) {
-      CHECK(r.modes[k] >= c.at_or_behind);
+      if (k > 0) CHECK(r.modes[k] >= c.at_or_behind);
       CHECK(r.shares[k] > 0);
     }
   }
