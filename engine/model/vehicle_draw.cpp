@@ -40,6 +40,11 @@ FollowerDraw::FollowerDraw(const Scenario& s, const Pmf& pmf, std::uint64_t seed
   truck_proposal_ = classes_.mixed() ? std::move(truck_proposal) : proposal_;
   assert(truck_proposal_.followers() == followers_);
   importance_ = true;
+  if (s.sampling.exact()) {
+    enumeration_ = Enumeration(pmf_, followers_);
+    truck_enumeration_ = classes_.mixed() ? Enumeration(truck_pmf_, followers_) : enumeration_;
+    enumerates_ = true;
+  }
 }
 
 FollowerParams FollowerDraw::draw(std::uint64_t sample, int l) const {
@@ -48,14 +53,17 @@ FollowerParams FollowerDraw::draw(std::uint64_t sample, int l) const {
   FollowerParams p;
   p.truck = ClassStage::is_truck(classes_, trucks_listed_, seed_, sample, l);
   const Pmf& pmf = p.truck ? truck_pmf_ : pmf_;
-  const double u = uniform01(seed_, sample, vehicle, Stream::max_decel);
-  if (importance_) {
-    const Proposal& q = p.truck ? truck_proposal_ : proposal_;
-    const int j = q.index(l, u);
+  if (enumerates_) {  // exact enumeration: the sample's l-th digit, no uniform drawn
+    const Enumeration& e = p.truck ? truck_enumeration_ : enumeration_;
+    const int j = e.index(sample, l);
     p.max_decel_mps2 = pmf.values()[static_cast<std::size_t>(j)];
-    p.weight = q.ratio(l, j);
+    p.weight = e.factor(j);
+  } else if (importance_) {  // the proposal draws (model/proposal.h: a mixture's weight too)
+    const ProposalDraw d = (p.truck ? truck_proposal_ : proposal_).draw(seed_, sample, l);
+    p.max_decel_mps2 = pmf.values()[static_cast<std::size_t>(d.index)];
+    p.weight = d.weight;
   } else {
-    p.max_decel_mps2 = pmf.sample(u);
+    p.max_decel_mps2 = pmf.sample(uniform01(seed_, sample, vehicle, Stream::max_decel));
   }
   p.dead_steps = p.truck ? truck_dead_steps_ : dead_steps_;
   if (p.truck)

@@ -347,7 +347,9 @@ TEST_CASE("warnings: legal but unwise choices", "[validate]") {
   lag.scenario.tau_s = 0.6;
   CHECK(has_warning(lag, "tau0"));
   Experiment lags;
-  lags.scenario.vehicles = {LagModel::uniform, 0.1, 0.7};
+  lags.scenario.vehicles.lag = LagModel::uniform;
+  lags.scenario.vehicles.tau_min_s = 0.1;
+  lags.scenario.vehicles.tau_max_s = 0.7;
   CHECK(has_warning(lags, "vehicles.tau_max = 0.7"));
   Experiment deaf;
   deaf.scenario.coordination = Coordination::none;
