@@ -118,7 +118,7 @@ void BlockMemory<T>::resize(const KernelConfig& k) {
   sample_hi.assign(W, 0u);
   rv.assign(vehicles * W, 0.0);
   ct.assign(vehicles * W, 0.0);
-  score.assign(W, 0.0);
+  score.assign(vehicles * W, 0.0);
   steps.assign(W, 0.0);
   sample.assign(W, -1);
 }
@@ -135,7 +135,7 @@ void BatchState::resize(const KernelConfig& k, int n_lanes, bool single) {
   for (AlignedDoubles* m : {&gain0, &gain1, &gain2}) m->assign(lane_lags ? size : 0, 0.0);
   connected.assign(k.mixed() ? size : 0, 1.0);
   truck.assign(k.brakes() ? size : 0, 0.0);
-  score.assign(static_cast<std::size_t>(padded), 0.0);
+  score.assign(size, 0.0);
   sample_lo.assign(static_cast<std::size_t>(padded), 0u);
   sample_hi.assign(static_cast<std::size_t>(padded), 0u);
   if (single)
@@ -177,10 +177,18 @@ BatchKernel::BatchKernel(const Scenario& s, double D0_mps2, std::uint64_t seed, 
 void BatchKernel::keep_score(int from) {
   if (from < 1 || from > cfg_.followers)
     throw std::invalid_argument("BatchKernel::keep_score: a link 1..followers");
+  if (single_) throw std::logic_error("BatchKernel::keep_score: the score is kept in double");
   cfg_.score_from = from;
 }
 
-void BatchKernel::draw_lanes(std::uint64_t first, int count) {
+double BatchKernel::score(int lane) const {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int l = std::max(1, cfg_.score_from); l <= cfg_.followers; ++l)
+    worst = std::max(worst, score(lane, l));
+  return worst;
+}
+
+void BatchKernel::draw_lanes(std::uint64_t first, int count, const int* decel_index) {
   BatchState& st = state_;
   const int L = st.padded, N = cfg_.followers;  // the padding lanes too: a block may run them
   for (int i = 0; i <= N + 1; ++i) std::fill_n(st.row(st.D, i), L, cfg_.D0_mps2);
@@ -205,7 +213,11 @@ void BatchKernel::draw_lanes(std::uint64_t first, int count) {
     for (int j = 0; j < L; ++j) {
       const std::uint64_t sample = first + static_cast<std::uint64_t>(j < count ? j : count - 1);
       const FollowerParams p = draw_.draw(sample, i);
-      st.row(st.D, i)[j] = p.max_decel_mps2;
+      st.row(st.D, i)[j] =
+          decel_index ? draw_.pmf(p.truck).values()[static_cast<std::size_t>(
+                            decel_index[static_cast<std::size_t>(j < count ? j : count - 1) * N +
+                                        static_cast<std::size_t>(i - 1)])]
+                      : p.max_decel_mps2;
       if (j < count) weight_[static_cast<std::size_t>(j)] *= p.weight;
       if (!st.gain0.empty()) {
         const StepConstants c =
@@ -221,7 +233,9 @@ void BatchKernel::draw_lanes(std::uint64_t first, int count) {
   }
 }
 
-bool BatchKernel::run(std::uint64_t first, int count) {
+bool BatchKernel::run(std::uint64_t first, int count) { return run(first, count, nullptr); }
+
+bool BatchKernel::run(std::uint64_t first, int count, const int* decel_index) {
   if (count < 1 || count > state_.lanes) throw std::invalid_argument("BatchKernel::run: bad count");
   count_ = count;
   // The early exit never where the score is kept: the score may still grow after a certificate.
@@ -230,7 +244,7 @@ bool BatchKernel::run(std::uint64_t first, int count) {
   std::fill(weight_.begin(), weight_.end(), 1.0);
   BatchState& st = state_;
   st.count = count;
-  draw_lanes(first, count);
+  draw_lanes(first, count, decel_index);
   std::fill(st.cs.begin(), st.cs.end(), 0.0);
   std::fill(st.rv.begin(), st.rv.end(), 0.0);
   std::fill(st.ct.begin(), st.ct.end(), 0.0);

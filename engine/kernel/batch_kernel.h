@@ -54,7 +54,7 @@ struct BatchState {
   //! connected and truck (1 or 0).
   AlignedDoubles D, gain0, gain1, gain2, connected, truck;
   AlignedDoubles cs, rv, ct;  //!< the outcomes
-  AlignedDoubles score;       //!< [lane]: the cross-entropy score (KernelConfig::score_from)
+  AlignedDoubles score;  //!< rows 1..N: link l's cross-entropy score (KernelConfig::score_from)
   AlignedWords sample_lo, sample_hi;  //!< [lane]: the sample's counter bits 0..31 and 32..39
   bool cancelled = false;  //!< the step loop stopped early on RunControl::cancel
   BlockMemory<double> block;         //!< the body's block in double
@@ -97,15 +97,21 @@ class BatchKernel {
   //! the last sample and are ignored by add_to and outcome. Returns false when stopped by the
   //! cancel flag (the batch is then incomplete and must not be tallied).
   bool run(std::uint64_t first, int count);
+  //! The same with every D_l given: follower l of lane j brakes at most at the value of index
+  //! decel_index[j N + l - 1] of its class's pmf (the cross-entropy pilot's platoons,
+  //! kernel/cross_entropy.h); the other parameters are drawn as run draws them.
+  bool run(std::uint64_t first, int count, const int* decel_index);
   //! Adds the last run's samples to a tally (and, when given, one record per sample, in order).
   void add_to(Tally& t, std::vector<SampleRecord>* records = nullptr) const;
   //! Makes later runs watch a cancel flag.
   void set_cancel(const std::atomic<bool>* cancel) { cfg_.cancel = cancel; }
-  //! Makes later runs keep the cross-entropy score of each lane (score()): the largest
-  //! x_l - x_{l-1} over the steps and the links l >= from (1..N), over the full horizon.
+  //! Makes later runs keep the cross-entropy scores of each lane (score()): per link l >= from
+  //! (1..N), the largest x_l - x_{l-1} over the steps, over the full horizon (precision double).
   void keep_score(int from);
-  //! Lane j's score in the last run (keep_score).
-  double score(int lane) const { return state_.score[static_cast<std::size_t>(lane)]; }
+  //! Link l's score in lane j in the last run (keep_score; -inf for a link before `from`).
+  double score(int lane, int l) const { return state_.row(state_.score, l)[lane]; }
+  //! Lane j's event score in the last run: the largest of its links' scores.
+  double score(int lane) const;
   //! Per-link outcome of lane j of the last run (for the tests against the reference).
   SampleOutcome outcome(int lane) const;
   int lanes() const { return state_.lanes; }
@@ -124,7 +130,8 @@ class BatchKernel {
  private:
   //! Each follower's parameters for samples first .. first + count - 1 into the batch's rows,
   //! their weights into weight_.
-  void draw_lanes(std::uint64_t first, int count);
+  //! With decel_index, D_l from it (run's second form).
+  void draw_lanes(std::uint64_t first, int count, const int* decel_index = nullptr);
 
   KernelConfig cfg_;
   HorizonBound horizon_;

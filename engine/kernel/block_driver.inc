@@ -78,7 +78,8 @@ void init_lane(const KernelConfig& k, const BatchState& s, Block<T>& blk, int j,
     blk.mem.rv[static_cast<std::size_t>(i * W + j)] = 0.0;
     blk.mem.ct[static_cast<std::size_t>(i * W + j)] = 0.0;
   }
-  blk.mem.score[static_cast<std::size_t>(j)] = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= s.followers + 1; ++i)
+    blk.mem.score[static_cast<std::size_t>(i * W + j)] = -std::numeric_limits<double>::infinity();
   blk.mem.sample_lo[static_cast<std::size_t>(j)] = s.sample_lo[static_cast<std::size_t>(lane)];
   blk.mem.sample_hi[static_cast<std::size_t>(j)] = s.sample_hi[static_cast<std::size_t>(lane)];
 }
@@ -139,10 +140,9 @@ void hand_over(BatchState& s, const Block<T>& blk, int lane0, int n, int j0 = 0)
       s.row(s.cs, l)[lane0 + j - j0] = r[static_cast<int>(Field::cs) * W + j] != 0 ? 1.0 : 0.0;
       s.row(s.rv, l)[lane0 + j - j0] = blk.mem.rv[at];
       s.row(s.ct, l)[lane0 + j - j0] = blk.mem.ct[at];
+      s.row(s.score, l)[lane0 + j - j0] = blk.mem.score[at];
     }
   }
-  for (int j = j0; j < j0 + n; ++j)
-    s.score[static_cast<std::size_t>(lane0 + j - j0)] = blk.mem.score[static_cast<std::size_t>(j)];
 }
 
 //! One step of a measured feed's what-a-follower-knows, before the vehicles move, and the step's

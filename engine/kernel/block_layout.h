@@ -65,7 +65,7 @@ struct BlockMemory {
   AlignedWords words;   //!< [(row * 4 + word) * W + lane]: the Philox words of a step's draws
   AlignedWords sample_lo, sample_hi;  //!< [lane]: the sample's counter bits 0..31 and 32..39
   AlignedDoubles rv, ct;  //!< [vehicle * W + lane]: RV at impact and the step count of the hit
-  AlignedDoubles score;   //!< [lane]: the cross-entropy score
+  AlignedDoubles score;   //!< [vehicle * W + lane]: link l's cross-entropy score (rows 1..N)
   AlignedDoubles steps;   //!< [lane]: the steps the lane's sample has run (the slot queue)
   std::vector<int> sample;  //!< [lane]: the batch lane a slot runs, -1 idle (the slot queue)
 

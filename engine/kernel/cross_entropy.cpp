@@ -13,6 +13,7 @@
 #include "core/parallel.h"
 #include "core/pmf.h"
 #include "core/rng.h"
+#include "kernel/batch_kernel.h"
 #include "kernel/reference.h"
 #include "kernel/simulate.h"
 #include "model/proposal.h"
@@ -43,10 +44,21 @@ struct PilotDraws {
   std::vector<double> weight;
 };
 
+//! The pilot's proposal for each class: the trucks' is the same g over their own pmf
+//! (model/vehicle_draw.h), and which follower is a truck is platoon i's crude draw.
+struct ClassProposals {
+  const Proposal& cars;
+  const Proposal* trucks = nullptr;  //!< null without trucks
+  const FollowerDraw* classes = nullptr;
+};
+
 //! Platoon i of round `round` draws follower l's index from the uniform of (seed, i, l,
-//! Stream::pilot, round) and a mixture's component from vehicle 0's; its weight is p / q.
-PilotDraws draw_round(const Proposal& q, std::uint64_t seed, int round, std::int64_t n, int threads,
-                      const std::atomic<bool>* cancel) {
+//! Stream::pilot, round) and a mixture's component from vehicle 0's, over its class's proposal;
+//! its weight is p / q (with trucks, the product of each follower's ratio in follower order, as
+//! the kernel's draw multiplies them).
+PilotDraws draw_round(const ClassProposals& qs, std::uint64_t seed, int round, std::int64_t n,
+                      int threads, const std::atomic<bool>* cancel) {
+  const Proposal& q = qs.cars;
   const int N = q.followers();
   PilotDraws d;
   d.index.assign(static_cast<std::size_t>(n * N), 0);
@@ -59,6 +71,17 @@ PilotDraws draw_round(const Proposal& q, std::uint64_t seed, int round, std::int
         const int k =
             q.components() == 1 ? 0 : q.component(uniform01(seed, sample, 0, Stream::pilot, index));
         int* j = d.index.data() + static_cast<std::size_t>(i * N);
+        if (qs.trucks) {  // one component (a mixture is refused with trucks, model/validate.cpp)
+          double w = 1;
+          for (int l = 1; l <= N; ++l) {
+            const Proposal& ql = qs.classes->draw(sample, l).truck ? *qs.trucks : q;
+            j[l - 1] = ql.index(
+                0, l, uniform01(seed, sample, static_cast<std::uint32_t>(l), Stream::pilot, index));
+            w *= ql.ratio(l, j[l - 1]);
+          }
+          d.weight[static_cast<std::size_t>(i)] = w;
+          return;
+        }
         for (int l = 1; l <= N; ++l)
           j[l - 1] = q.index(
               k, l, uniform01(seed, sample, static_cast<std::uint32_t>(l), Stream::pilot, index));
@@ -148,23 +171,74 @@ void count_own_collisions(const std::vector<double>& per_link, int N, int from,
 
 }  // namespace
 
-std::vector<double> score_platoons(const Scenario& s, double D0_mps2, std::uint64_t seed,
-                                   const std::vector<int>& indices, int threads,
-                                   const std::atomic<bool>* cancel) {
+namespace {
+
+//! Checks the indices' length; the platoons they hold.
+std::int64_t platoons_of(const Scenario& s, const std::vector<int>& indices) {
   const int N = s.followers;
   if (N < 1 || indices.size() % static_cast<std::size_t>(N) != 0)
     throw std::invalid_argument("score_platoons: indices must hold N per platoon");
+  return static_cast<std::int64_t>(indices.size() / static_cast<std::size_t>(N));
+}
+
+//! Platoons per task of the kernel's scoring: a few batches, so that a round of a few thousand
+//! platoons still spreads over the threads, and each task builds one kernel.
+constexpr std::int64_t kScoreChunk = 1024;
+constexpr int kScoreLanes = 256;
+
+}  // namespace
+
+std::vector<double> score_platoons(const Scenario& s, double D0_mps2, std::uint64_t seed,
+                                   const std::vector<int>& indices, int threads,
+                                   const std::atomic<bool>* cancel) {
+  const std::int64_t n = platoons_of(s, indices);
+  const int N = s.followers;
+  // The platoons are the crude draw's samples with their D_l given; the score is kept in double
+  // whatever the scenario's precision (the reference's, so the proposal is the same for both).
+  Scenario crude = s;
+  crude.sampling = SamplingSpec{};
+  crude.precision = Precision::double_precision;
+  std::vector<double> score(indices.size(), -std::numeric_limits<double>::infinity());
+  const std::int64_t chunks = (n + kScoreChunk - 1) / kScoreChunk;
+  parallel_for(
+      chunks, threads,
+      [&](std::int64_t c) {
+        BatchKernel k(crude, D0_mps2, seed, kScoreLanes);
+        k.keep_score(1);
+        k.set_cancel(cancel);
+        const std::int64_t end = std::min(n, (c + 1) * kScoreChunk);
+        for (std::int64_t b = c * kScoreChunk; b < end; b += kScoreLanes) {
+          const int count = static_cast<int>(std::min<std::int64_t>(kScoreLanes, end - b));
+          if (!k.run(static_cast<std::uint64_t>(b), count,
+                     indices.data() + static_cast<std::size_t>(b * N)))
+            throw Cancelled();
+          for (int j = 0; j < count; ++j)
+            for (int l = 1; l <= N; ++l)
+              score[static_cast<std::size_t>((b + j) * N + l - 1)] = k.score(j, l);
+        }
+      },
+      cancel);
+  if (cancel && cancel->load()) throw Cancelled();
+  return score;
+}
+
+std::vector<double> score_platoons_reference(const Scenario& s, double D0_mps2,
+                                             std::uint64_t seed, const std::vector<int>& indices,
+                                             int threads, const std::atomic<bool>* cancel) {
+  const std::int64_t n = platoons_of(s, indices);
+  const int N = s.followers;
   const Pmf p(s.decel);
-  const FollowerDraw crude(s, p, seed);  // lags and connectivity keep their true law
-  const auto n = static_cast<std::int64_t>(indices.size() / static_cast<std::size_t>(N));
+  const FollowerDraw crude(s, p, seed);  // lags, connectivity and classes keep their true law
   std::vector<double> score(indices.size(), -std::numeric_limits<double>::infinity());
   parallel_for(
       n, threads,
       [&](std::int64_t i) {
         std::vector<FollowerParams> f = crude.draw_all(static_cast<std::uint64_t>(i));
-        for (int l = 1; l <= N; ++l)
-          f[static_cast<std::size_t>(l - 1)].max_decel_mps2 = p.values()[static_cast<std::size_t>(
+        for (int l = 1; l <= N; ++l) {
+          FollowerParams& fl = f[static_cast<std::size_t>(l - 1)];
+          fl.max_decel_mps2 = crude.pmf(fl.truck).values()[static_cast<std::size_t>(
               indices[static_cast<std::size_t>(i * N + l - 1)])];
+        }
         double* mine = score.data() + static_cast<std::size_t>(i * N);
         ReferenceHooks hooks;
         hooks.observer = [&](std::int64_t, const std::vector<double>& x, const std::vector<double>&,
@@ -183,7 +257,8 @@ std::vector<double> score_platoons(const Scenario& s, double D0_mps2, std::uint6
 }
 
 CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
-                                      int threads, const std::atomic<bool>* cancel) {
+                                      int threads, const std::atomic<bool>* cancel,
+                                      PilotScorer scorer) {
   const SamplingSpec& sp = s.sampling;
   if (!sp.tunes_proposal())
     throw std::logic_error("tune_cross_entropy: not a cross_entropy proposal");
@@ -223,10 +298,17 @@ CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::ui
         return true;
     return false;
   };
+  // With trucks, each follower tilted over its own class's pmf by the same g (one mode only).
+  const bool classes = s.trucks.present();
+  const Pmf truck_pmf = classes ? Pmf(s.trucks.decel) : p;
+  const FollowerDraw crude(s, p, seed);
+  const auto score_round = scorer == PilotScorer::kernel ? score_platoons : score_platoons_reference;
   for (int round = 0; round < sp.pilot_rounds && waiting(round); ++round) {
     const Proposal q = proposal_of(nullptr);  // every mode, equal shares, while tuning
-    const PilotDraws d = draw_round(q, seed, round, n, threads, cancel);
-    const std::vector<double> per_link = score_platoons(s, D0_mps2, seed, d.index, threads, cancel);
+    const Proposal qt = classes ? Proposal(truck_pmf, g[0], sp.alpha, N) : Proposal();
+    const PilotDraws d =
+        draw_round({q, classes ? &qt : nullptr, &crude}, seed, round, n, threads, cancel);
+    const std::vector<double> per_link = score_round(s, D0_mps2, seed, d.index, threads, cancel);
     out.pilot_samples += n;
     count_own_collisions(per_link, N, from, own);
     double lowest = 0;

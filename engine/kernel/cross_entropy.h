@@ -52,23 +52,35 @@ struct CrossEntropyResult {
   std::vector<std::string> warnings;  //!< the untilted followers (file comment)
 };
 
-//! The pilot's per-link scores (the contract a vector body must keep, kernel/batch_kernel.h):
-//! platoon i (0 <= i < indices.size() / N) is sample i of the scenario's crude draw
-//! (FollowerDraw(s, pmf, seed): lags and connectivity; loss and noise keyed by (seed, i)) with
-//! follower l's D_l = the pmf value of index indices[i N + l - 1]. Its score of link l, at
-//! [i N + l - 1], is the largest x_l - x_{l-1} over steps 1..K (>= 0: link l collided; below 0:
-//! minus its smallest gap). Simulated today by the scalar reference, platoons on `threads`
-//! threads; each writes only its own scores, so no bit depends on the threads. Throws Cancelled
-//! within one step of `cancel` being set (the reference's step observer sees it).
+//! The pilot's per-link scores: platoon i (0 <= i < indices.size() / N) is sample i of the
+//! scenario's crude draw (FollowerDraw(s, pmf, seed): lags, connectivity and classes; loss and
+//! noise keyed by (seed, i)) with follower l's D_l = the value of index indices[i N + l - 1] of
+//! its class's pmf. Its score of link l, at [i N + l - 1], is the largest x_l - x_{l-1} over
+//! steps 1..K (>= 0: link l collided; below 0: minus its smallest gap). Simulated on the batch
+//! kernel (kernel/batch_kernel.h: BatchKernel::keep_score, run with the indices), in double
+//! whatever the scenario's precision, over the full horizon (no early exit), in chunks of
+//! platoons on `threads` threads; each writes only its own scores, so no bit depends on the
+//! threads. Throws Cancelled once `cancel` is set (the kernel polls it every few hundred steps).
 std::vector<double> score_platoons(const Scenario& s, double D0_mps2, std::uint64_t seed,
                                    const std::vector<int>& indices, int threads = 1,
                                    const std::atomic<bool>* cancel = nullptr);
+//! The same scores by the scalar reference (kernel/reference.h), one platoon at a time: the
+//! oracle the kernel's scores are tested against. Throws Cancelled within one step of `cancel`.
+std::vector<double> score_platoons_reference(const Scenario& s, double D0_mps2,
+                                             std::uint64_t seed, const std::vector<int>& indices,
+                                             int threads = 1,
+                                             const std::atomic<bool>* cancel = nullptr);
+
+//! Which scores a pilot ranks its platoons by: the kernel's (what every run uses) or the
+//! reference's (the tests' oracle: the two proposals agree to rounding).
+enum class PilotScorer { kernel, reference };
 
 //! Tunes g for a scenario whose sampling is importance with a cross_entropy proposal, each
 //! round's platoons on `threads` threads (0: all cores; the same result for any). Throws
 //! Cancelled (kernel/simulate.h) once `cancel` is set.
 CrossEntropyResult tune_cross_entropy(const Scenario& s, double D0_mps2, std::uint64_t seed,
-                                      int threads = 1, const std::atomic<bool>* cancel = nullptr);
+                                      int threads = 1, const std::atomic<bool>* cancel = nullptr,
+                                      PilotScorer scorer = PilotScorer::kernel);
 
 //! The scenario with its cross_entropy proposal replaced by the tuned table (proposal = table,
 //! pilot_samples_used set); any other scenario unchanged. `threads` and `cancel`: as

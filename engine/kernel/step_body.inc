@@ -312,18 +312,19 @@ __attribute__((noinline)) void record_hits(const Consts<T>& c, const Records<T, 
   }
 }
 
-//! The cross-entropy score (kernel/cross_entropy.h) after a step: the largest x_l - x_{l-1} so far
-//! over the links l >= score_from, as the reference's observer takes it (double positions).
+//! The cross-entropy scores (kernel/cross_entropy.h) after a step: per link l >= score_from, the
+//! largest x_l - x_{l-1} so far, as the reference's observer takes it (double positions), in
+//! score[l * W + lane].
 template <class T>
 void keep_score(const Consts<T>& c, const Records<T, Lanes<T>::width>& b, double* score) {
   if constexpr (std::is_same_v<T, double>) {
     using V = typename Lanes<T>::V;
-    V s = load(score);
+    constexpr int W = Lanes<T>::width;
     for (int l = c.score_from; l <= c.N; ++l) {
       const V d = get(b.rec(l), Field::x) - get(b.rec(l - 1), Field::x);
-      s = s < d ? d : s;  // std::max(s, d)
+      const V s = load(score + l * W);
+      store(score + l * W, s < d ? d : s);  // std::max(s, d)
     }
-    store(score, s);
   }
 }
 

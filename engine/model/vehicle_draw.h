@@ -59,6 +59,8 @@ class FollowerDraw {
   FollowerParams draw(std::uint64_t sample, int l) const;
   //! Followers 1..N of one sample, [l - 1] = follower l.
   std::vector<FollowerParams> draw_all(std::uint64_t sample) const;
+  //! The pmf a follower of the class draws its D_l from (the cars' without trucks).
+  const Pmf& pmf(bool truck) const { return truck ? truck_pmf_ : pmf_; }
 
  private:
   Pmf pmf_;
