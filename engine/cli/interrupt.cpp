@@ -30,4 +30,14 @@ void install_interrupt_handlers() {
 const std::atomic<bool>& interrupt_flag() { return g_flag; }
 int interrupted_exit_status() { return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT); }
 
+void request_interrupt(int signal) {
+  g_signal = signal;
+  g_flag.store(true);
+}
+
+void clear_interrupt() {
+  g_flag.store(false);
+  g_signal = 0;
+}
+
 }  // namespace platoon::cli

@@ -158,10 +158,14 @@ void log_repeated_warnings() {
 }
 
 void setup_logging(const std::string& level) {
+  setup_logging(level, nullptr);
+}
+
+void setup_logging(const std::string& level, std::shared_ptr<spdlog::sinks::sink> inner) {
   auto logger = spdlog::get(kLoggerName);
   if (!logger) {
-    auto sink =
-        std::make_shared<DedupSink>(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    if (!inner) inner = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+    auto sink = std::make_shared<DedupSink>(std::move(inner));
     logger = std::make_shared<spdlog::logger>(kLoggerName, sink);
     spdlog::register_logger(logger);
     // Registered after the logger and the deduplicator exist, so that it runs before either is

@@ -7,9 +7,14 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
+
+namespace spdlog::sinks {
+class sink;
+}  // namespace spdlog::sinks
 
 namespace platoon::cli {
 
@@ -18,6 +23,9 @@ inline constexpr const char* kLoggerName = "platoon";
 //! deduplicated (WarningDeduplicator) and the held-back counts are logged when the process exits
 //! (or earlier by log_repeated_warnings()).
 void setup_logging(const std::string& level);
+//! The same with the lines written to `sink` instead of stderr (the Python package hands them to
+//! the interpreter's logging); the first call creates the logger, a later one sets the level.
+void setup_logging(const std::string& level, std::shared_ptr<spdlog::sinks::sink> sink);
 
 //! Logs, once, a line per warning class that was held back (`... (and N more like it)`), then
 //! forgets them. Called at exit; callable earlier (the end of a command).

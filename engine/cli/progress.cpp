@@ -5,12 +5,23 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
 #include "cli/logging.h"
 
 namespace platoon::cli {
+
+namespace {
+
+std::atomic<ProgressSink*> g_sink{nullptr};
+
+}  // namespace
+
+void set_progress_sink(ProgressSink* sink) {
+  g_sink.store(sink);
+}
 
 Progress::Progress(std::string label, std::int64_t total, std::string unit)
     : Progress(std::move(label), total, std::move(unit), isatty(STDERR_FILENO) == 1) {}
@@ -23,7 +34,8 @@ Progress::Progress(std::string label, std::int64_t total, std::string unit, bool
       interactive_(interactive),
       log_interval_(log_interval),
       start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+      last_draw_(start_),
+      sink_(g_sink.load()) {}
 
 Progress::~Progress() {
   try {
@@ -89,6 +101,10 @@ std::string Progress::render(std::int64_t done, double elapsed_s, bool with_bar)
 }
 
 void Progress::draw_locked(bool final_line) {
+  if (sink_) {
+    sink_->report(label_, unit_, done_, std::max(total_, done_), kind_, final_line);
+    return;
+  }
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (interactive_) {
@@ -118,6 +134,10 @@ void Progress::add(std::int64_t items) {
   std::lock_guard lock(mutex_);
   if (finished_) return;
   done_ += items;
+  if (sink_) {  // the sink decides how often to show it
+    draw_locked(false);
+    return;
+  }
   const auto now = std::chrono::steady_clock::now();
   const auto interval = interactive_ ? std::chrono::milliseconds(100) : log_interval_;
   if (now - last_draw_ >= interval) {
@@ -129,6 +149,7 @@ void Progress::add(std::int64_t items) {
 void Progress::add_total(std::int64_t items) {
   std::lock_guard lock(mutex_);
   total_ += items;
+  if (sink_ && !finished_) draw_locked(false);
 }
 
 void Progress::set_total_kind(TotalKind kind) {

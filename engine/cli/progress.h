@@ -24,6 +24,20 @@ enum class TotalKind {
   at_most,   //!< a cap: the work may end before it
 };
 
+//! Where every Progress reports instead of drawing, when one is set: a process that shows progress
+//! itself (the Python package hands it to a callback). report() is called from whichever thread
+//! adds work, one call at a time per Progress.
+struct ProgressSink {
+  virtual ~ProgressSink() = default;
+  //! `label`'s work: `done` of `total` `unit` (what the total is: `kind`); `finished` once, last.
+  virtual void report(const std::string& label, const std::string& unit, std::int64_t done,
+                      std::int64_t total, TotalKind kind, bool finished) = 0;
+};
+
+//! Makes the Progress objects made from now on report to `sink` (nullptr: draw on stderr, the
+//! default); the sink must outlive them.
+void set_progress_sink(ProgressSink* sink);
+
 class Progress {
  public:
   //! `label` prefixes every line ("run", "sweep"); `unit` names the items ("samples", "jobs").
@@ -64,6 +78,7 @@ class Progress {
   std::int64_t done_ = 0;
   bool finished_ = false;
   bool drawn_ = false;
+  ProgressSink* sink_ = nullptr;  //!< the sink set when this was made, if any
   mutable std::mutex mutex_;
 };
 
