@@ -60,7 +60,9 @@ CLI::Option* add_switch(CLI::App* cmd, const std::string& name, const std::strin
 }  // namespace
 
 const std::string* RunFlags::value(const std::string& name) const {
-  return single_flag_value(opt.at(name), name);
+  const std::string* own = single_flag_value(opt.at(name), name);
+  if (const auto it = overrides.find(name); own && it != overrides.end()) return &it->second;
+  return own;
 }
 
 bool RunFlags::given(const std::string& name) const {

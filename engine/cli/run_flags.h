@@ -17,8 +17,12 @@ namespace platoon::cli {
 struct RunFlags {
   CLI::App* cmd = nullptr;
   std::map<std::string, CLI::Option*> opt;  //!< by flag name without dashes
+  //! One item of a flag given a list (`--d 7,8`: one combination of run's lists), read by value()
+  //! instead of the flag's own value; by flag name.
+  std::map<std::string, std::string> overrides;
 
-  //! The flag's one value, or nullptr when it was not given (flag_parse.h's single_flag_value).
+  //! The flag's one value (its override when it has one), or nullptr when it was not given
+  //! (flag_parse.h's single_flag_value).
   const std::string* value(const std::string& name) const;
   //! Whether the flag was given at all.
   bool given(const std::string& name) const;
