@@ -57,7 +57,10 @@ void read_field_group(const json& j, const std::string& where, const std::string
   }
   for (const FieldSpec* f : fields)
     if (const FieldSpelling* sp = find_spelling_of(f->key)) known.push_back(leaf_of(sp->key));
-  in.reject_unknown(known);
+  std::vector<std::string> every_path;  // "sigma" at the top level means pmf.sigma
+  for (const auto& f : experiment_fields())
+    if (f.is_input() && f.key.find('.') != std::string::npos) every_path.push_back(f.key);
+  in.reject_unknown(known, every_path);
   for (const FieldSpec* f : fields)
     if (const FieldSpelling* sp = find_spelling_of(f->key);
         sp && in.has(leaf_of(f->key)) && in.has(leaf_of(sp->key)))

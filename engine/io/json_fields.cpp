@@ -29,6 +29,26 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
+namespace {
+
+//! A name without its leading dashes ("--pmf-sigma" -> "pmf-sigma").
+std::string undashed(const std::string& s) {
+  const std::size_t b = s.find_first_not_of('-');
+  return b == std::string::npos ? std::string() : s.substr(b);
+}
+
+//! The name and its tails after each '.' or '-' ("pmf-sigma" -> "sigma"; "comms.mean_loss" ->
+//! "mean_loss"): what a user who remembers a field's last component types.
+std::vector<std::string> name_tails(const std::string& name) {
+  std::vector<std::string> out = {name};
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if ((name[i] == '.' || name[i] == '-') && i + 1 < name.size())
+      out.push_back(name.substr(i + 1));
+  return out;
+}
+
+}  // namespace
+
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates) {
   const auto lower = [](std::string s) {
     for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -40,10 +60,17 @@ std::string nearest_key(const std::string& key, const std::vector<std::string>& 
     for (const auto& c : candidates)
       if (lower(c).rfind(lower(key), 0) == 0 && (best.empty() || c.size() < best.size())) best = c;
   if (!best.empty()) return best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  // Else the nearest by edit distance to the whole name or to one of its last components
+  // ("--sigma" -> "--pmf-sigma", "sigma" -> "pmf.sigma"); a tie goes to the nearer whole name,
+  // then to the first listed.
+  const std::string k = undashed(key);
+  std::size_t best_d = std::numeric_limits<std::size_t>::max(), best_whole = best_d;
   for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(key, c);
-    if (d < best_d) best_d = d, best = c;
+    const std::string name = undashed(c);
+    const std::size_t whole = edit_distance(k, name);
+    std::size_t d = whole;
+    for (const std::string& tail : name_tails(name)) d = std::min(d, edit_distance(k, tail));
+    if (d < best_d || (d == best_d && whole < best_whole)) best_d = d, best_whole = whole, best = c;
   }
   return best;
 }
@@ -204,13 +231,17 @@ JsonObjectReader::JsonObjectReader(const nlohmann::json& j, std::string where, s
   }
 }
 
-void JsonObjectReader::reject_unknown(const std::vector<std::string>& known) const {
+void JsonObjectReader::reject_unknown(const std::vector<std::string>& known,
+                                      const std::vector<std::string>& elsewhere) const {
   for (const auto& [key, value] : j_.items()) {
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    const std::string near = nearest_key(key, known);
+    std::vector<std::string> candidates = known;
+    candidates.insert(candidates.end(), elsewhere.begin(), elsewhere.end());
+    const std::string near = nearest_key(key, candidates);
+    const bool here = std::find(known.begin(), known.end(), near) != known.end();
     throw FieldError(field(key), where_,
                      fmt::format("unknown key \"{}\" (did you mean \"{}\"?); allowed keys{}: {}",
-                                 text_excerpt(field(key)), field(near),
+                                 text_excerpt(field(key)), here ? field(near) : near,
                                  path_.empty() ? "" : " in " + path_, join(known)));
   }
 }

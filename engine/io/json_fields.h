@@ -15,8 +15,10 @@ namespace platoon {
 
 //! Levenshtein distance (case-insensitive), for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
-//! The shortest candidate that begins with `key`, else the nearest by edit distance (ties: the
-//! first listed).
+//! The shortest candidate that begins with `key`, else the nearest by edit distance to a
+//! candidate or to one of its last components after a '.' or '-' ("--sigma" -> "--pmf-sigma",
+//! "sigma" -> "pmf.sigma"), leading dashes aside (ties: the nearer whole name, then the first
+//! listed).
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
 //! A JSON value as it would appear in a message: short, one line.
 std::string json_excerpt(const nlohmann::json& v);
@@ -34,8 +36,11 @@ class JsonObjectReader {
   //! Throws FieldError unless `j` is an object; `path` is "" at the top level, else e.g. "pmf".
   JsonObjectReader(const nlohmann::json& j, std::string where, std::string path);
 
-  //! Throws FieldError for the first key not in `known`, suggesting the nearest known key.
-  void reject_unknown(const std::vector<std::string>& known) const;
+  //! Throws FieldError for the first key not in `known`, suggesting the nearest known key, or
+  //! the nearest of `elsewhere` (full dotted paths of the same document: "sigma" at the top level
+  //! suggests "pmf.sigma") when that is nearer.
+  void reject_unknown(const std::vector<std::string>& known,
+                      const std::vector<std::string>& elsewhere = {}) const;
   bool has(const std::string& key) const { return j_.contains(key); }
   const nlohmann::json& at(const std::string& key) const { return j_.at(key); }
   //! "pmf.sigma" for key "sigma" under path "pmf".
