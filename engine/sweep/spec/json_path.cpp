@@ -60,6 +60,13 @@ void set_path(nlohmann::json& j, const std::string& path, nlohmann::json value) 
   *cur = std::move(value);
 }
 
+bool paths_overlap(const std::string& a, const std::string& b) {
+  const auto prefix = [](const std::string& p, const std::string& q) {
+    return q.size() > p.size() && q.compare(0, p.size(), p) == 0 && q[p.size()] == '.';
+  };
+  return a == b || prefix(a, b) || prefix(b, a);
+}
+
 std::vector<std::string> all_paths(const nlohmann::json& j) {
   std::vector<std::string> out;
   if (j.is_object()) collect_paths(j, "", out);

@@ -19,6 +19,10 @@ void set_path(nlohmann::json& j, const std::string& path, nlohmann::json value);
 //! in the object's (sorted) key order.
 std::vector<std::string> all_paths(const nlohmann::json& j);
 
+//! Whether two dotted paths name the same value or one lies inside the other ("pmf" and
+//! "pmf.sigma"; not "pmf.sigma" and "pmf.sigma2").
+bool paths_overlap(const std::string& a, const std::string& b);
+
 //! An object flattened to its leaves: {"pmf.sigma": 1.2, "d": 6.0, ...}; arrays stay values.
 nlohmann::json flatten_leaves(const nlohmann::json& j);
 

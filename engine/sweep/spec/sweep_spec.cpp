@@ -23,14 +23,6 @@ const std::vector<std::string> kSweepKeys = {
     "name",    "description", "kind",    "base",      "axes",      "groups",    "outputs",
     "samples", "seed",        "figures", "contrasts", "precision", "threshold", "search"};
 
-bool overlaps(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  const auto prefix = [](const std::string& p, const std::string& q) {
-    return q.size() > p.size() && q.compare(0, p.size(), p) == 0 && q[p.size()] == '.';
-  };
-  return prefix(a, b) || prefix(b, a);
-}
-
 //! Checks a field path against the experiment's paths, suggesting the nearest one.
 void check_field(const std::string& path, const std::vector<std::string>& known,
                  const std::string& where, const std::string& origin) {
@@ -129,7 +121,7 @@ void read_searches(const JsonObjectReader& in, SweepSpec& spec,
   for (const SearchSpec& s : spec.searches) {
     check_search_field(s, spec.base, where);
     for (const auto& [f, o] : used)
-      if (overlaps(f, s.field))
+      if (paths_overlap(f, s.field))
         throw FieldError(s.origin + ".field", where,
                          fmt::format("{}.field = \"{}\" is also varied by {} (\"{}\"): a search "
                                      "chooses its field's value itself; drop it from the axes",
@@ -240,7 +232,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
   std::vector<std::pair<std::string, std::string>> used;  // (field, origin)
   const auto claim = [&](const std::string& field, const std::string& origin) {
     for (const auto& [f, o] : used)
-      if (overlaps(f, field))
+      if (paths_overlap(f, field))
         throw FieldError(
             origin, where,
             fmt::format("{} varies \"{}\", which {} already varies (\"{}\"): a field may be set by "
