@@ -1,7 +1,5 @@
 #include "sweep/output/aggregator.h"
 
-#include "stats/metrics.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,10 +10,12 @@
 #include "io/field_registry.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
+#include "stats/metrics.h"
 #include "sweep/cache/cache_layout.h"
 #include "sweep/cache/regular_file.h"
 #include "sweep/output/contrast.h"
 #include "sweep/output/job_file.h"
+#include "sweep/output/sweep_setup.h"
 #include "sweep/output/threshold_table.h"
 #include "sweep/run/precision_target.h"
 #include "sweep/spec/json_path.h"
@@ -374,7 +374,9 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
                             {"figures", figures},
                             {"figure_fields", figure_fields(plan)},
                             {"contrasts", contrasts},
-                            {"precision", precision}};
+                            {"precision", precision},
+                            {"setup", sweep_setup_json(plan)}};
+  if (!options.overrides.empty()) summary["overrides"] = options.overrides;
   if (plan.spec.threshold)
     summary["threshold"] = threshold;  // absent otherwise: summaries unchanged
   out.summary_json = dir / "summary.json";

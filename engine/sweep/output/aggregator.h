@@ -5,7 +5,8 @@
 //! string-stability region; columns empty in every row left out), its data dictionary
 //! table.columns.json (io/column_dictionary.h) and provenance table.provenance.json beside it,
 //! results/<sweep>/jobs/<id>.json (job_file.h), results/<sweep>/summary.json (provenance, the
-//! sweep echoed back, the jobs, the jobs that failed, the tables, the figures to draw) and, when
+//! sweep echoed back, the jobs, the jobs that failed, the tables, the figures to draw, the setup:
+//! every field that differs from its default, sweep_setup.h) and, when
 //! the sweep asks for "table1_comparison", comparison.md / comparison.csv beside them. All written
 //! atomically; jobs/ holds exactly the jobs done.
 
@@ -67,6 +68,8 @@ struct AggregateOptions {
   std::vector<JobFailure> failures;           //!< jobs that failed, recorded in summary.json
   std::optional<RunInfo> run;                 //!< the run's facts; stamped now when absent
   const std::atomic<bool>* cancel = nullptr;  //!< set: stop between job files (Cancelled)
+  //! What the command line changed in the sweep file ("--seed 7", "--set d=3"), for the summary.
+  std::vector<std::string> overrides;
 };
 
 //! Finds and reads the reference the sweep's table1_comparison needs (none when it asks for no

@@ -8,8 +8,9 @@
 #include "io/atomic_file.h"
 #include "io/column_dictionary.h"
 #include "io/field_registry.h"
-#include "sweep/output/aggregator.h"
 #include "sweep/cache/cache_layout.h"
+#include "sweep/output/aggregator.h"
+#include "sweep/output/sweep_setup.h"
 
 namespace platoon {
 
@@ -300,7 +301,7 @@ nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run) {
 
 void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
                           const ResultLayout& layout, const std::string& sweep_file,
-                          const RunInfo& info) {
+                          const RunInfo& info, const std::vector<std::string>& overrides) {
   const std::filesystem::path dir = layout.sweep_dir();
   write_table(dir, "table", search_answer_table(plan, run));
   write_table(dir, "probes", search_probe_table(plan, run));
@@ -329,7 +330,7 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
   nlohmann::json counts = nlohmann::json::array();
   for (const auto& s : search["searches"])
     counts.push_back({{"name", s["name"]}, {"counts", s["counts"]}});
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"schema_version", kSchemaVersion},
       {"model_version", kModelVersion},
       {"provenance", provenance_to_json(info)},
@@ -349,7 +350,9 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
         {"rounds", run.rounds},
         {"probe_jobs", run.probe_jobs},
         {"samples_used", run.samples_used},
-        {"samples_computed", run.blocks.samples_computed}}}};
+        {"samples_computed", run.blocks.samples_computed}}},
+      {"setup", sweep_setup_json(plan)}};
+  if (!overrides.empty()) summary["overrides"] = overrides;
   write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
 }
 

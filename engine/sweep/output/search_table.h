@@ -34,9 +34,10 @@ ColumnDoc search_column_doc(const std::string& column);
 nlohmann::json search_json(const SweepPlan& plan, const SearchSweepRun& run);
 
 //! Writes the files above into layout.sweep_dir() (which must exist); `sweep_file` as the
-//! provenance names it, `info` the run's.
+//! provenance names it, `info` the run's, `overrides` what the command line changed in the file
+//! ("--seed 7"), recorded in summary.json.
 void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
                           const ResultLayout& layout, const std::string& sweep_file,
-                          const RunInfo& info);
+                          const RunInfo& info, const std::vector<std::string>& overrides = {});
 
 }  // namespace platoon
