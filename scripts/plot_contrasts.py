@@ -26,6 +26,7 @@ import os
 import sys
 
 from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
+import figure_files  # noqa: E402
 import sweep_labels  # noqa: E402
 
 METRICS = [
@@ -59,12 +60,11 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def save(fig, out_dir, stem, formats, written):
-    os.makedirs(out_dir, exist_ok=True)
-    for ext in formats:
-        path = os.path.join(out_dir, "%s.%s" % (stem, ext))
-        fig.savefig(path, dpi=150, bbox_inches="tight", metadata={"Date": None} if ext == "svg" else None)
-        written.append(path)
+def save(fig, out_dir, stem, formats):
+    """The figure in each format, written through figure_files (no link followed)."""
+    figure_files.save_formats(fig, os.path.join(out_dir, stem), formats, dpi=150,
+                              bbox_inches="tight",
+                              metadata=lambda ext: {"Date": None} if ext == "svg" else None)
     plt.close(fig)
 
 
@@ -83,7 +83,20 @@ def sweep_facts(summary):
     return "seed %s" % seed
 
 
-def contrast_figure(name, rows, summary, out_dir, formats, written):
+def add_setup_footnote(fig, summary):
+    """Under the figure: every field of the sweep that differs from its default (summary.json's
+    "setup"), so the figure says what it ran with without the sweep file."""
+    phrases = sweep_labels.setup_phrases((summary or {}).get("setup"))
+    if (summary or {}).get("setup") is None:
+        return
+    text = ("differs from the defaults (A and B differ as the title says): " + ", ".join(phrases)
+            if phrases else "every field at its default but those A and B differ in")
+    width_in = fig.get_size_inches()[0]
+    fig.text(0.0, -0.02, sweep_labels.wrap(text, width_in * 17), ha="left", va="top",
+             fontsize=6.5, color="0.25", transform=fig.transFigure)
+
+
+def contrast_figure(name, rows, summary, out_dir, formats):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     xs = [number(r["D0"]) for r in rows]
     ns = sorted({int(r["n"]) for r in rows})
@@ -124,10 +137,11 @@ def contrast_figure(name, rows, summary, out_dir, formats, written):
     title = sweep_labels.wrap(title, 170)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 0.975 - 0.035 * (title.count("\n") + 1)))
-    save(fig, out_dir, "contrast_%s" % name, formats, written)
+    add_setup_footnote(fig, summary)
+    save(fig, out_dir, "contrast_%s" % name, formats)
 
 
-def fig14_paired(contrasts, table, summary, out_dir, formats, written):
+def fig14_paired(contrasts, table, summary, out_dir, formats):
     """Fig. 14 (P of CACC vs CACC+) with a panel of the paired differences below it."""
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 8.5), sharex=True)
     jobs = []
@@ -177,7 +191,39 @@ def fig14_paired(contrasts, table, summary, out_dir, formats, written):
     fig.suptitle("Fig. 14: probability of collision, CACC vs CACC+, with the paired differences",
                  fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
-    save(fig, out_dir, "fig14_P_benefit_paired", formats, written)
+    add_setup_footnote(fig, summary)
+    save(fig, out_dir, "fig14_P_benefit_paired", formats)
+
+
+class SequentialTask:
+    """A figure to draw (draw_sweep.py's Task, for this script run on its own)."""
+
+    def __init__(self, name, draw, cost=1.0):
+        self.name, self.draw, self.cost = name, draw, cost
+
+
+def figure_tasks(sweep_dir, formats, Task=SequentialTask):
+    """Every contrast figure of the folder, one Task each ([] without contrasts.csv)."""
+    path = os.path.join(sweep_dir, "contrasts.csv")
+    if not os.path.exists(path):
+        return []
+    summary = None
+    spath = os.path.join(sweep_dir, "summary.json")
+    if os.path.exists(spath):
+        with open(spath) as f:
+            summary = json.load(f)
+    contrasts = by_contrast(read_csv(path))
+    out_dir = figure_files.figures_dir(sweep_dir)
+    tasks = [Task("contrast_%s" % name,
+                  lambda name=name, rows=rows: contrast_figure(name, rows, summary, out_dir, formats))
+             for name, rows in contrasts.items()]
+    outputs = (summary or {}).get("outputs", [])
+    table_path = os.path.join(sweep_dir, "table.csv")
+    if "benefit_14_15" in outputs and os.path.exists(table_path):
+        tasks.append(Task("fig14_P_benefit_paired",
+                          lambda: fig14_paired(contrasts, read_csv(table_path), summary, out_dir,
+                                               formats)))
+    return tasks
 
 
 def main(argv):
@@ -185,26 +231,13 @@ def main(argv):
     ap.add_argument("sweep_dir")
     ap.add_argument("--formats", default="png,svg")
     args = ap.parse_args(argv)
-    path = os.path.join(args.sweep_dir, "contrasts.csv")
-    if not os.path.exists(path):
+    if not os.path.exists(os.path.join(args.sweep_dir, "contrasts.csv")):
         print("%s: no contrasts.csv (the sweep names no contrasts)" % args.sweep_dir)
         return 0
-    summary = None
-    spath = os.path.join(args.sweep_dir, "summary.json")
-    if os.path.exists(spath):
-        with open(spath) as f:
-            summary = json.load(f)
-    contrasts = by_contrast(read_csv(path))
-    out_dir = os.path.join(args.sweep_dir, "figures")
-    formats = [f for f in args.formats.split(",") if f]
-    written = []
-    for name, rows in contrasts.items():
-        contrast_figure(name, rows, summary, out_dir, formats, written)
-    outputs = (summary or {}).get("outputs", [])
-    table_path = os.path.join(args.sweep_dir, "table.csv")
-    if "benefit_14_15" in outputs and os.path.exists(table_path):
-        fig14_paired(contrasts, read_csv(table_path), summary, out_dir, formats, written)
-    for w in written:
+    figure_files.take_written()
+    for task in figure_tasks(args.sweep_dir, [f for f in args.formats.split(",") if f]):
+        task.draw()
+    for w in figure_files.take_written():
         print(w)
     return 0
 

@@ -4,7 +4,8 @@
 Usage: plot_fig4.py OUT_DIR
 Reads OUT_DIR/region.csv (polygon vertices per r) and OUT_DIR/checks.csv (the checked points, among
 them the paper's gain point) written by `platoon sweep sweeps/paper_fig4.json`, and writes
-OUT_DIR/figures/fig4_stability_region.png and .svg (each atomically: temporary name, then rename).
+OUT_DIR/figures/fig4_stability_region.png and .svg through figure_files (each atomically, from an
+unpredictable temporary name, never through a link planted in the folder).
 """
 
 import csv
@@ -13,6 +14,7 @@ import sys
 
 from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
 from matplotlib.patches import Polygon  # noqa: E402
+import figure_files  # noqa: E402
 
 
 def read_csv(path):
@@ -65,13 +67,10 @@ def main(argv):
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
 
-    fig_dir = os.path.join(out_dir, "figures")
-    os.makedirs(fig_dir, exist_ok=True)
+    fig_dir = figure_files.figures_dir(out_dir)
     for ext in ("png", "svg"):
-        final = os.path.join(fig_dir, f"fig4_stability_region.{ext}")
-        tmp = os.path.join(fig_dir, f".fig4_stability_region.{os.getpid()}.tmp.{ext}")
-        fig.savefig(tmp, format=ext, dpi=150)
-        os.replace(tmp, final)
+        figure_files.save_figure(fig, os.path.join(fig_dir, f"fig4_stability_region.{ext}"),
+                                 dpi=150)
     plt.close(fig)
     return 0
 

@@ -37,6 +37,7 @@ import sys
 import textwrap
 
 from plot_setup import matplotlib, plt  # exits 3 without matplotlib (a warning)
+import figure_files  # noqa: E402
 import sweep_labels  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -127,6 +128,11 @@ class Context:
         self.fields = summary.get("figure_fields") or []
         self.name = summary.get("name", os.path.basename(os.path.normpath(sweep_dir)))
         self.dictionary = sweep_labels.read_dictionary(sweep_dir)
+        #: Every field that differs from its default (summary.json's "setup"); None in a summary
+        #: written before it existed.
+        self.setup = summary.get("setup")
+        #: The threshold target ("at_most" or "at_least", P0), drawn on every P axis; or None.
+        self.threshold = threshold_target(summary)
 
     def label(self, field):
         """An axis label with its unit from the data dictionary ("time between V2V broadcasts
@@ -134,12 +140,59 @@ class Context:
         return sweep_labels.axis_label(field["column"], self.dictionary, field["field"])
 
     def value(self, field, cell):
-        """"d = 4 m": a FIELD and a cell with its unit."""
+        """"standstill spacing d = 4 m": a FIELD and a cell, labelled from the dictionary (facet
+        titles)."""
         return sweep_labels.value_label(field["column"], self.dictionary, field["field"],
                                         cell_text(cell))
 
+    def field_label(self, path):
+        """The axis label of a field path ("d: standstill spacing (m)")."""
+        return sweep_labels.axis_label(figure_column(path), self.dictionary, path)
+
+    def unit_label(self, job_id, fields):
+        """"d = 4 m, r = 2": a job's values of `fields` with their units (legend entries)."""
+        v = job_varying(self.summary, job_id)
+        return ", ".join(sweep_labels.value_label(figure_column(f), self.dictionary, f,
+                                                  value_text(v.get(f)), short=True)
+                         for f in fields)
+
     def has(self, column):
         return column in self.columns
+
+
+def threshold_target(summary):
+    """(side, P0) of the sweep's threshold target (summary.json's "threshold"), or None."""
+    target = summary.get("threshold") or {}
+    for side in ("at_most", "at_least"):
+        if isinstance(target.get(side), (int, float)):
+            return side, float(target[side])
+    return None
+
+
+def scale_metric_axis(ctx, ax, key, rows):
+    """A P axis scaled to the data and its intervals (0.042..0.051 is not drawn flat on 0..1),
+    with a threshold target's P0 drawn as a dashed line and kept in view."""
+    if key != "p_collision" or ax.get_yscale() == "log":
+        return
+    values = []
+    for row in rows:
+        for column in ("p_collision", "p_collision_lo", "p_collision_hi"):
+            x = number(row.get(column))
+            if x is not None and math.isfinite(x):
+                values.append(x)
+    if ctx.threshold:
+        side, p0 = ctx.threshold
+        values.append(p0)
+        ax.axhline(p0, color="black", linestyle="--", linewidth=0.9, zorder=1,
+                   label="P0 = %g (P %s P0 sought)" % (p0, "<=" if side == "at_most" else ">="))
+    if not values:
+        return
+    lo, hi = min(values), max(values)
+    if hi - lo > 0.5:
+        ax.set_ylim(-0.03, 1.03)
+        return
+    pad = max(0.08 * (hi - lo), 0.002)
+    ax.set_ylim(max(-0.03, lo - pad), min(1.03, hi + pad))
 
 
 def constant(rows, column):
@@ -174,11 +227,15 @@ def importance_share(rows):
     return "all" if weighted == len(rows) else "some"
 
 
-def interval_name(rows, metric):
-    """The interval the rows' _lo/_hi of metric are, as a footnote names it."""
+def interval_name(rows, metric, threshold=None):
+    """The interval the rows' _lo/_hi of metric are, as a footnote names it (`threshold`: the
+    sweep's threshold target, summary.json's "threshold", under which every _lo/_hi is its
+    sequence)."""
     target = precision_target(rows)
     if target:
         return "%g%% anytime-valid confidence sequence" % (100 * target["confidence"])
+    if threshold:
+        return "%g%% anytime-valid confidence sequence" % (100 * (threshold.get("confidence") or 0.95))
     if metric != "p_collision":
         return "95% normal interval"
     return {"none": "95% Wilson interval",
@@ -202,7 +259,8 @@ def default_intervals(rows):
 
 
 def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
-    """n, seed, the intervals and the parameters the same in every plotted row (not those shown)."""
+    """n, seed, the intervals and every field of the setup (those that differ from their
+    defaults) the figure does not show, with its values in the plotted rows."""
     ns = sorted({number(r.get("samples")) for r in rows if number(r.get("samples")) is not None})
     seeds = sorted({r.get("seed") for r in rows if r.get("seed")})
     if len(ns) == 1:
@@ -212,12 +270,21 @@ def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
     else:
         n_text = "n unknown"
     target = precision_target(rows)
+    threshold = ctx.summary.get("threshold") if ctx.threshold else None
     if target:
         n_text += (" (chosen per point by a precision target: %s half-width %s, at most %d)"
                    % (target["metric"] or "?", target["halfwidth"] or "?", target["cap"]))
         if intervals is INTERVALS:
             intervals = ("error bars: %s (valid at the n the target chose, unlike a fixed-n "
                          "Wilson or normal interval)" % interval_name(rows, None))
+    elif threshold:
+        side, p0 = ctx.threshold
+        n_text += (" (chosen per point by a threshold target: P %s %g at %g%%, at most %s)"
+                   % ("<=" if side == "at_most" else ">=", p0,
+                      100 * (threshold.get("confidence") or 0.95), threshold.get("max_samples", "?")))
+        if intervals is INTERVALS:
+            intervals = ("error bars: %s (valid at the n the target chose, unlike a fixed-n "
+                         "Wilson or normal interval)" % interval_name(rows, None, threshold))
     elif intervals is INTERVALS:
         intervals = default_intervals(rows)
     parts = ["%s; seed %s" % (n_text, ", ".join(seeds) if seeds else "?")]
@@ -226,18 +293,37 @@ def footnote(ctx, rows, shown=(), intervals=INTERVALS, extra=None):
     if extra:
         parts.append(extra)
     shown = set(shown)
-    fixed = []
-    for entry in ctx.fields:
-        column = entry.get("column")
-        if column in shown or not ctx.has(column):
-            continue
-        v = constant(rows, column)
-        if v is not None:
-            fixed.append("%s = %s" % (entry.get("field", column), cell_text(v)))
-    if fixed:
-        parts.append("fixed: " + ", ".join(fixed))
+    if ctx.threshold:
+        parts.append("dashed line on P: the threshold target's P0 = %g" % ctx.threshold[1])
+    if ctx.setup is not None:
+        differing = setup_text(ctx, rows, shown)
+        parts.append(("differs from the defaults: " + ", ".join(differing)) if differing else
+                     "every field not shown at its default")
+    else:  # a summary from before "setup": the fields the sweep file wrote
+        fixed = []
+        for entry in ctx.fields:
+            column = entry.get("column")
+            if column in shown or not ctx.has(column):
+                continue
+            v = constant(rows, column)
+            if v is not None:
+                fixed.append("%s = %s" % (entry.get("field", column), cell_text(v)))
+        if fixed:
+            parts.append("fixed: " + ", ".join(fixed))
     parts.append("sweep %s" % ctx.name)
     return ". ".join(parts) + "."
+
+
+def setup_text(ctx, rows, shown):
+    """Every field of the sweep's setup (summary.json: those that differ from their defaults)
+    that the figure does not show, with its values in the figure's rows: "comms.mean_loss = 0.1"."""
+    def values_in_rows(entry):
+        column = entry.get("column") or ""
+        if not (column and ctx.has(column)):
+            return None  # no column (a spelling kept as written): the sweep's value
+        cells = sorted({row.get(column) for row in rows} - {None, ""}, key=sort_key)
+        return [number(c) if number(c) is not None else c for c in cells]
+    return sweep_labels.setup_phrases(ctx.setup, shown, values_in_rows)
 
 
 def add_footnote(fig, text, below_in=0.0):
@@ -257,12 +343,13 @@ def colours(n):
     return [cmap(i / (n - 1)) for i in range(n)]
 
 
-def save(fig, out_dir, stem, formats, written):
-    for ext in formats:
-        path = os.path.join(out_dir, stem + "." + ext)
-        meta = {"Date": None} if ext == "svg" else ({"Software": None} if ext == "png" else None)
-        fig.savefig(path, dpi=150, bbox_inches="tight", metadata=meta)
-        written.append(path)
+def save(fig, out_dir, stem, formats):
+    """The figure in each format under out_dir, written through figure_files (no link followed,
+    unpredictable temporary names); figure_files records what was written."""
+    figure_files.save_formats(
+        fig, os.path.join(out_dir, stem), formats, dpi=150, bbox_inches="tight",
+        metadata=lambda ext: {"Date": None} if ext == "svg" else (
+            {"Software": None} if ext == "png" else None))
     plt.close(fig)
 
 
@@ -372,8 +459,6 @@ def style_axes(ax, key, xlabel=X_LABEL, ylabel=True, log=()):
         ax.set_xscale("log")
     if "y" in log:
         ax.set_yscale("log", nonpositive="mask")
-    elif key == "p_collision":
-        ax.set_ylim(-0.03, 1.03)
 
 
 def new_axes(title, key):
@@ -387,10 +472,11 @@ def series_rows(series_list):
     return [row for s in series_list for row in s.rows]
 
 
-def figs_5_13(ctx, jobs, out_dir, formats, written):
+def figs_5_13(ctx, jobs, out_dir, formats, Task):
     cacc = [s for s in jobs if s.coordination == "cacc"]
     ds = sorted({s.d for s in cacc if s.d is not None})
     summary = ctx.summary
+    tasks = []
     for d in ds:
         at_d = sorted([s for s in cacc if same(s.d, d)], key=lambda s: (s.r, s.job_index))
         paper_index = next((i for i, pd in enumerate(PAPER_D) if same(pd, d)), None)
@@ -407,17 +493,23 @@ def figs_5_13(ctx, jobs, out_dir, formats, written):
             else:
                 stem = "%s_d%s" % (metric, fmt_num(d))
                 title = "%s against D0, d = %s m" % (what, fmt_num(d))
-            fig, ax = new_axes(title, key)
-            cs = colours(len(at_d))
-            for i, s in enumerate(at_d):
-                label = "%s%s" % (coordination_label(s.r), other_varying(summary, s.job_id, {"r", "d"}))
-                draw_series(ax, s, key, label, cs[i], i)
-            legend_outside(ax)
-            add_footnote(fig, footnote(ctx, series_rows(at_d), shown={"r", "d"}))
-            save(fig, out_dir, stem, formats, written)
+
+            def draw(at_d=at_d, key=key, stem=stem, title=title):
+                fig, ax = new_axes(title, key)
+                cs = colours(len(at_d))
+                for i, s in enumerate(at_d):
+                    label = "%s%s" % (coordination_label(s.r),
+                                      other_varying(summary, s.job_id, {"r", "d"}))
+                    draw_series(ax, s, key, label, cs[i], i)
+                scale_metric_axis(ctx, ax, key, series_rows(at_d))
+                legend_outside(ax)
+                add_footnote(fig, footnote(ctx, series_rows(at_d), shown={"r", "d"}))
+                save(fig, out_dir, stem, formats)
+            tasks.append(Task(stem, draw))
+    return tasks
 
 
-def benefit_14_15(ctx, jobs, out_dir, formats, written):
+def benefit_14_15(ctx, jobs, out_dir, formats, Task):
     wanted = [(1, 4), (1, 6), (2, 2), (2, 4)]
     picked = []
     for r, d in wanted:
@@ -427,18 +519,23 @@ def benefit_14_15(ctx, jobs, out_dir, formats, written):
         else:
             print("plot_figures: no job with r = %d, d = %d m for Figs. 14-15" % (r, d), file=sys.stderr)
     if not picked:
-        return
+        return []
+    tasks = []
     for n, metric in [(14, "P"), (15, "N")]:
-        key = METRIC_KEYS[metric]
-        title = "Fig. %d: %s against D0, CACC beside CACC+" % (n, METRIC_SHORT[key])
-        fig, ax = new_axes(title, key)
-        cs = colours(len(picked))
-        for i, s in enumerate(picked):
-            label = "%s, d = %s m" % (coordination_label(s.r), fmt_num(s.d))
-            draw_series(ax, s, key, label, cs[i], i)
-        legend_outside(ax)
-        add_footnote(fig, footnote(ctx, series_rows(picked), shown={"r", "d"}))
-        save(fig, out_dir, "fig%d_%s_benefit" % (n, metric), formats, written)
+        def draw(n=n, metric=metric):
+            key = METRIC_KEYS[metric]
+            title = "Fig. %d: %s against D0, CACC beside CACC+" % (n, METRIC_SHORT[key])
+            fig, ax = new_axes(title, key)
+            cs = colours(len(picked))
+            for i, s in enumerate(picked):
+                label = "%s, d = %s m" % (coordination_label(s.r), fmt_num(s.d))
+                draw_series(ax, s, key, label, cs[i], i)
+            scale_metric_axis(ctx, ax, key, series_rows(picked))
+            legend_outside(ax)
+            add_footnote(fig, footnote(ctx, series_rows(picked), shown={"r", "d"}))
+            save(fig, out_dir, "fig%d_%s_benefit" % (n, metric), formats)
+        tasks.append(Task("fig%d_%s_benefit" % (n, metric), draw))
+    return tasks
 
 
 def read_comparison(sweep_dir):
@@ -461,12 +558,17 @@ def fmtz(x):
     return "%+.2f" % x
 
 
-def table1(ctx, jobs, out_dir, formats, written):
+def table1(ctx, jobs, out_dir, formats, Task):
     none = [s for s in jobs if s.coordination == "none"]
     if not none:
         print("plot_figures: no job without coordination for Table I", file=sys.stderr)
-        return
+        return []
     s = next((j for j in none if same(j.d, 6)), none[0])
+    return [Task("table1", lambda: table1_table(ctx, s, out_dir, formats)),
+            Task("table1_comparison", lambda: table1_comparison(ctx, s, out_dir, formats))]
+
+
+def table1_table(ctx, s, out_dir, formats):
     comparison = read_comparison(ctx.sweep_dir)
     header = ["D0 (m/s$^2$)", "P ours", "N ours", "S ours (m/s)"]
     if comparison:
@@ -494,8 +596,11 @@ def table1(ctx, jobs, out_dir, formats, written):
                  "S is the mean over all samples, 0 without collision)" % fmt_num(s.d), fontsize=9)
     add_footnote(fig, footnote(ctx, s.rows, shown={"d"}, intervals="± is one standard error; z is "
                                "(ours - paper) in combined standard errors"))
-    save(fig, out_dir, "table1", formats, written)
+    save(fig, out_dir, "table1", formats)
 
+
+def table1_comparison(ctx, s, out_dir, formats):
+    comparison = read_comparison(ctx.sweep_dir)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, metric in zip(axes, ["N", "S"]):
         key = METRIC_KEYS[metric]
@@ -513,7 +618,7 @@ def table1(ctx, jobs, out_dir, formats, written):
     legend_outside(fig, *axes[1].get_legend_handles_labels())
     fig.tight_layout()
     add_footnote(fig, footnote(ctx, s.rows, shown={"d"}))
-    save(fig, out_dir, "table1_comparison", formats, written)
+    save(fig, out_dir, "table1_comparison", formats)
 
 
 def varying_units(summary):
@@ -533,7 +638,7 @@ def unit_label(summary, job_id, fields):
     return ", ".join("%s = %s" % (f, value_text(v.get(f))) for f in fields)
 
 
-def metrics_vs_D0(ctx, jobs, out_dir, formats, written):
+def metrics_vs_D0(ctx, jobs, out_dir, formats, Task):
     summary = ctx.summary
     units = [u for u in varying_units(summary) if u]
     if len(jobs) <= JOBS_PER_PAGE or not units:
@@ -545,57 +650,64 @@ def metrics_vs_D0(ctx, jobs, out_dir, formats, written):
     panels = {}
     order = []
     for s in jobs:
-        key = unit_label(summary, s.job_id, panel_fields) if panel_fields else ""
+        key = ctx.unit_label(s.job_id, panel_fields) if panel_fields else ""
         if key not in panels:
             panels[key] = []
             order.append(key)
         panels[key].append(s)
     line_keys = []
     for s in jobs:
-        k = unit_label(summary, s.job_id, colour_fields) if colour_fields else s.job_id
+        k = ctx.unit_label(s.job_id, colour_fields) if colour_fields else s.job_id
         if k not in line_keys:
             line_keys.append(k)
     cs = colours(len(line_keys))
     pages = [order[i:i + PANELS_PER_PAGE] for i in range(0, len(order), PANELS_PER_PAGE)]
     shown = {figure_column(f) for f in colour_fields + panel_fields}
-    for metric in ["P", "N", "S", "Sc"]:
+    legend_title = "; ".join(ctx.field_label(f) for f in colour_fields) if colour_fields else "job"
+
+    def draw(metric, page_index, page):
         key = METRIC_KEYS[metric]
-        for page_index, page in enumerate(pages):
-            ncols = min(3, len(page))
-            nrows = int(math.ceil(len(page) / ncols))
-            fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.4 * nrows + 0.4),
-                                     squeeze=False, sharex=True, sharey=True)
-            handles = {}
-            plotted = []
-            for p_index, panel in enumerate(page):
-                ax = axes[p_index // ncols][p_index % ncols]
-                for s in panels[panel]:
-                    k = unit_label(summary, s.job_id, colour_fields) if colour_fields else s.job_id
-                    i = line_keys.index(k)
-                    draw_series(ax, s, key, k, cs[i], i)
-                    plotted.extend(s.rows)
-                style_axes(ax, key, xlabel=X_LABEL if p_index // ncols == nrows - 1 else "",
-                           ylabel=p_index % ncols == 0)
-                if panel:
-                    ax.set_title(sweep_labels.short(panel, 50), fontsize=9)
-                for h, label in zip(*ax.get_legend_handles_labels()):
-                    handles.setdefault(label, h)
-            for p_index in range(len(page), nrows * ncols):
-                axes[p_index // ncols][p_index % ncols].axis("off")
-            title = "%s against D0, every job" % METRIC_SHORT[key]
-            if len(pages) > 1:
-                title += " (panels %d-%d of %d)" % (page_index * PANELS_PER_PAGE + 1,
-                                                    page_index * PANELS_PER_PAGE + len(page), len(order))
-            fig.suptitle(title, fontsize=11)
-            fig.tight_layout()
-            labels = [k for k in line_keys if k in handles]
-            legend_outside(fig, [handles[k] for k in labels], labels,
-                           title=", ".join(colour_fields) if colour_fields else "job")
-            add_footnote(fig, footnote(ctx, plotted, shown=shown))
-            stem = "metrics_%s" % ("S_given_collision" if metric == "Sc" else metric)
-            if page_index > 0:
-                stem += "_%d" % (page_index + 1)
-            save(fig, out_dir, stem, formats, written)
+        ncols = min(3, len(page))
+        nrows = int(math.ceil(len(page) / ncols))
+        fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.4 * nrows + 0.4),
+                                 squeeze=False, sharex=True, sharey=True)
+        handles = {}
+        plotted = []
+        for p_index, panel in enumerate(page):
+            ax = axes[p_index // ncols][p_index % ncols]
+            for s in panels[panel]:
+                k = ctx.unit_label(s.job_id, colour_fields) if colour_fields else s.job_id
+                i = line_keys.index(k)
+                draw_series(ax, s, key, k, cs[i], i)
+                plotted.extend(s.rows)
+            style_axes(ax, key, xlabel=X_LABEL if p_index // ncols == nrows - 1 else "",
+                       ylabel=p_index % ncols == 0)
+            if panel:
+                ax.set_title(sweep_labels.short(panel, 50), fontsize=9)
+            for h, label in zip(*ax.get_legend_handles_labels()):
+                handles.setdefault(label, h)
+        scale_metric_axis(ctx, axes[0][0], key, plotted)  # the axes share y
+        for p_index in range(len(page), nrows * ncols):
+            axes[p_index // ncols][p_index % ncols].axis("off")
+        title = "%s against D0, every job" % METRIC_SHORT[key]
+        if len(pages) > 1:
+            title += " (panels %d-%d of %d)" % (page_index * PANELS_PER_PAGE + 1,
+                                                page_index * PANELS_PER_PAGE + len(page), len(order))
+        fig.suptitle(title, fontsize=11)
+        fig.tight_layout()
+        labels = [k for k in line_keys if k in handles]
+        legend_outside(fig, [handles[k] for k in labels], labels, title=legend_title)
+        add_footnote(fig, footnote(ctx, plotted, shown=shown))
+        save(fig, out_dir, metrics_stem(metric, page_index), formats)
+
+    return [Task(metrics_stem(metric, page_index),
+                 lambda m=metric, k=page_index, p=page: draw(m, k, p))
+            for metric in ["P", "N", "S", "Sc"] for page_index, page in enumerate(pages)]
+
+
+def metrics_stem(metric, page_index):
+    stem = "metrics_%s" % ("S_given_collision" if metric == "Sc" else metric)
+    return stem + ("_%d" % (page_index + 1) if page_index > 0 else "")
 
 
 FIELD_COLUMNS = {}
@@ -635,11 +747,11 @@ def step_histogram(ax, hist, n, colour):
     return True
 
 
-def distributions(ctx, jobs, out_dir, formats, written):
+def distributions(ctx, jobs, out_dir, formats, Task):
     summary = ctx.summary
     D0s = sorted({number(r["D0"]) for r in ctx.rows if number(r["D0"]) is not None})
     if not jobs or not D0s:
-        return
+        return []
     cmap = plt.get_cmap("viridis")
     norm = matplotlib.colors.Normalize(vmin=min(D0s), vmax=max(D0s) if max(D0s) > min(D0s) else min(D0s) + 1)
     pages = [jobs[i:i + JOBS_PER_PAGE] for i in range(0, len(jobs), JOBS_PER_PAGE)]
@@ -650,7 +762,8 @@ def distributions(ctx, jobs, out_dir, formats, written):
               "table.csv hold every job)" % (MAX_DISTRIBUTION_PAGES * JOBS_PER_PAGE, len(jobs)),
               file=sys.stderr)
         pages = pages[:MAX_DISTRIBUTION_PAGES]
-    for page_index, page in enumerate(pages):
+
+    def draw(page_index, page):
         fig, axes = plt.subplots(len(page), 2, figsize=(10, 2.1 * len(page) + 0.6), squeeze=False)
         for row_index, s in enumerate(page):
             ax_t, ax_v = axes[row_index]
@@ -675,13 +788,23 @@ def distributions(ctx, jobs, out_dir, formats, written):
                      % (page_index * JOBS_PER_PAGE + 1, page_index * JOBS_PER_PAGE + len(page), len(jobs)),
                      fontsize=10)
         fig.tight_layout()
-        mappable = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-        bar = fig.colorbar(mappable, ax=axes.ravel().tolist(), location="right", shrink=0.8, pad=0.02)
-        bar.set_label("D0 (m/s$^2$): one line per D0", fontsize=8)
+        if len(D0s) == 1:  # one value: a colour bar would invent a range around it
+            handle = matplotlib.lines.Line2D([], [], color=cmap(norm(D0s[0])), linewidth=1.0)
+            fig.legend([handle], ["D0 = %s m/s$^2$" % fmt_num(D0s[0])], loc="center left",
+                       bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)
+        else:
+            mappable = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+            bar = fig.colorbar(mappable, ax=axes.ravel().tolist(), location="right", shrink=0.8,
+                               pad=0.02)
+            bar.set_label("D0 (m/s$^2$): one line per D0", fontsize=8)
         rows = series_rows(page)
         add_footnote(fig, footnote(ctx, rows, shown=set(), intervals="bin counts divided by n, so "
                                    "the bars of a line sum to N (collisions per sample); exact counts"))
-        save(fig, out_dir, "distributions_%d" % (page_index + 1), formats, written)
+        save(fig, out_dir, "distributions_%d" % (page_index + 1), formats)
+
+    # A page draws 12 panels of step lines: the longest tasks, handed out first.
+    return [Task("distributions_%d" % (k + 1), lambda k=k, page=page: draw(k, page), cost=6.0)
+            for k, page in enumerate(pages)]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -729,11 +852,12 @@ def axis_positions(values):
     return {v: float(i) for i, v in enumerate(values)}, values
 
 
-def where_text(spec):
-    return ", ".join("%s = %s" % (c["field"], cell_text(c["value"])) for c in spec.get("where") or [])
+def where_text(ctx, spec):
+    """"sampling method = crude": the figure's "where" conditions, labelled from the dictionary."""
+    return ", ".join(ctx.value(c, c["value"]) for c in spec.get("where") or [])
 
 
-def line_figure(ctx, spec, out_dir, formats, written):
+def line_figure(ctx, spec, out_dir, formats):
     rows = rows_where(ctx.rows, spec)
     if not rows:
         print("plot_figures: %s: no rows" % spec["name"], file=sys.stderr)
@@ -761,6 +885,7 @@ def line_figure(ctx, spec, out_dir, formats, written):
                          cs[c_index], MARKERS[c_index % len(MARKERS)])
             style_axes(ax, key, xlabel=ctx.label(x) if m_index == len(metrics) - 1 else "",
                        ylabel=f_index == 0, log=spec.get("log") or ())
+            scale_metric_axis(ctx, ax, key, in_panel)
             if tick_labels:
                 ax.set_xticks(range(len(tick_labels)))
                 ax.set_xticklabels(tick_labels, rotation=30, fontsize=7)
@@ -768,16 +893,17 @@ def line_figure(ctx, spec, out_dir, formats, written):
                 ax.set_title(ctx.value(facet, fv), fontsize=9)
             for h, label in zip(*ax.get_legend_handles_labels()):
                 handles.setdefault(label, h)
-    title = "%s: %s against %s" % (spec["name"], ", ".join(METRIC_SHORT[m] for m in metrics), x["field"])
-    if where_text(spec):
-        title += " (%s)" % where_text(spec)
+    title = "%s: %s against %s" % (spec["name"], ", ".join(METRIC_SHORT[m] for m in metrics),
+                                   sweep_labels.strip_unit(ctx.label(x)))
+    if where_text(ctx, spec):
+        title += " (%s)" % where_text(ctx, spec)
     fig.suptitle(sweep_labels.wrap(title, fig.get_size_inches()[0] * 14), fontsize=10)
     fig.tight_layout()
     if color:
         legend_outside(fig, list(handles.values()), list(handles.keys()), title=ctx.label(color))
     shown = {x["column"]} | ({color["column"]} if color else set()) | ({facet["column"]} if facet else set())
     add_footnote(fig, footnote(ctx, rows, shown=shown))
-    save(fig, out_dir, spec["name"], formats, written)
+    save(fig, out_dir, spec["name"], formats)
 
 
 def cell_edges(values, log=False):
@@ -792,17 +918,19 @@ def cell_edges(values, log=False):
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
-def map_figure(ctx, spec, out_dir, formats, written):
+def map_figure(ctx, spec, out_dir, formats):
     rows = rows_where(ctx.rows, spec)
     if not rows:
         print("plot_figures: %s: no rows" % spec["name"], file=sys.stderr)
         return
     x, y, facet, z = spec["x"], spec["y"], spec.get("facet"), spec.get("z") or "p_collision"
     facets = distinct(rows, facet["column"]) if facet else [None]
+    # The colour scale spans the data (P's 0.042..0.051 is not one colour of 0..1); a single value
+    # gets a narrow band around it.
     values = [number(r.get(z)) for r in rows if number(r.get(z)) is not None]
-    vmin, vmax = (0.0, 1.0) if z == "p_collision" else (min(values or [0]), max(values or [1]))
+    vmin, vmax = min(values or [0]), max(values or [1])
     if vmax <= vmin:
-        vmax = vmin + 1
+        vmin, vmax = vmin - max(0.05 * abs(vmin), 1e-3), vmax + max(0.05 * abs(vmax), 1e-3)
     regions = spec.get("regions") == "string_stability"
     if regions and not (ctx.has("stability_lhs1") and ctx.has("stability_lhs2")):
         print("plot_figures: %s: the table has no stability columns (no coordination): regions "
@@ -882,9 +1010,11 @@ def map_figure(ctx, spec, out_dir, formats, written):
             ax.set_title(ctx.value(facet, fv), fontsize=9)
     for f_index in range(len(facets), nrows * ncols):
         axes[f_index // ncols][f_index % ncols].axis("off")
-    title = "%s: %s over %s and %s" % (spec["name"], METRIC_SHORT[z], x["field"], y["field"])
-    if where_text(spec):
-        title += " (%s)" % where_text(spec)
+    title = "%s: %s over %s and %s" % (spec["name"], METRIC_SHORT[z],
+                                       sweep_labels.strip_unit(ctx.label(x)),
+                                       sweep_labels.strip_unit(ctx.label(y)))
+    if where_text(ctx, spec):
+        title += " (%s)" % where_text(ctx, spec)
     if regions:
         title += ";\nstring-stability region (the paper's Fig. 4)"
     fig.suptitle(sweep_labels.wrap(title, fig.get_size_inches()[0] * 14), fontsize=10)
@@ -895,23 +1025,66 @@ def map_figure(ctx, spec, out_dir, formats, written):
         fig.legend(list(region_handles.values()), list(region_handles.keys()), loc="upper center",
                    bbox_to_anchor=(0.5, 0.0), ncol=min(3, len(region_handles)), fontsize=7, frameon=False)
     interval = ("colour: the estimate; its %s is at most -/+ %.3g wide here"
-                % (interval_name(rows, z), widest))
+                % (interval_name(rows, z, ctx.summary.get("threshold") if ctx.threshold else None),
+                   widest))
     shown = {x["column"], y["column"]} | ({facet["column"]} if facet else set())
     add_footnote(fig, footnote(ctx, rows, shown=shown, intervals=interval),
                  below_in=0.45 if region_handles else 0.0)
-    save(fig, out_dir, spec["name"], formats, written)
+    save(fig, out_dir, spec["name"], formats)
 
 
-def sweep_figures(ctx, out_dir, formats, written):
-    for spec in ctx.summary.get("figures") or []:
+def sweep_figures(ctx, out_dir, formats, Task):
+    def draw(spec):
         try:
             if spec.get("kind") == "map":
-                map_figure(ctx, spec, out_dir, formats, written)
+                map_figure(ctx, spec, out_dir, formats)
             else:
-                line_figure(ctx, spec, out_dir, formats, written)
+                line_figure(ctx, spec, out_dir, formats)
         except (KeyError, ValueError) as e:
             print("plot_figures: figure %s: %s" % (spec.get("name"), e), file=sys.stderr)
             raise
+    return [Task(spec.get("name"), lambda spec=spec: draw(spec))
+            for spec in ctx.summary.get("figures") or []]
+
+
+class SequentialTask:
+    """A figure to draw (draw_sweep.py's Task, for this script run on its own)."""
+
+    def __init__(self, name, draw, cost=1.0):
+        self.name, self.draw, self.cost = name, draw, cost
+
+
+def figure_tasks(sweep_dir, formats, Task=SequentialTask):
+    """Every figure of the folder, one Task each (draw_sweep.py draws them in a pool); [] when the
+    folder has no table (exits 2 on its own: see main)."""
+    table_path = os.path.join(sweep_dir, "table.csv")
+    if not os.path.exists(table_path):
+        return []
+    rows = read_table(table_path)
+    if not rows:
+        return []
+    summary = read_json(os.path.join(sweep_dir, "summary.json"))
+    for entry in summary.get("figure_fields") or []:
+        FIELD_COLUMNS[entry.get("field")] = entry.get("column")
+    outputs = summary.get("outputs")
+    if not outputs and not summary.get("figures"):
+        outputs = ["metrics_vs_D0"]
+    outputs = outputs or []
+    out_dir = figure_files.figures_dir(sweep_dir)
+    ctx = Context(sweep_dir, rows, summary)
+    jobs = jobs_of(rows)
+    tasks = []
+    if "paper_figs_5_13" in outputs:
+        tasks += figs_5_13(ctx, jobs, out_dir, formats, Task)
+    if "benefit_14_15" in outputs:
+        tasks += benefit_14_15(ctx, jobs, out_dir, formats, Task)
+    if "table1_comparison" in outputs:
+        tasks += table1(ctx, jobs, out_dir, formats, Task)
+    if "metrics_vs_D0" in outputs:
+        tasks += metrics_vs_D0(ctx, jobs, out_dir, formats, Task)
+    tasks += sweep_figures(ctx, out_dir, formats, Task)
+    tasks += distributions(ctx, jobs, out_dir, formats, Task)
+    return tasks
 
 
 def main(argv):
@@ -923,34 +1096,16 @@ def main(argv):
     if not os.path.exists(table_path):
         print("plot_figures: %s not found: run `platoon sweep` first" % table_path, file=sys.stderr)
         return 2
-    rows = read_table(table_path)
-    if not rows:
+    if not read_table(table_path):
         print("plot_figures: %s has no rows" % table_path, file=sys.stderr)
         return 2
-    summary = read_json(os.path.join(args.sweep_dir, "summary.json"))
-    for entry in summary.get("figure_fields") or []:
-        FIELD_COLUMNS[entry.get("field")] = entry.get("column")
-    outputs = summary.get("outputs")
-    if not outputs and not summary.get("figures"):
-        outputs = ["metrics_vs_D0"]
-    outputs = outputs or []
     formats = [f for f in args.formats.split(",") if f]
-    out_dir = os.path.join(args.sweep_dir, "figures")
-    os.makedirs(out_dir, exist_ok=True)
-    ctx = Context(args.sweep_dir, rows, summary)
-    jobs = jobs_of(rows)
-    written = []
-    if "paper_figs_5_13" in outputs:
-        figs_5_13(ctx, jobs, out_dir, formats, written)
-    if "benefit_14_15" in outputs:
-        benefit_14_15(ctx, jobs, out_dir, formats, written)
-    if "table1_comparison" in outputs:
-        table1(ctx, jobs, out_dir, formats, written)
-    if "metrics_vs_D0" in outputs:
-        metrics_vs_D0(ctx, jobs, out_dir, formats, written)
-    sweep_figures(ctx, out_dir, formats, written)
-    distributions(ctx, jobs, out_dir, formats, written)
-    print("plot_figures: wrote %d files under %s" % (len(written), out_dir), file=sys.stderr)
+    figure_files.take_written()
+    for task in figure_tasks(args.sweep_dir, formats):
+        task.draw()
+    written = figure_files.take_written()
+    print("plot_figures: wrote %d files under %s" % (len(written), os.path.join(args.sweep_dir, "figures")),
+          file=sys.stderr)
     return 0
 
 

@@ -31,6 +31,7 @@ except ImportError:
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import figure_files  # noqa: E402  (writes without following links)
 
 matplotlib.rcParams["svg.hashsalt"] = "platoon"  # reproducible SVG ids
 
@@ -49,8 +50,7 @@ def draw_sweep(sweep_dir, formats):
     """One figure per search of a search sweep: answer against D0, a line per combination."""
     with open(os.path.join(sweep_dir, "search.json")) as f:
         doc = json.load(f)
-    out_dir = os.path.join(sweep_dir, "figures")
-    os.makedirs(out_dir, exist_ok=True)
+    out_dir = figure_files.figures_dir(sweep_dir)
     for k, search in enumerate(doc["searches"]):
         field, grid = search["field"], search["grid"]
         threshold = search["threshold"]
@@ -101,7 +101,7 @@ def draw_sweep(sweep_dir, formats):
         ax.legend(fontsize=7, loc="best")
         fig.tight_layout()
         for fmt in formats:
-            fig.savefig(os.path.join(out_dir, "search_%d.%s" % (k, fmt)), dpi=110)
+            figure_files.save_figure(fig, os.path.join(out_dir, "search_%d.%s" % (k, fmt)), dpi=110)
         plt.close(fig)
     return 0
 

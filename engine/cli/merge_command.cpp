@@ -12,10 +12,9 @@
 #include <memory>
 
 #include "cli/command_registry.h"
-#include "cli/contrast_figures.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
-#include "cli/sweep_figures.h"
+#include "cli/sweep_override_flags.h"
 #include "cli/sweep_page.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
@@ -42,6 +41,7 @@ struct MergeFlags {
   std::string into;
   std::string sweep_file;
   bool no_figures = false, force = false;
+  OverrideFlags overrides;  //!< --seed, --set: the same as the shards'
 };
 
 int run(const MergeFlags& f) {
@@ -54,7 +54,9 @@ int run(const MergeFlags& f) {
   if (sweep_kind(j, f.sweep_file) == "stability")
     throw FieldError("sweep", f.sweep_file,
                      fmt::format("{} is a stability sweep: it has no jobs to merge", f.sweep_file));
-  const SweepPlan plan = plan_sweep(sweep_from_text(text, f.sweep_file), &interrupt_flag());
+  const std::vector<SweepOverride> overrides = read_override_flags(f.overrides);
+  const SweepPlan plan =
+      plan_overridden(read_sweep(text, j, overrides, f.sweep_file), overrides, &interrupt_flag());
   resolve_contrasts(plan);  // checked before anything is merged
   for (const auto& d : f.dirs) {
     std::error_code ec;
@@ -72,6 +74,7 @@ int run(const MergeFlags& f) {
   AggregateOptions agg;
   agg.sweep_file = f.sweep_file;
   agg.cancel = &interrupt_flag();
+  agg.overrides = override_origins(overrides);
   agg.reference = load_table1_reference(plan, agg);
   layout.prepare(true, sweep_owner_name(f.sweep_file), f.force);
 
@@ -106,13 +109,9 @@ int run(const MergeFlags& f) {
     log->warn("--into {} is not named after the sweep ({}): `platoon sweep` would write results/{}",
               f.into, plan.spec.name, plan.spec.name);
   const AggregateResult out = write_sweep_outputs(plan, m.summary.records, layout, agg);
+  write_sweep_copy(layout.sweep_dir(), overrides.empty() ? text : plan.spec.source.dump(2) + "\n");
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
-  int rc = 0;
-  if (!f.no_figures) {
-    rc = draw_sweep_figures(f.sweep_file, layout.sweep_dir());
-    rc = std::max(rc, draw_contrast_figures(f.sweep_file, layout.sweep_dir()));
-  }
-  return std::max(rc, write_sweep_page(f.sweep_file, layout.sweep_dir()));
+  return finish_sweep_folder(f.sweep_file, layout.sweep_dir(), !f.no_figures);
 }
 
 RegisterCommand register_merge{
@@ -129,7 +128,9 @@ RegisterCommand register_merge{
       cmd->add_option("--sweep", f->sweep_file,
                       "the sweep file the shards ran (sweeps/<sweep>.json)")
           ->required();
-      cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
+      cmd->add_flag("--no-figures", f->no_figures,
+                    "draw no figures (the page is still written, and says so)");
+      f->overrides = add_override_flags(cmd);
       cmd->add_flag("--force", f->force,
                     "take over a sweep folder that belongs to another sweep file");
       return [f] { return run(*f); };

@@ -8,14 +8,13 @@
 
 #include "cli/interrupt.h"
 #include "cli/logging.h"
-#include "cli/sweep_figures.h"
 #include "cli/sweep_page.h"
 #include "io/provenance.h"
 #include "model/validate.h"
 #include "sweep/mpi/mpi_launch.h"
 #include "sweep/output/result_layout.h"
-#include "sweep/run/search_sweep.h"
 #include "sweep/output/search_table.h"
+#include "sweep/run/search_sweep.h"
 
 namespace platoon::cli {
 
@@ -81,13 +80,10 @@ int run_search_sweep_command(const SearchSweepFlags& f, const SweepPlan& plan) {
       run.rounds, run.probe_jobs, run.samples_used, run.blocks.samples_computed, run.blocks.reused,
       run.wall_s);
   const fs::path sweep_file = f.file == "-" ? fs::path("sweep.json") : fs::path(f.file);
-  write_search_outputs(plan, run, layout, sweep_file.string(), info);
+  write_search_outputs(plan, run, layout, sweep_file.string(), info, f.overrides);
+  write_sweep_copy(layout.sweep_dir(), f.copy);
   log->info("wrote {}, probes.csv and search.json", (layout.sweep_dir() / "table.csv").string());
-  int rc = 0;
-  if (!f.no_figures)
-    rc = run_sweep_script(sweep_file, layout.sweep_dir(), "scripts/plot_search.py", "figures",
-                          "figures");
-  rc = std::max(rc, write_sweep_page(sweep_file, layout.sweep_dir()));
+  const int rc = finish_sweep_folder(sweep_file, layout.sweep_dir(), !f.no_figures);
   log->info("sweep {} finished in {:.1f} s wall time", spec.name,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return rc;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "sweep/plan/sweep_plan.h"
 #include "sweep/run/sweep_progress.h"
@@ -18,6 +19,8 @@ struct SearchSweepFlags {
   bool dry_run = false, force = false, no_figures = false, sharded = false;
   int threads = 0;
   SweepProgress* progress = nullptr;
+  std::string copy;                    //!< what the folder keeps of the sweep file (sweep.json)
+  std::vector<std::string> overrides;  //!< what --seed / --set changed, for summary.json
 };
 
 //! Runs (or, with dry_run, describes) the searches of `plan`; returns the exit status. Bad input

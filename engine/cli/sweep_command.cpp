@@ -16,13 +16,13 @@
 #include <optional>
 
 #include "cli/command_registry.h"
-#include "cli/contrast_figures.h"
 #include "cli/flag_parse.h"
 #include "cli/interrupt.h"
 #include "cli/logging.h"
 #include "cli/progress.h"
 #include "cli/search_sweep_run.h"
 #include "cli/sweep_figures.h"
+#include "cli/sweep_override_flags.h"
 #include "cli/sweep_page.h"
 #include "io/atomic_file.h"
 #include "io/json_text.h"
@@ -56,6 +56,7 @@ struct SweepFlags {
   bool dry_run = false, force = false, no_figures = false;
   CLI::Option* threads_opt = nullptr;  //!< --threads, read by the one flag rule (0: all cores)
   CLI::Option* shard_opt = nullptr;    //!< --shard i/K, read by the one flag rule
+  OverrideFlags overrides;             //!< --seed, --set
 };
 
 //! Progress on stderr: one bar (or log line) over the samples to compute, and a line per job.
@@ -115,7 +116,8 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {static_cast<int>(i), static_cast<int>(k)};
 }
 
-int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::string& where) {
+int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::string& where,
+                       const std::string& text) {
   std::string name = f.file == "-" ? "stability" : fs::path(f.file).stem().string();
   if (j.is_object() && j.contains("name") && j["name"].is_string())
     name = j["name"].get<std::string>();
@@ -131,8 +133,10 @@ int run_stability_kind(const SweepFlags& f, const nlohmann::json& j, const std::
   // The sweep is read and checked before its folder is made (run_stability_sweep).
   const fs::path out = fs::path(f.results) / name;
   run_stability_sweep(j, where, out, options);
+  write_sweep_copy(out, text);
   spdlog::get(kLoggerName)->info("stability sweep {} written to {}", name, out.string());
-  return write_sweep_page(f.file == "-" ? fs::path("sweep.json") : fs::path(f.file), out);
+  return finish_sweep_folder(f.file == "-" ? fs::path("sweep.json") : fs::path(f.file), out,
+                             !f.no_figures);
 }
 
 void log_run(const SweepPlan& plan, const SweepRunSummary& run) {
@@ -165,18 +169,29 @@ int run(const SweepFlags& f) {
   const std::string where = f.file == "-" ? kStandardInputName : f.file;
   const std::string text = read_text_file(f.file, kMaxInputBytes, &interrupt_flag());
   const nlohmann::json j = parse_json_text(text, where);
-  if (sweep_kind(j, where) == "stability")
-    return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j, where);
+  const std::vector<SweepOverride> overrides = read_override_flags(f.overrides);
+  if (sweep_kind(j, where) == "stability") {
+    if (!overrides.empty())
+      throw FieldError(overrides.front().key, "command line",
+                       fmt::format("{}: a stability sweep has no seed nor experiment fields to "
+                                   "set; --seed and --set change Monte Carlo sweeps",
+                                   overrides.front().origin));
+    return is_secondary_mpi_rank() ? 0 : run_stability_kind(f, j, where, text);
+  }
 
-  const SweepSpec spec = sweep_from_text(text, where);
-  const SweepPlan plan = plan_sweep(spec, &interrupt_flag());
+  const SweepSpec spec = read_sweep(text, j, overrides, where);
+  // What the results folder keeps of the sweep file: the file itself, or the sweep as the
+  // command line changed it.
+  const std::string copy = overrides.empty() ? text : spec.source.dump(2) + "\n";
+  const SweepPlan plan = plan_overridden(spec, overrides, &interrupt_flag());
   resolve_contrasts(plan);       // a contrast that selects no job, or two, fails before any work
   if (!spec.searches.empty()) {  // design searches: rounds of probes in this process
     if (is_secondary_mpi_rank()) return 0;
     CommandProgress progress(true);
-    return run_search_sweep_command({f.file, f.results, f.dry_run, f.force, f.no_figures,
-                                     shard.has_value(), threads, &progress},
-                                    plan);
+    return run_search_sweep_command(
+        {f.file, f.results, f.dry_run, f.force, f.no_figures, shard.has_value(), threads, &progress,
+         copy, override_origins(overrides)},
+        plan);
   }
   if (f.dry_run) {
     if (is_secondary_mpi_rank()) return 0;
@@ -230,6 +245,7 @@ int run(const SweepFlags& f) {
   AggregateOptions agg;
   agg.sweep_file = f.file == "-" ? fs::path("sweep.json") : fs::path(f.file);
   agg.cancel = &interrupt_flag();
+  agg.overrides = override_origins(overrides);
   if (!is_secondary_mpi_rank()) {
     if (sweep_outputs) agg.reference = load_table1_reference(plan, agg);
     layout.prepare(sweep_outputs, sweep_owner_name(f.file), f.force);
@@ -239,6 +255,7 @@ int run(const SweepFlags& f) {
   if (!distributed) return 0;
   const SweepRunSummary& run = *distributed;
   log_run(plan, run);
+  const auto computed = std::chrono::steady_clock::now();
   const int failed = run.failures.empty() ? 0 : 1;
   if (!sweep_outputs) {
     log->info(
@@ -249,15 +266,17 @@ int run(const SweepFlags& f) {
   }
   agg.failures = run.failures;
   const AggregateResult out = write_sweep_outputs(plan, run.records, layout, agg);
+  write_sweep_copy(layout.sweep_dir(), copy);
   log->info("wrote {} and {}", out.table_csv.string(), out.summary_json.string());
-  int rc = 0;
-  if (!f.no_figures) {
-    rc = draw_sweep_figures(agg.sweep_file, layout.sweep_dir());
-    rc = std::max(rc, draw_contrast_figures(agg.sweep_file, layout.sweep_dir()));
-  }
-  rc = std::max(rc, write_sweep_page(agg.sweep_file, layout.sweep_dir()));
-  log->info("sweep {} finished in {:.1f} s wall time", spec.name,
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const auto written = std::chrono::steady_clock::now();
+  const int rc = finish_sweep_folder(agg.sweep_file, layout.sweep_dir(), !f.no_figures);
+  const auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  const auto end = std::chrono::steady_clock::now();
+  log->info(
+      "sweep {} finished in {:.1f} s wall time: {:.1f} s to read and compute, {:.1f} s to write "
+      "the tables, {:.1f} s for the figures and the page",
+      spec.name, seconds(t0, end), seconds(t0, computed), seconds(computed, written),
+      seconds(written, end));
   if (failed)
     log->error(
         "sweep {}: {} of {} job(s) failed (named above and in {}); the table holds the "
@@ -278,7 +297,9 @@ RegisterCommand register_sweep{
                     "compute every block again, and take over a results folder of another sweep "
                     "file with the same name");
       f->threads_opt = cmd->add_option("--threads", "threads, 0 = all cores (0)");
-      cmd->add_flag("--no-figures", f->no_figures, "do not run scripts/plot_figures.py");
+      cmd->add_flag("--no-figures", f->no_figures,
+                    "draw no figures (the page is still written, and says so)");
+      f->overrides = add_override_flags(cmd);
       f->shard_opt = cmd->add_option(
           "--shard", "run only shard i of K (jobs with index % K == i), e.g. 0/4; no table");
       return [f] { return run(*f); };

@@ -12,14 +12,16 @@ namespace platoon::cli {
 namespace fs = std::filesystem;
 
 int run_sweep_script(const fs::path& sweep_file, const fs::path& sweep_dir, const char* script_path,
-                     const char* what, const fs::path& written) {
+                     const char* what, const fs::path& written,
+                     const std::vector<std::string>& args) {
   auto log = spdlog::get(kLoggerName);
   const auto script = find_source_file(sweep_file, script_path);
   if (!script) {
     log->warn(
-        "{} not found beside the binary (share/platoon/{}) nor in a checkout above {}: no {} "
+        "{} not found beside the binary (share/platoon/{}){} nor in a checkout above {}: no {} "
         "drawn (PLATOON_SOURCE_DIR names another folder holding scripts/)",
-        script_path, script_path, sweep_file.string(), what);
+        script_path, script_path, module_dir().empty() ? "" : " or above the Python package",
+        sweep_file.string(), what);
     return 0;
   }
   if (!fs::exists(kFigurePython)) {
@@ -28,11 +30,14 @@ int run_sweep_script(const fs::path& sweep_file, const fs::path& sweep_dir, cons
   }
   // On SIGINT/SIGTERM the script is stopped at once (not waited for) and the sweep ends
   // interrupted; its data files are written already.
-  const int rc = run_figure_script(kFigurePython, *script, sweep_dir, &interrupt_flag());
+  std::vector<std::string> argv = {kFigurePython, script->string(), sweep_dir.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int rc = run_program(argv, &interrupt_flag());
   if (rc == kProgramCancelled || interrupt_flag().load()) throw Cancelled();
   if (rc == kScriptLacksMatplotlib) {
-    log->warn("{}: matplotlib not found: no {} drawn (install python3-matplotlib)",
-              script->string(), what);
+    log->warn("{}: matplotlib not found for {}: no figures drawn (install python3-matplotlib){}",
+              script->string(), kFigurePython,
+              std::string(what) == "page" ? "; the page says so" : "");
     return 0;
   }
   if (rc != 0) {
@@ -42,10 +47,6 @@ int run_sweep_script(const fs::path& sweep_file, const fs::path& sweep_dir, cons
   }
   log->info("{} in {}", what, (sweep_dir / written).string());
   return 0;
-}
-
-int draw_sweep_figures(const fs::path& sweep_file, const fs::path& sweep_dir) {
-  return run_sweep_script(sweep_file, sweep_dir, "scripts/plot_figures.py", "figures", "figures");
 }
 
 }  // namespace platoon::cli

@@ -133,12 +133,13 @@ signal_and_wait() {  # pid signal
   SIG_MS=$(( ($(now_ns) - t0) / 1000000 ))
 }
 
-# A signal while the figures are drawn stops the plot script at once: a fake repository whose
-# scripts/plot_figures.py sleeps, so the figure phase is long.
+# A signal while the figures are drawn stops the figure script at once: a fake repository whose
+# scripts/draw_sweep.py (what a sweep runs for its figures and page) sleeps, so the figure phase
+# is long.
 signal_during_figures() {  # signal expected_rc
   [ -x /usr/bin/python3 ] || skip "no /usr/bin/python3 to draw figures with"
   mkdir -p repo/scripts repo/sweeps
-  cat >repo/scripts/plot_figures.py <<'PYEOF'
+  cat >repo/scripts/draw_sweep.py <<'PYEOF'
 import os, sys, time
 open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot.pid"), "w").write(str(os.getpid()))
 time.sleep(60)
