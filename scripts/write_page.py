@@ -3,18 +3,30 @@
 
 Usage: /usr/bin/python3 scripts/write_page.py results/<sweep> [--rows 20]
 
-`platoon sweep`, `platoon merge` and a stability sweep run it when they finish (after the
-figures, or without them: it needs no matplotlib), and scripts/publish_results.sh runs it on
-results/published/<sweep>/. The page holds, from what the folder has:
+draw_sweep.py writes it when `platoon sweep`, `platoon merge` or a stability sweep finishes
+(after the figures, or without them: it needs no matplotlib), and scripts/publish_results.sh runs
+it on results/published/<sweep>/. A colleague reads it without the sweep file. It holds, from
+what the folder has:
 
-  figures      every figures/*.png (the SVG linked beside it); a note when there are none
+  header       the sweep's name, its description, n, the seed, the commit, what the command line
+               changed in the sweep file (--seed, --set)
+  setup        every field that differs from its default (summary.json's "setup"), with its
+               meaning and unit, fixed or varied; the sweep file itself (sweep.json, copied into
+               the folder), shown folded
+  figures      the figures this run drew (figures/manifest.json; every figures/*.png of a folder
+               without one), the SVG linked beside each; when there are none, why, as it is true
+               for the copy that drew the folder (--no-figures, no matplotlib, a figure that
+               failed, nothing to draw) and how this copy draws them
+  probes       a search's probes (probes.csv): per search, combination and D0, every probe in the
+               order the bisection ran it, its verdict, n and confidence sequence
   table        the first rows of table.csv (region.csv and checks.csv for a stability sweep),
                each column headed by its name and unit from table.columns.json (its description
                as a tooltip); the columns that hold one value in every row listed once above it
   contrasts    contrasts.csv: per contrast and D0 the paired differences with their intervals
                and each metric's verdict, and a count of the verdicts per contrast
   comparison   comparison.csv (Table I against the paper)
-  provenance   table.provenance.json (or summary.json's provenance): build, run, sweep
+  provenance   table.provenance.json (or summary.json's provenance): build, run, sweep (long
+               values, such as a search grid of 160 values, folded)
   files        links to the data files in the folder
 
 No network, no scripts, no external URLs: every link is relative to the folder, so the page works
@@ -26,8 +38,10 @@ import csv
 import html
 import json
 import os
+import re
 import sys
 
+import figure_files
 import sweep_labels
 
 STYLE = """
@@ -40,16 +54,32 @@ figcaption { font-size: 0.85em; color: #555; }
 table { border-collapse: collapse; font-size: 0.8em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; white-space: nowrap; }
 th { background: #f3f3f3; vertical-align: bottom; } th small { font-weight: normal; color: #666; }
-td.text { text-align: left; }
+td.text { text-align: left; white-space: normal; overflow-wrap: anywhere; max-width: 60em; }
+td.long { text-align: left; white-space: normal; overflow-wrap: anywhere; max-width: 60em; }
+details summary { cursor: pointer; } pre.sweep { font-size: 0.8em; max-height: 40em; overflow: auto;
+  background: #f7f7f7; padding: 0.5em; white-space: pre-wrap; overflow-wrap: anywhere; }
+p.description { max-width: 60em; } .note { color: #555; font-size: 0.9em; }
 .equivalent, .non_inferior { background: #e3f4e3; } .a_lower { background: #e3ecf8; }
 .a_higher { background: #f8e3e3; } .inconclusive { background: #eee; }
+span.below { color: #1a6b1a; } span.above { color: #a31515; } span.undecided { color: #666; }
 dl.fixed { column-width: 22em; font-size: 0.85em; } dl.fixed dt { font-weight: bold; }
 dl.fixed dd { margin: 0 0 0.4em 1em; }
 """
 
-DATA_FILES = ["table.csv", "table.columns.json", "table.provenance.json", "summary.json",
-              "contrasts.csv", "comparison.csv", "comparison.md", "region.csv", "checks.csv",
-              "probes.csv", "probes.columns.json", "search.json"]
+DATA_FILES = ["sweep.json", "table.csv", "table.columns.json", "table.provenance.json",
+              "summary.json", "contrasts.csv", "comparison.csv", "comparison.md", "region.csv",
+              "checks.csv", "probes.csv", "probes.columns.json", "search.json",
+              "figures/manifest.json"]
+#: A value longer than this (characters) is folded: its start shown, the whole behind a click.
+LONG_VALUE = 120
+#: What the page says when there are no figures, by figures/manifest.json's status.
+NO_FIGURES = {
+    "no_figures": "No figures: the sweep ran with --no-figures.",
+    "no_matplotlib": "No figures: matplotlib was not found when the sweep finished.",
+    "failed": "No figures: drawing them failed.",
+    "none": "No figures: this sweep has nothing to draw.",
+    "drawn": "No figures.",
+}
 
 
 def esc(text):
@@ -83,6 +113,28 @@ def cell(text):
     return esc("%.6g" % x), ""
 
 
+def folded(text, limit=LONG_VALUE):
+    """A long value folded: its start, and the whole behind a click (<details>)."""
+    text = str(text)
+    if len(text) <= limit:
+        return esc(text)
+    return ("<details><summary>%s\u2026 (%d characters)</summary>%s</details>"
+            % (esc(text[:limit - 40]), len(text), esc(text)))
+
+
+def value_text(v):
+    """A JSON value as the page shows it: numbers in %g, lists comma-separated."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return "%g" % v
+    if isinstance(v, list):
+        return ", ".join(value_text(x) for x in v)
+    if isinstance(v, dict):
+        return json.dumps(v, separators=(", ", ": "))
+    return str(v)
+
+
 def figure_order(name):
     """The paper's figures first, then the sweep's own, contrasts, generic, distributions last."""
     for rank, prefix in enumerate(["fig", "table1", "contrast_"]):
@@ -95,16 +147,27 @@ def figure_order(name):
     return (3, name)
 
 
-def figures_section(sweep_dir):
+def figures_section(sweep_dir, manifest):
+    """The figures this run drew (`manifest`: figures/manifest.json as draw_sweep.py wrote it;
+    None: every figures/*.png), or why there are none."""
     fig_dir = os.path.join(sweep_dir, "figures")
-    names = sorted((f for f in (os.listdir(fig_dir) if os.path.isdir(fig_dir) else [])
-                    if f.endswith(".png")), key=figure_order)
+    if manifest is not None:
+        names = [f for f in manifest.get("files") or [] if f.endswith(".png")
+                 and os.path.exists(os.path.join(fig_dir, f))]
+    else:
+        names = [f for f in (os.listdir(fig_dir) if os.path.isdir(fig_dir) else [])
+                 if f.endswith(".png")]
+    names = sorted(names, key=figure_order)
     out = ['<h2 id="figures">Figures</h2>']
+    status = (manifest or {}).get("status", "drawn")
+    message = (manifest or {}).get("message", "")
     if not names:
-        out.append("<p>No figures in figures/: the sweep ran with --no-figures, or matplotlib "
-                   "(Debian's python3-matplotlib) was not found when it finished. "
-                   "<code>make figures SWEEP=&lt;name&gt;</code> draws them from the table.</p>")
+        out.append("<p>%s</p>" % esc(NO_FIGURES.get(status, "No figures.")))
+        if message:
+            out.append('<p class="note">%s</p>' % esc(message))
         return out
+    if status == "failed" and message:
+        out.append('<p class="note">Some figures could not be drawn: %s</p>' % esc(message))
     for name in names:
         stem = name[:-4]
         svg = stem + ".svg"
@@ -113,6 +176,105 @@ def figures_section(sweep_dir):
         out.append('<figure id="fig-%s"><img src="figures/%s" alt="%s">'
                    '<figcaption>%s%s</figcaption></figure>' % (esc(stem), esc(name), esc(stem),
                                                                esc(name), link))
+    return out
+
+
+def setup_section(sweep_dir, summary, dictionary):
+    """What the sweep ran with: every field that differs from its default (summary.json's
+    "setup", the registry's fields), the command line's changes, and the sweep file itself."""
+    out = ['<h2 id="setup">Setup</h2>']
+    setup = summary.get("setup")
+    if isinstance(setup, list):
+        if setup:
+            out.append("<p>Every field that differs from its default (the others have theirs: "
+                       "<code>platoon run --list-fields</code> lists them):</p>")
+            out.append('<div class="scroll"><table><thead><tr><th>field</th><th>meaning</th>'
+                       "<th>value</th><th>unit</th></tr></thead><tbody>")
+            for entry in setup:
+                field = entry.get("field", "")
+                column = entry.get("column") or ""
+                meaning = (dictionary.get(column) or {}).get("description") or entry.get("help", "")
+                meaning = re.sub(r"\s*\((input [^)]*|derived)\)\s*$", "", meaning)
+                unit = sweep_labels.unit_text(entry.get("unit", ""))
+                if "value" in entry:
+                    value = value_text(entry["value"])
+                else:
+                    values = entry.get("values") or []
+                    count = entry.get("values_count", len(values))
+                    value = "varies: %s%s" % (value_text(values),
+                                              " (%d values)" % count if count > len(values) else "")
+                note = " (as the sweep file writes it)" if entry.get("written") else ""
+                out.append('<tr><td class="text"><code>%s</code>%s</td><td class="text">%s</td>'
+                           '<td class="long">%s</td><td class="text">%s</td></tr>'
+                           % (esc(field), esc(note), esc(meaning), folded(value), esc(unit)))
+            out.append("</tbody></table></div>")
+        else:
+            out.append("<p>Every field has its default (<code>platoon run --list-fields</code>) "
+                       "but the ones the axes vary.</p>")
+    overrides = summary.get("overrides") or []
+    if overrides:
+        out.append("<p>The command line changed the sweep file: <code>%s</code> (sweep.json is "
+                   "the sweep as changed).</p>" % esc(" ".join(overrides)))
+    copy = os.path.join(sweep_dir, "sweep.json")
+    try:
+        text = open(copy, encoding="utf-8").read()
+    except OSError:
+        text = None
+    if text is not None:
+        out.append('<details><summary>The sweep file (<a href="sweep.json">sweep.json</a>, '
+                   "%d lines)</summary><pre class=\"sweep\">%s</pre></details>"
+                   % (len(text.splitlines()), esc(text)))
+    return out
+
+
+def probes_section(sweep_dir):
+    """A search's probes (probes.csv): per search, a row per combination and D0 with its probes in
+    the order the bisection ran them (value, verdict, n, confidence sequence)."""
+    rows = read_csv(os.path.join(sweep_dir, "probes.csv"))
+    if not rows:
+        return []
+    dictionary = sweep_labels.read_dictionary(sweep_dir, "probes.columns.json")
+    header, body = rows[0], rows[1:]
+    at = {h: j for j, h in enumerate(header)}
+    probe_cols = ("search", "field", "D0", "probe", "value", "verdict", "met", "n", "collided",
+                  "cs_lo", "cs_hi", "stopped_by", "probe_confidence", "job_id", "sequence")
+    combination = [h for h in header if h not in probe_cols]
+    out = ['<h2 id="probes">Probes</h2>',
+           '<p><a href="probes.csv">probes.csv</a>: every probe of every search (%d). A probe is '
+           "a threshold test of P at one value of the searched field; its verdict (below, above "
+           "or undecided) comes from its confidence sequence [lo, hi] at n samples. Each row "
+           "lists a bisection's probes in the order it ran them.</p>" % len(body)]
+    searches, order = {}, []
+    for r in body:
+        name = r[at["search"]] if "search" in at else ""
+        if name not in searches:
+            searches[name] = {}
+            order.append(name)
+        key = tuple(r[at[h]] for h in combination) + (r[at["D0"]] if "D0" in at else "",)
+        searches[name].setdefault(key, []).append(r)
+    for name in order:
+        cases = searches[name]
+        field = next(iter(cases.values()))[0][at["field"]] if "field" in at else "value"
+        out.append("<h3>%s</h3>" % esc(name))
+        out.append('<div class="scroll"><table><thead><tr>')
+        for h in combination + ["D0"]:
+            entry = dictionary.get(h, {})
+            out.append('<th title="%s">%s<br><small>%s</small></th>'
+                       % (esc(entry.get("description", "")), esc(h),
+                          esc(sweep_labels.unit_text(entry.get("unit", "")) or "\u00a0")))
+        out.append("<th>probes, in order: %s, verdict, n, [lo, hi]</th></tr></thead><tbody>"
+                   % esc(field))
+        for key, probes in cases.items():
+            out.append("<tr>" + "".join("<td>%s</td>" % cell(v)[0] for v in key))
+            items = []
+            for r in sorted(probes, key=lambda r: int(r[at["probe"]]) if "probe" in at else 0):
+                g = lambda h: r[at[h]] if h in at else ""
+                items.append('<span class="%s">%s. %s %s, n %s, [%s, %s]</span>'
+                             % (esc(g("verdict")), esc(g("probe")), cell(g("value"))[0],
+                                esc(g("verdict")), esc(g("n")), cell(g("cs_lo"))[0],
+                                cell(g("cs_hi"))[0]))
+            out.append('<td class="long">%s</td></tr>' % "; ".join(items))
+        out.append("</tbody></table></div>")
     return out
 
 
@@ -234,30 +396,44 @@ def provenance_section(sweep_dir):
     for k in sorted(prov):
         v = prov[k]
         text = v if isinstance(v, str) else json.dumps(v)
-        out.append('<tr><th>%s</th><td class="text">%s</td></tr>' % (esc(k), esc(text)))
+        out.append('<tr><th>%s</th><td class="text">%s</td></tr>' % (esc(k), folded(text)))
     out.append("</table>")
     return out
 
 
-def page(sweep_dir, max_rows):
+def page(sweep_dir, max_rows, manifest=None):
+    """The page's HTML; `manifest`: what draw_sweep.py drew (figures/manifest.json is read when
+    None)."""
     name = os.path.basename(os.path.normpath(os.path.abspath(sweep_dir)))
     prov = read_json(os.path.join(sweep_dir, "table.provenance.json")) or {}
+    summary = read_json(os.path.join(sweep_dir, "summary.json")) or {}
+    if not isinstance(summary, dict):
+        summary = {}
     name = prov.get("sweep", name) if isinstance(prov, dict) else name
     dictionary = sweep_labels.read_dictionary(sweep_dir)
+    if manifest is None:
+        manifest = figure_files.read_manifest(os.path.join(sweep_dir, "figures"))
     body = ["<h1>platoon sweep %s</h1>" % esc(name)]
+    if summary.get("description"):
+        body.append('<p class="description">%s</p>' % esc(summary["description"]))
     if isinstance(prov, dict) and prov:
         body.append("<p>%s job(s), n = %s samples per point, seed %s; commit %s, %s.</p>"
-                    % tuple(esc(prov.get(k, "?")) for k in
+                    % tuple(folded(prov.get(k, "?"), 80) for k in
                             ("jobs", "samples", "seed", "git_commit", "finished")))
-    sections = [("figures", "Figures"), ("table", "Table")]
+    sections = [("setup", "Setup"), ("figures", "Figures"), ("table", "Table")]
+    if os.path.exists(os.path.join(sweep_dir, "probes.csv")):
+        sections.append(("probes", "Probes"))
     if os.path.exists(os.path.join(sweep_dir, "contrasts.csv")):
         sections.append(("contrasts", "Contrasts"))
     if os.path.exists(os.path.join(sweep_dir, "comparison.csv")):
         sections.append(("comparison", "Comparison"))
     sections += [("provenance", "Provenance"), ("files", "Files")]
     body.append("<nav>" + "".join('<a href="#%s">%s</a>' % s for s in sections) + "</nav>")
-    body += figures_section(sweep_dir)
-    body += data_sections(sweep_dir, dictionary, max_rows)
+    body += setup_section(sweep_dir, summary, dictionary)
+    body += figures_section(sweep_dir, manifest)
+    data = data_sections(sweep_dir, dictionary, max_rows)
+    at = next((i for i, line in enumerate(data) if line.startswith('<h2 id="contrasts"')), len(data))
+    body += data[:at] + probes_section(sweep_dir) + data[at:]
     body += provenance_section(sweep_dir)
     body.append('<h2 id="files">Files</h2><ul>')
     for f in DATA_FILES:
@@ -270,6 +446,12 @@ def page(sweep_dir, max_rows):
             "</html>\n" % (esc(name), STYLE, "\n".join(body)))
 
 
+def write(sweep_dir, manifest=None, max_rows=20):
+    """Writes <sweep_dir>/index.html through figure_files (never through a link planted there,
+    from an unpredictable temporary name)."""
+    figure_files.write_text(os.path.join(sweep_dir, "index.html"), page(sweep_dir, max_rows, manifest))
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir")
@@ -278,12 +460,7 @@ def main(argv):
     if not os.path.isdir(args.sweep_dir):
         print("write_page: %s is not a folder" % args.sweep_dir, file=sys.stderr)
         return 2
-    text = page(args.sweep_dir, max(1, args.rows))
-    path = os.path.join(args.sweep_dir, "index.html")
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    write(args.sweep_dir, None, max(1, args.rows))
     return 0
 
 
