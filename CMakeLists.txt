@@ -12,6 +12,7 @@ option(PLATOON_TESTS "Build the tests" ON)
 option(PLATOON_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(PLATOON_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 set(PLATOON_MPI "AUTO" CACHE STRING "MPI support: ON, OFF or AUTO (on when found)")
+set(PLATOON_PYTHON "AUTO" CACHE STRING "The Python package: ON, OFF or AUTO (on when pybind11 is found)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 # ccache caches files built with a precompiled header (engine/CMakeLists.txt) only with these
@@ -23,6 +24,7 @@ if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND NOT CMAKE_CXX_COMPILER_LAUNC
 endif()
 include(PlatoonDependencies)
 include(PlatoonWarnings)
+include(PlatoonPython)
 
 add_subdirectory(engine)
 if(PLATOON_TESTS)

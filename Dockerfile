@@ -3,10 +3,12 @@
 #            README's make targets, runs the tests but the `faults` label (a failing test fails
 #            the build; --build-arg TESTS=all|none, below),
 #            and collects the binary, the packages its libraries come from and two package lists
-#   runtime  debian:12 with those libraries and matplotlib, platoon as `cmake --install` lays it
-#            out (/usr/local/bin/platoon, its figure and page scripts in
-#            /usr/local/share/platoon/scripts/, where the binary finds them) and the sweeps; no
-#            compiler, no build folder, no apt lists; runs as any user
+#   runtime  debian:12 with those libraries, matplotlib and pandas, platoon as `cmake --install`
+#            lays it out (/usr/local/bin/platoon, its figure and page scripts in
+#            /usr/local/share/platoon/scripts/, where the binary finds them, and the Python
+#            package in /usr/local/lib/python3.X/dist-packages/platoon/, where /usr/bin/python3
+#            imports it: `docker run --entrypoint python3 platoon -c "import platoon"`) and the
+#            sweeps; no compiler, no build folder, no apt lists; runs as any user
 #
 #   docker build -t platoon .                     (podman build -t platoon . works the same)
 #   mkdir -p results
@@ -58,16 +60,18 @@ RUN if [ -n "$(git status --porcelain --untracked-files=no)" ]; then \
       echo "Dockerfile: tracked files differ from the commit; the version stamp will say -dirty:"; \
       git status --short --untracked-files=no; \
     fi \
-    && case "$TESTS" in ""|all) target=build ;; none) target=platoon ;; \
+    && case "$TESTS" in ""|all) target=build ;; none) target="platoon python" ;; \
          *) echo "Dockerfile: TESTS must be empty, all or none, not '$TESTS'"; exit 2 ;; esac \
-    && make "$target" BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
+    && make $target BUILD=/build DEPS_FLAGS= CMAKE_FLAGS=-DPLATOON_MPI=OFF JOBS="${JOBS:-$(nproc)}" \
     && /build/platoon --version
 RUN case "$TESTS" in none) exit 0 ;; all) exclude= ;; *) exclude="-LE faults" ;; esac \
     && ctest --test-dir /build --output-on-failure -j"${JOBS:-$(nproc)}" $exclude
-# The binary and its scripts (cmake --install: bin/, share/platoon/scripts/), and the Debian
-# packages its shared libraries come from (the runtime installs them).
+# The binary, its scripts and the Python package (cmake --install: bin/, share/platoon/scripts/,
+# lib/python3.X/dist-packages/platoon/, which /usr/local/ is for /usr/bin/python3), and the
+# Debian packages the shared libraries of both come from (the runtime installs them).
 RUN cmake --install /build --prefix /out \
-    && for lib in $(ldd /build/platoon | awk '$2 == "=>" && $3 ~ /^\// { print $3 }'); do \
+    && for lib in $( (ldd /build/platoon; ldd /build/python/platoon/_platoon*.so) \
+                     | awk '$2 == "=>" && $3 ~ /^\// { print $3 }' | sort -u); do \
          real=$(readlink -f "$lib"); \
          pkg=$(dpkg -S "$lib" 2>/dev/null || dpkg -S "$real" 2>/dev/null \
                || dpkg -S "/lib${real#/usr/lib}" 2>/dev/null) \
@@ -83,12 +87,13 @@ ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
 RUN printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*/copyright' \
       'path-exclude /usr/share/man/*' 'path-exclude /usr/share/info/*' 'path-exclude /usr/share/locale/*' \
       >/etc/dpkg/dpkg.cfg.d/platoon-slim
-# matplotlib for the figures and the libraries platoon links, in a layer that source changes reuse.
+# matplotlib for the figures, pandas for the Python package's frames and the libraries platoon
+# links, in a layer that source changes reuse.
 # python3-munkres satisfies python3-fonttools' "python3-scipy | python3-munkres": without it apt
 # takes scipy, whose pythran brings g++, Boost and the Python headers (the image was 1.27 GB).
 RUN apt-get update -qq \
     && apt-get install -y -qq --no-install-recommends python3-matplotlib python3-munkres \
-         libgomp1 libfmt9 libspdlog1.10 \
+         python3-pandas libgomp1 libfmt9 libspdlog1.10 \
     && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb
 COPY --from=builder /out/ /usr/local/
 # Should the binary link more than the line above installs, the builder's list adds it here.
@@ -102,6 +107,7 @@ RUN missing=""; \
       && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb; \
     fi \
     && if ldd /usr/local/bin/platoon | grep 'not found'; then exit 1; fi \
+    && python3 -c "import platoon; print('platoon', platoon.__version__, 'for Python')" \
     && dpkg-query -W -f='${Package} ${Version}\n' | sort >/usr/local/share/platoon/packages-runtime.txt
 COPY --from=builder /src/sweeps/ /opt/platoon/sweeps/
 # /results is open to every user (1777), so any --user can write there when nothing is mounted;

@@ -4,7 +4,11 @@
 #   make sweep        make platoon, then run sweeps/$(SWEEP).json into results/
 #   make build        everything, the test suites included
 #   make test         make build, then every test (installing headless Chromium for the page test)
-#   make install      the binary and its scripts under PREFIX (~/.local): bin/, share/platoon/
+#   make figures      draw results/$(SWEEP)'s figures again and write its page (scripts/draw_sweep.py)
+#   make python       the Python package (build/python/platoon: PYTHONPATH=build/python imports it)
+#   make install      the binary, its scripts and the Python package under PREFIX (~/.local):
+#                     bin/, share/platoon/, and the package where /usr/bin/python3 reads it
+#                     (~/.local/lib/python3.X/site-packages: the user's site)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SWEEP ?= paper_table1
@@ -18,7 +22,7 @@ TEST_DEPS_FLAGS ?= --with-pages
 
 PREFIX ?= $(HOME)/.local
 
-.PHONY: all deps configure platoon build test sweep figures bench install clean
+.PHONY: all deps configure platoon python build test sweep figures bench install clean
 
 all: build
 
@@ -33,6 +37,9 @@ configure: deps
 platoon: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target platoon
 
+python: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target platoon_python
+
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
@@ -44,9 +51,9 @@ sweep: platoon
 	@$(BUILD)/platoon sweep sweeps/$(SWEEP).json --results results
 
 figures: deps
-	@$(PYTHON) scripts/plot_figures.py results/$(SWEEP)
+	@$(PYTHON) scripts/draw_sweep.py results/$(SWEEP)
 
-install: platoon
+install: platoon python
 	@cmake --install $(BUILD) --prefix $(PREFIX)
 
 bench: platoon

@@ -56,6 +56,9 @@ if(PLATOON_PCH)
 endif()
 
 add_subdirectory(cli)
+if(PLATOON_HAVE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Static and object libraries link nothing, so they need not wait for the libraries they use: with
 # OPTIMIZE_DEPENDENCIES the files of io, sweep and cli compile beside the core's (only the binary's

@@ -11,9 +11,12 @@ set -euo pipefail
 # python3-munkres: python3-matplotlib needs python3-fonttools, which needs "python3-scipy |
 # python3-munkres"; named here, apt takes the small one instead of scipy and its pythran (g++,
 # Boost, the Python headers).
+# pybind11-dev and python3-dev build the Python package (engine/python/); python3-pandas gives its
+# frames (numpy arrays without it), python3-pytest runs its tests (tests/python/).
 packages=(build-essential cmake make git pkg-config
           nlohmann-json3-dev libspdlog-dev libfmt-dev catch2 libcli11-dev librandom123-dev
-          libbenchmark-dev python3-matplotlib python3-munkres time)
+          libbenchmark-dev python3-matplotlib python3-munkres time
+          pybind11-dev python3-dev python3-pandas python3-pytest)
 for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;

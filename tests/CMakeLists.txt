@@ -37,7 +37,8 @@ function(platoon_test_folder dir)
   endif()
 endfunction()
 
-foreach(dir core model kernel stats stability io sweep studies cli regression faults mpi scripts docs)
+foreach(dir core model kernel stats stability io sweep studies cli regression faults mpi scripts docs
+            python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   else()
