@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Every command line of README.md and docs/*.md, run or checked, so that the docs cannot rot.
 
-Usage: /usr/bin/python3 tests/docs/docs_commands_test.py SOURCE_DIR PLATOON_BINARY [-v]
+Usage: /usr/bin/python3 tests/docs/docs_commands_test.py SOURCE_DIR PLATOON_BINARY
+                                                         [--python-path DIR] [-v]
 (ctest: `ctest --test-dir build -R docs_commands --output-on-failure`)
 
 The rule: a command line is a line of a fenced block marked ```sh (blocks with no language or
@@ -27,6 +28,11 @@ feeds the next line), through bash, the folder laid out as a checkout: `platoon`
   placeholder  a line with <...>, FILE, i/K, out/i or a trailing "...": a template, not a
            command; its subcommand must exist (platoon <cmd> --help exits 0)
 
+The ```python blocks of a file are a notebook: its cells, run in order by one /usr/bin/python3 in
+one temporary folder laid out as above (a cell sees what the cells before it made), with the
+build's Python package importable (--python-path, build/python; without it the cells are only
+compiled). A cell's failure names its file and line.
+
 Every line is listed with what was done to it (-v, or on failure), and the lines not run at the
 end. Exit 1 when any line fails, naming its file and line.
 """
@@ -41,6 +47,40 @@ import time
 
 SMALL_N = "200"
 CAP_N = "1000"
+
+
+def python_cells(path):
+    """[(first line number, source)] of the ```python blocks of a Markdown file."""
+    out, current, start, in_block = [], None, 0, False
+    for number, line in enumerate(open(path, encoding="utf-8").read().split("\n"), 1):
+        if line.startswith("```"):
+            if not in_block:
+                in_block, start = True, number + 1
+                current = [] if line[3:].strip() == "python" else None
+            else:
+                if current is not None:
+                    out.append((start, "\n".join(current) + "\n"))
+                in_block, current = False, None
+            continue
+        if current is not None:
+            current.append(line)
+    return out
+
+
+#: Runs the cells of one file as a notebook: the source of each comes on stdin as JSON.
+NOTEBOOK_RUNNER = r"""
+import json, sys, traceback
+cells = json.load(sys.stdin)
+scope = {"__name__": "__main__"}
+for path, line, source in cells:
+    try:
+        exec(compile("\n" * (line - 1) + source, path, "exec"), scope)
+    except BaseException:
+        traceback.print_exc()
+        print("NOTEBOOK-CELL-FAILED %s:%d" % (path, line))
+        sys.exit(1)
+    print("NOTEBOOK-CELL-OK %s:%d" % (path, line), flush=True)
+"""
 
 
 def blocks_of(path):
@@ -107,8 +147,9 @@ def small_n(cmd):
 
 
 class Checker:
-    def __init__(self, source, binary, verbose):
+    def __init__(self, source, binary, verbose, python_path=None):
         self.source, self.binary, self.verbose = source, binary, verbose
+        self.python_path = python_path
         self.counts = {}
         self.listed = []
         makefile = open(os.path.join(source, "Makefile")).read()
@@ -167,8 +208,8 @@ class Checker:
                 problems.append("the Makefile has no target %s" % w)
         return problems
 
-    def run_block(self, path, block):
-        rel = os.path.relpath(path, self.source)
+    def checkout_folder(self):
+        """A temporary folder laid out as a checkout (module comment) and the environment."""
         work = tempfile.mkdtemp(prefix="platoon-docs.")
         os.makedirs(os.path.join(work, "build"))
         os.makedirs(os.path.join(work, "bin"))
@@ -176,9 +217,47 @@ class Checker:
         os.symlink(self.binary, os.path.join(work, "bin", "platoon"))
         os.symlink(os.path.join(self.source, "sweeps"), os.path.join(work, "sweeps"))
         os.symlink(os.path.join(self.source, "scripts"), os.path.join(work, "scripts"))
-        os.makedirs(os.path.join(work, "results"))  # a clone has results/ (published/ in it)
+        os.makedirs(os.path.join(work, "results"))
         env = {"PATH": os.path.join(work, "bin") + ":/usr/bin:/bin", "HOME": work,
                "MPLCONFIGDIR": os.path.join(work, "mpl"), "OMP_NUM_THREADS": "2"}
+        return work, env
+
+    def run_notebook(self, path, cells):
+        """The file's ```python cells, in order, in one interpreter (module comment)."""
+        rel = os.path.relpath(path, self.source)
+        if not self.python_path:
+            ok = True
+            for line, source in cells:
+                try:
+                    compile("\n" * (line - 1) + source, rel, "exec")
+                except SyntaxError as e:
+                    print("%s:%d  python      FAIL: %s" % (rel, line, e))
+                    ok = False
+                self.counts["python (compiled)"] = self.counts.get("python (compiled)", 0) + 1
+            return ok
+        work, env = self.checkout_folder()
+        env["PYTHONPATH"] = self.python_path
+        try:
+            import json as _json
+            t0 = time.time()
+            p = subprocess.run(["/usr/bin/python3", "-c", NOTEBOOK_RUNNER], cwd=work, env=env,
+                               input=_json.dumps([(rel, line, src) for line, src in cells]),
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               timeout=900)
+            self.counts["python"] = self.counts.get("python", 0) + len(cells)
+            if self.verbose or p.returncode != 0:
+                print("%s  python      %d cell(s) run as a notebook (%.1f s)"
+                      % (rel, len(cells), time.time() - t0))
+            if p.returncode != 0:
+                print("    FAIL: exit %d:\n%s" % (p.returncode, p.stdout[-4000:]))
+                return False
+            return True
+        finally:
+            subprocess.run(["rm", "-rf", work])
+
+    def run_block(self, path, block):
+        rel = os.path.relpath(path, self.source)
+        work, env = self.checkout_folder()
         ok = True
         try:
             for number, cmd in block:
@@ -217,6 +296,11 @@ class Checker:
 def main(argv):
     verbose = "-v" in argv
     args = [a for a in argv if a != "-v"]
+    python_path = None
+    if "--python-path" in args:
+        i = args.index("--python-path")
+        python_path = os.path.abspath(args[i + 1])
+        del args[i:i + 2]
     if len(args) != 2:
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
@@ -224,12 +308,15 @@ def main(argv):
     files = [os.path.join(source, "README.md")] + sorted(
         os.path.join(source, "docs", f) for f in os.listdir(os.path.join(source, "docs"))
         if f.endswith(".md"))
-    checker = Checker(source, binary, verbose)
+    checker = Checker(source, binary, verbose, python_path)
     failed = []
     for path in files:
         for start, block in blocks_of(path):
             if not checker.run_block(path, block):
                 failed.append("%s:%d" % (os.path.relpath(path, source), start))
+        cells = python_cells(path)
+        if cells and not checker.run_notebook(path, cells):
+            failed.append("%s:%d (its python cells)" % (os.path.relpath(path, source), cells[0][0]))
     print("docs_commands: %s; the lines not run (checked less deeply):\n  %s"
           % (", ".join("%d %s" % (v, k) for k, v in sorted(checker.counts.items())),
              "\n  ".join(checker.listed)))

@@ -23,12 +23,16 @@ and MPLCONFIGDIR only) whose contrast compares two jobs that differ in nine fiel
   no matplotlib  the same sweep with matplotlib hidden (PYTHONPATH to a stub that raises
              ImportError): the sweep exits 0 with a warning, and its index.html has no image,
              says why, and renders in Chromium
+  search     a small design search: its page has the setup (the fields that differ from the
+             defaults, the sweep file), the probes of every bisection in order, its figure, and
+             renders in Chromium (the screenshot's size is printed)
 
 Without chromium, chromedriver or selenium it exits 77 (ctest: skipped) with a loud message; when
 CI is set (as .ci/run's environment has it), that is a failure (exit 1) instead.
 """
 
 import argparse
+import html
 import html.parser
 import json
 import os
@@ -60,6 +64,17 @@ SWEEP = {
 }
 
 
+SEARCH = {
+    "name": "page",
+    "description": "the smallest spacing d with P <= 0.2, for r = 1 and 2 at two decelerations",
+    "base": {"coordination": "cacc", "followers": 3, "T": 20, "h": 0.01, "comms": {"beacon": 0.1}},
+    "axes": [{"field": "r", "values": [1, 2]}, {"field": "D0", "values": [6.25, 8.25]}],
+    "search": [{"field": "d", "values": [0.5, 1, 2, 3, 4, 6, 8, 12, 16, 24], "want": "smallest",
+                "threshold": {"at_most": 0.2, "max_samples": 2000}}],
+    "seed": 5,
+}
+
+
 class Failed(Exception):
     pass
 
@@ -76,13 +91,13 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
-def run_sweep(binary, work, env_extra=None):
+def run_sweep(binary, work, env_extra=None, sweep=SWEEP):
     home = os.path.join(work, "home")
     os.makedirs(home, exist_ok=True)
     env = {"PATH": "/usr/bin:/bin", "HOME": home, "MPLCONFIGDIR": os.path.join(home, "mpl")}
     env.update(env_extra or {})
     with open(os.path.join(work, "page.json"), "w") as f:
-        json.dump(SWEEP, f)
+        json.dump(sweep, f)
     p = subprocess.run([binary, "sweep", "page.json", "--results", "out"], cwd=work, env=env,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
     check(p.returncode == 0, "the sweep failed (%d):\n%s" % (p.returncode, p.stdout))
@@ -221,6 +236,15 @@ def main(argv):
         check("No figures" in open(os.path.join(bare_dir, "index.html")).read(),
               "the page without figures does not say why")
         print("page_test: without matplotlib the sweep warns and writes a page without images")
+        search_dir, _ = run_sweep(binary, os.path.join(tmp, "search"), sweep=SEARCH)
+        search_text = open(os.path.join(search_dir, "index.html"), encoding="utf-8").read()
+        check_static(search_dir, True, sweep=False)
+        for what in ('id="setup"', 'id="probes"', html.escape(SEARCH["description"]), "comms.beacon",
+                     'href="sweep.json"', "probes, in order: d"):
+            check(what in search_text, "the search's page lacks %r" % what)
+        probes = sum(1 for _ in open(os.path.join(search_dir, "probes.csv"))) - 1
+        check(search_text.count('<span class="') >= probes, "the page does not list every probe")
+        print("page_test: the search's page lists its %d probes and its setup" % probes)
         published_images = 0
         for d in published:
             check(os.path.exists(os.path.join(d, "index.html")), "%s has no index.html" % d)
@@ -240,6 +264,12 @@ def main(argv):
         broken, count = broken_images(driver, os.path.join(bare_dir, "index.html"))
         check(count == 0, "the page without matplotlib shows %d images" % count)
         shot_bare = screenshot(driver, os.path.join(tmp, "without.png"))
+        broken, count = broken_images(driver, os.path.join(search_dir, "index.html"))
+        check(not broken and count >= 1, "the search's page in Chromium: %d images, broken %s"
+              % (count, broken))
+        shot_search = screenshot(driver, os.path.join(tmp, "search.png"))
+        print("page_test: the search's page with its probes: screenshot %d x %d px, %d bytes"
+              % shot_search)
         # The checker itself: a page whose image is missing must be reported.
         with open(os.path.join(sweep_dir, "broken.html"), "w") as fh:
             fh.write('<!DOCTYPE html><html><body><img src="figures/none.png" alt="x"></body></html>')
@@ -255,7 +285,7 @@ def main(argv):
               % ((n,) + shot + shot_bare + (t_sweep, time.time() - t1)))
         if args.keep:
             os.makedirs(args.keep, exist_ok=True)
-            for name in ("with", "without"):
+            for name in ("with", "without", "search"):
                 shutil.copytree(os.path.join(tmp, name, "out", "page"), os.path.join(args.keep, name),
                                 dirs_exist_ok=True)
                 shutil.copy(os.path.join(tmp, name + ".png"), args.keep)
