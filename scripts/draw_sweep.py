@@ -158,6 +158,7 @@ def main(argv):
         print("draw_sweep: %s" % e, file=sys.stderr)
         write_page.write(sweep_dir, {"status": "failed", "message": str(e), "files": []})
         return 2
+    figure_files.remove_stale_temporaries(fig_dir)  # a killed run's (the sweep folder's: prepare)
     previous = figure_files.read_manifest(fig_dir)
     status, message, drawn, failures, code = "drawn", "", [], [], 0
     hint = redraw_hint(sweep_dir)

@@ -7,18 +7,23 @@ draw_sweep.py; it needs no matplotlib.
   - nothing is written through a link: a file is written to a temporary name made by mkstemp
     (unpredictable, created exclusively, O_EXCL, mode 0644 after umask) in the same folder, then
     renamed over the final name; a rename replaces a link planted there instead of following it.
-    A `figures/` that is a link (or not a folder) is refused, not followed.
+    A `figures/` that is a link (or not a folder) is refused, not followed. The temporary names
+    are the engine's (io/atomic_file.h: "<name>.tmp.<host>.<pid>.<random>"), so a writer killed
+    midway leaves a file the next run knows as stale (its pid gone) and removes.
   - figures/manifest.json records every file a run drew (name, size, sha256): the next run removes
     the files of the last one it did not draw again (stale figures), and only those whose name is
     in the record and whose content still matches it (the tool's own files, never a user's).
 """
 
+import errno
 import hashlib
 import io
 import json
 import os
+import socket
 import stat
 import tempfile
+import time
 
 #: The record of what the last run drew, inside figures/.
 MANIFEST = "manifest.json"
@@ -48,11 +53,22 @@ def figures_dir(sweep_dir, name="figures"):
     return path
 
 
+#: What marks a temporary name (io/atomic_file.cpp's kTmpMark).
+TMP_MARK = ".tmp."
+#: A temporary file of another host (whose writer cannot be asked) is stale after this long.
+FOREIGN_AGE_S = 24 * 3600
+
+
+def host_tag():
+    """This host's name as temporary names hold it (dots, slashes and spaces as '_')."""
+    return "".join("_" if c in "./ " else c for c in socket.gethostname())
+
+
 def write_bytes(path, data):
     """Writes `data` to `path` atomically and without following a link at `path` (file comment)."""
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
-                               dir=folder)
+    fd, tmp = tempfile.mkstemp(prefix="%s%s%s.%d." % (os.path.basename(path), TMP_MARK,
+                                                      host_tag(), os.getpid()), dir=folder)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
@@ -128,6 +144,44 @@ class _record_tight_box:
     def __exit__(self, *exc):
         if self.module is not None:
             self.module.adjust_bbox = self.real
+
+
+def remove_stale_temporaries(folder):
+    """Removes the temporary files in `folder` whose writer is gone (this host, its pid not
+    running) or that are older than FOREIGN_AGE_S (another host's): what a killed writer left.
+    Returns their names."""
+    removed = []
+    own = host_tag()
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return removed
+    for name in names:
+        mark = name.rfind(TMP_MARK)
+        if mark < 0:
+            continue
+        parts = name[mark + len(TMP_MARK):].rsplit(".", 2)
+        path = os.path.join(folder, name)
+        try:
+            st = os.lstat(path)
+        except OSError:
+            continue
+        if not stat.S_ISREG(st.st_mode):
+            continue
+        stale = time.time() - st.st_mtime > FOREIGN_AGE_S
+        if len(parts) == 3 and parts[0] == own and parts[1].isdigit():
+            try:
+                os.kill(int(parts[1]), 0)
+                stale = False
+            except OSError as e:
+                stale = e.errno == errno.ESRCH
+        if stale:
+            try:
+                os.unlink(path)
+                removed.append(name)
+            except OSError:
+                pass
+    return removed
 
 
 def take_written():

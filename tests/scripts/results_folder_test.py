@@ -15,7 +15,8 @@ Runs small sweeps with the real binary in a temporary folder (a scrubbed environ
              the record whose content was changed since are kept; --no-figures leaves no figure
              of an earlier run on the page;
   temporary  no temporary file is left; figure_files makes each temporary name with mkstemp
-             (exclusive, unpredictable: two writes of one file use two names).
+             (exclusive, unpredictable: two writes of one file use two names), in the engine's
+             scheme (<name>.tmp.<host>.<pid>.<random>), and removes a killed writer's.
 """
 
 import json
@@ -135,7 +136,7 @@ def test_stale(binary, work):
 def test_temporary(work):
     leftovers = []
     for root, _, files in os.walk(os.path.join(work, "out")):
-        leftovers += [os.path.join(root, f) for f in files if f.endswith(".tmp")
+        leftovers += [os.path.join(root, f) for f in files if ".tmp" in f
                       and not os.path.islink(os.path.join(root, f))]  # links: planted above
     check(not leftovers, "temporary files left: %s" % leftovers)
     folder = os.path.join(work, "names")
@@ -155,6 +156,17 @@ def test_temporary(work):
     finally:
         tempfile.mkstemp = real
     check(len(seen) == 2 and seen[0] != seen[1], "temporary names: %s" % seen)
+    check(all(".tmp.%s.%d." % (figure_files.host_tag(), os.getpid()) in p for p in seen),
+          "not the engine's temporary names (io/atomic_file.h): %s" % seen)
+    # A killed writer's file (a pid that is not running) is removed by the next run; a running
+    # writer's is kept.
+    dead = os.path.join(folder, "x.png.tmp.%s.%d.abcdef" % (figure_files.host_tag(), 2 ** 22 + 7))
+    alive = os.path.join(folder, "y.png.tmp.%s.%d.abcdef" % (figure_files.host_tag(), os.getpid()))
+    for p in (dead, alive):
+        open(p, "w").close()
+    check(figure_files.remove_stale_temporaries(folder) == [os.path.basename(dead)],
+          "stale temporaries: %s" % os.listdir(folder))
+    check(os.path.exists(alive), "a running writer's temporary file was removed")
     check(all(os.path.dirname(p) == folder and not os.path.exists(p) for p in seen),
           "the temporary files were not renamed into place")
     check(open(os.path.join(folder, "index.html")).read() == "two", "the last write lost")
