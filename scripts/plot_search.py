@@ -195,7 +195,8 @@ def draw_sweep_probes(search, series, out_dir, k, formats):
                  fontsize=8)
     fig.tight_layout(rect=(0, 0.05, 1, 0.94))
     for fmt in formats:
-        fig.savefig(os.path.join(out_dir, "search_%d_probes.%s" % (k, fmt)), dpi=100)
+        figure_files.save_figure(fig, os.path.join(out_dir, "search_%d_probes.%s" % (k, fmt)),
+                                 dpi=100)
     plt.close(fig)
 
 
