@@ -138,8 +138,11 @@ std::int64_t json_integer(const nlohmann::json& v, const std::string& where,
       integer_range_phrase(lo, static_cast<std::uint64_t>(std::max<std::int64_t>(hi, 0)));
   if (!v.is_number()) json_type_error(where, field, v, allowed);
   if (v.is_number_unsigned()) {
+    // nlohmann reads every non-negative integer as unsigned: both bounds apply to it (the lower
+    // one was missed here once, so 0 passed as pilot_rounds in 1..50).
     const auto u = v.get<std::uint64_t>();
-    if (hi < 0 || u > static_cast<std::uint64_t>(hi))
+    if (hi < 0 || u > static_cast<std::uint64_t>(hi) ||
+        (lo > 0 && u < static_cast<std::uint64_t>(lo)))
       range_fail(where, field, v, allowed, "is out of range");
     return static_cast<std::int64_t>(u);
   }
