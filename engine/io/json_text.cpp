@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -76,12 +77,21 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes,
   if (!in)
     throw ValidationError(
         fmt::format("{}: cannot open for reading: {}", shown, std::strerror(errno)));
+  // The size seen plus one byte, growing (up to max_bytes + 1) only while the file grows: a buffer
+  // of max_bytes at once zero-fills 64 MiB, a quarter of a second for every sweep file and config.
   std::string s;
-  s.resize(max_bytes + 1);
-  in.read(s.data(), static_cast<std::streamsize>(s.size()));
-  if (in.bad())
-    throw ValidationError(fmt::format("{}: cannot read: {}", shown, std::strerror(errno)));
-  s.resize(static_cast<std::size_t>(in.gcount()));
+  std::size_t got = 0;
+  std::size_t room = std::min<std::size_t>(max_bytes, static_cast<std::size_t>(st.st_size)) + 1;
+  for (;;) {
+    s.resize(room);
+    in.read(s.data() + got, static_cast<std::streamsize>(room - got));
+    if (in.bad())
+      throw ValidationError(fmt::format("{}: cannot read: {}", shown, std::strerror(errno)));
+    got += static_cast<std::size_t>(in.gcount());
+    if (got < room || room > max_bytes) break;
+    room = std::min(max_bytes + 1, 2 * room);
+  }
+  s.resize(got);
   if (s.size() > max_bytes)  // it grew while we read it
     throw ValidationError(fmt::format("{}: more than {}: an input may hold at most that", shown,
                                       size_phrase(max_bytes)));
