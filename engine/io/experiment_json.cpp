@@ -120,6 +120,13 @@ nlohmann::json experiment_to_json(const Experiment& e) {
   return j;
 }
 
+nlohmann::json experiment_held_json(const Experiment& e) {
+  json j = json::object();
+  for (const auto& f : experiment_fields())
+    if (f.is_input() && f.is_present(e)) set_nested(j, f.key, f.held_value(e));
+  return j;
+}
+
 nlohmann::json experiment_json_with_docs(const Experiment& e) {
   json j = experiment_to_json(e);
   j[kDocKey] = field_docs();

@@ -40,6 +40,13 @@ void read_field_group(const nlohmann::json& j, const std::string& where, const s
 //! id.
 nlohmann::json experiment_to_json(const Experiment& e);
 
+//! The same fields with the values the experiment holds, the ones it does not use included (ka
+//! under coordination none, a beacon of one step): not a canonical form. A sweep's base is kept
+//! so, since an axis may make such a field used (coordination cacc) and each job is validated
+//! and made canonical with the axes' values in: the base's value then reaches the job, and a bad
+//! one is refused there as a flag or a config refuses it (issue 36).
+nlohmann::json experiment_held_json(const Experiment& e);
+
 //! experiment_to_json(e) plus "_doc": {key path: "unit - help"} for every field (--dump-default).
 nlohmann::json experiment_json_with_docs(const Experiment& e);
 

@@ -477,6 +477,7 @@ void mark_unused_fields(std::vector<FieldSpec>& fields) {
       if (rule(e.scenario)) return value(e);
       return std::nullopt;
     };
+    f.held = f.get;
     f.get = [get = f.get, unused = f.unused_as](const Experiment& e) {
       if (const std::optional<json> c = unused(e)) return *c;
       return get(e);

@@ -63,6 +63,8 @@ struct FieldSpec {
   //! experiment has one JSON, one CSV row and one job id (issue 21); nullopt where it is used.
   //! `get` already applies it. Null: always used.
   std::function<std::optional<nlohmann::json>(const Experiment&)> unused_as;
+  //! The value the experiment holds, used or not (`get` before unused_as); null: `get`.
+  std::function<nlohmann::json(const Experiment&)> held;
   //! Where the field changes nothing whatever its value (a channel stage's, e.g. a beacon of one
   //! step): it is then written as its default (mark_unused_fields). Null: never.
   std::function<bool(const Scenario&)> moot;
@@ -71,6 +73,8 @@ struct FieldSpec {
   bool blank_at_default = false;
 
   bool is_input() const { return !key.empty(); }
+  //! The value the experiment holds, whether it uses it or not (`held`, else `get`).
+  nlohmann::json held_value(const Experiment& e) const { return held ? held(e) : get(e); }
   bool is_present(const Experiment& e) const { return !present || present(e); }
   //! What the field takes, for messages and --list-fields: "a number (s)", "an integer in 1..2^40",
   //! "one of none | bernoulli | gilbert_elliott", "a list of numbers (m/s^2)", ...

@@ -140,11 +140,11 @@ TEST_CASE("a bad sweep file exits 2 and writes nothing", "[sweep][command]") {
   // n and the seed say their real ranges.
   write_file(sweep, R"({"name": "bad", "base": {}, "samples": 16.5})");
   CHECK(run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log) == 2);
-  CHECK_THAT(read_file(log), Catch::Contains("samples = 16.5 is not a whole number: expected a "
-                                             "whole number in 1..2^40"));
+  CHECK_THAT(read_file(log), Catch::Contains("samples = 16.5 is not a whole number: expected an "
+                                             "integer in 1..2^40"));
   write_file(sweep, R"({"name": "bad", "base": {}, "seed": 18446744073709551616})");
   CHECK(run_platoon({"sweep", sweep.string(), "--results", (dir.path() / "r").string()}, log) == 2);
-  CHECK_THAT(read_file(log), Catch::Contains("0..2^64 - 1"));
+  CHECK_THAT(read_file(log), Catch::Contains("0..2^64-1"));
   CHECK_FALSE(fs::exists(dir.path() / "r"));
   // A malformed reference for the Table I comparison fails before any block is computed.
   fs::create_directories(dir.path() / "ref");

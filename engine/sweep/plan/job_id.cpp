@@ -6,6 +6,7 @@
 
 #include "core/version.h"
 #include "io/experiment_json.h"
+#include "model/validate.h"
 #include "sweep/cache/cache_layout.h"
 
 namespace platoon {
@@ -38,7 +39,9 @@ nlohmann::json without_negative_zeros(const nlohmann::json& j) {
 
 std::string unit_identity_text(const Experiment& e) {
   // The noise model's version only where the job draws noise: every other job keeps its id.
-  const std::string noise = e.scenario.sensors.noisy()
+  // Without the law (coordination none) the radar is not read, and its noise is written as none
+  // (io/field_registry.h, unused_as): such a job draws none, whatever its sensors say.
+  const std::string noise = e.scenario.sensors.noisy() && law_is_used(e.scenario)
                                 ? fmt::format("noise_model_version={}\n", kNoiseModelVersion)
                                 : std::string();
   return fmt::format("platoon-unit\nlayout_version={}\nmodel_version={}\n{}{}", kCacheLayoutVersion,

@@ -60,49 +60,11 @@ const nlohmann::json& require_array(const JsonObjectReader& in, const std::strin
 }
 
 //! The sweep's n: a whole number in 1..2^40 (validate.h's kMaxSamples).
-std::int64_t read_samples(const JsonObjectReader& in) {
-  const auto& v = in.at("samples");
-  const auto fail = [&](const std::string& what) {
-    throw FieldError("samples", in.where(),
-                     fmt::format("samples = {} {}: expected a whole number in 1..2^40 ({})",
-                                 json_excerpt(v), what, kMaxSamples));
-  };
-  if (!v.is_number()) fail(fmt::format("has the wrong type ({})", json_type_phrase(v)));
-  if (v.is_number_unsigned()) {
-    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxSamples)) fail("is too large");
-    return v.get<std::int64_t>();
-  }
-  if (v.is_number_integer()) {
-    if (v.get<std::int64_t>() < 1) fail("is too small");
-    return v.get<std::int64_t>();
-  }
-  const double d = v.get<double>();
-  if (d != std::floor(d)) fail("is not a whole number");
-  if (d < 1) fail("is too small");
-  if (d > static_cast<double>(kMaxSamples)) fail("is too large");
-  return static_cast<std::int64_t>(d);
-}
-
-//! The generator's key: a whole number in 0..2^64 - 1, as `platoon run --seed` takes it.
-std::uint64_t read_seed(const JsonObjectReader& in) {
-  const auto& v = in.at("seed");
-  const auto fail = [&](const std::string& what) {
-    throw FieldError("seed", in.where(),
-                     fmt::format("seed = {} {}: expected a whole number in 0..2^64 - 1 "
-                                 "(18446744073709551615)",
-                                 json_excerpt(v), what));
-  };
-  if (!v.is_number()) fail(fmt::format("has the wrong type ({})", json_type_phrase(v)));
-  if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-  if (v.is_number_integer()) {
-    if (v.get<std::int64_t>() < 0) fail("is negative");
-    return static_cast<std::uint64_t>(v.get<std::int64_t>());
-  }
-  const double d = v.get<double>();
-  if (d != std::floor(d)) fail("is not a whole number");
-  if (d < 0) fail("is negative");
-  if (!(d < 0x1.0p64)) fail("is too large");
-  return static_cast<std::uint64_t>(d);
+//! The sweep's own "samples" or "seed" (they override the base's) into `e`, checked by the
+//! registry as the field is in every other spelling (issue 36: one check per field).
+void read_sweep_field(const JsonObjectReader& in, const std::string& key, Experiment& e) {
+  const FieldSpec* f = find_field(key);
+  f->set(e, check_field_value(*f, in.at(key), in.where(), key));
 }
 
 std::string read_field_name(const JsonObjectReader& in, const std::string& key) {
@@ -227,9 +189,11 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
                        "per (job, D0); cap it with threshold.max_samples");
     base.samples = spec.threshold->max_samples;
   }
-  if (in.has("samples")) base.samples = read_samples(in);
-  if (in.has("seed")) base.seed = read_seed(in);
-  spec.base = experiment_to_json(base);
+  for (const char* key : {"samples", "seed"})
+    if (in.has(key)) read_sweep_field(in, key, base);
+  // As held, not canonical: a value the base leaves unused reaches the jobs that use it, and is
+  // checked there (experiment_held_json).
+  spec.base = experiment_held_json(base);
   std::vector<std::string> known = all_paths(spec.base);
   for (const FieldSpec& f : experiment_fields())  // written only when given (comms.burst)
     if (f.is_input() && f.present && f.present_mode.empty() &&

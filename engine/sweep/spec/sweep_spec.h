@@ -52,7 +52,9 @@ struct SweepSpec {
   std::string name;   //!< results go to <results>/<name>/
   std::string description;
   std::string kind = "monte_carlo";
-  nlohmann::json base;  //!< the canonical base experiment (all fields, samples and seed applied)
+  //! The base experiment, every field with the value given (or its default), samples and seed
+  //! applied; not canonical: fields it leaves unused keep their values (experiment_held_json).
+  nlohmann::json base;
   std::vector<SweepAxis> axes;  //!< axes first, then groups; the first varies slowest
   std::optional<std::vector<double>> D0_mps2;  //!< from an axis over D0, else the base's list
   std::vector<std::string> outputs;

@@ -225,9 +225,9 @@ TEST_CASE("bad sweep files are errors naming the field and the file", "[sweep][p
        [](json& j) { j["samples"] = 16.5; },
        {"samples = 16.5", "whole", "1..2^40"}},
       {"samples too large", [](json& j) { j["samples"] = 1099511627777; }, {"samples", "1..2^40"}},
-      {"seed negative", [](json& j) { j["seed"] = -1; }, {"seed", "0..2^64 - 1"}},
-      {"seed not whole", [](json& j) { j["seed"] = 1.5; }, {"seed", "0..2^64 - 1"}},
-      {"seed too large", [](json& j) { j["seed"] = 2e19; }, {"seed", "0..2^64 - 1"}},
+      {"seed negative", [](json& j) { j["seed"] = -1; }, {"seed", "0..2^64-1"}},
+      {"seed not whole", [](json& j) { j["seed"] = 1.5; }, {"seed", "0..2^64-1"}},
+      {"seed too large", [](json& j) { j["seed"] = 2e19; }, {"seed", "0..2^64-1"}},
       {"samples along an axis",
        [](json& j) {
          j["axes"][0] = {{"field", "samples"}, {"values", {100, 200}}};
