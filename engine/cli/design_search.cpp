@@ -5,15 +5,21 @@
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/flag_parse.h"
 #include "cli/logging.h"
+#include "io/experiment_json.h"
+#include "model/burst_spelling.h"
 #include "model/validate.h"
 #include "sweep/output/threshold_table.h"
+#include "sweep/plan/job_id.h"
 #include "sweep/run/policy_run.h"
 #include "sweep/run/threshold_target.h"
+#include "sweep/spec/json_path.h"
+#include "sweep/spec/search_spec.h"
 
 namespace platoon::cli {
 
@@ -27,8 +33,9 @@ std::optional<SearchFlags> search_flags(const RunFlags& f, bool have_threshold) 
   }
   SearchFlags s;
   s.field = find_field(*name);
-  if (!s.field || s.field->kind != FieldKind::number)
-    flag_error("search", *name, "a numeric field of the experiment (e.g. d, hw, ka, beacon_hz)");
+  if (!s.field || !s.field->is_input())
+    flag_error("search", *name,
+               "a field of the experiment, by its JSON key (e.g. d, hw, ka, comms.beacon)");
   if (!have_threshold)
     flag_error("search", *name, "a search needs a threshold target: give --at-most or --at-least");
   const std::string* values = f.value("search-values");
@@ -50,6 +57,36 @@ std::optional<SearchFlags> search_flags(const RunFlags& f, bool have_threshold) 
   return s;
 }
 
+void check_search(const Experiment& e, SearchFlags& s) {
+  const std::string& key = s.field->key;
+  const nlohmann::json base = experiment_to_json(e);
+  check_search_field(key, base, kCommandLine, "--search");
+  std::map<std::string, double> seen;  // unit id -> grid value
+  s.probes.clear();
+  for (const double v : s.grid) {
+    nlohmann::json doc = base;
+    set_path(doc, key, v);
+    Experiment one;
+    try {
+      one = experiment_from_json(doc, kCommandLine);
+      resolve_burst_spelling(one, kCommandLine);
+      validate(one, kCommandLine);
+    } catch (const FieldError& err) {
+      throw FieldError("search-values", kCommandLine,
+                       fmt::format("--search-values: {} = {:g}: {}", key, v, err.detail()));
+    }
+    const auto [it, fresh] = seen.emplace(unit_id(one), v);
+    if (!fresh)
+      throw FieldError("search-values", kCommandLine,
+                       fmt::format("--search-values: {} = {:g} and {:g} are the same experiment: "
+                                   "the field is not used by it (vehicles.penetration, say, "
+                                   "needs vehicles.connected = penetration), so the search has "
+                                   "nothing to find",
+                                   key, it->second, v));
+    s.probes.push_back(std::move(one));
+  }
+}
+
 nlohmann::json run_search(const Experiment& e, const SearchFlags& s, const ThresholdSpec& target,
                           const RunControl& control, CsvTable& probes_csv) {
   nlohmann::json out = {{"field", s.field->key},
@@ -69,10 +106,8 @@ nlohmann::json run_search(const Experiment& e, const SearchFlags& s, const Thres
   std::int64_t used = 0;
   for (const double D0 : e.D0_mps2) {
     const auto probe = [&](std::size_t i, const ThresholdSpec& t) {
-      Experiment one = e;
+      Experiment one = s.probes.at(i);  // checked before any work (check_search)
       one.D0_mps2 = {D0};
-      s.field->set(one, s.grid[i]);
-      validate(one, fmt::format("--search {} = {:g}", s.field->key, s.grid[i]));
       return threshold_point(t, run_under_policy(one, ThresholdTarget(t), control).blocks.at(0));
     };
     const SearchResult r = bisect_grid(s.grid, s.want, target, probe);

@@ -67,8 +67,9 @@ int run(const RunFlags& f) {
   Experiment e = build_experiment(f, where, config_text, origins, pmf_text);
   if (target) e.samples = target->max_samples;  // n is at most the cap
   if (threshold) e.samples = threshold->max_samples;
-  const std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
+  std::optional<SearchFlags> search = search_flags(f, threshold.has_value());
   validate_with_origins(e, where, config_text, origins, pmf_text);
+  if (search) check_search(e, *search);
   if (target && e.scenario.sampling.importance())
     if (const std::string why = importance_precision_refusal(*target); !why.empty())
       throw FieldError("sampling.method", kCommandLine, why);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <string>
 
 #include "cli/flag_parse.h"
@@ -11,14 +12,21 @@ namespace platoon::cli {
 
 namespace {
 
+//! The flag that spells each key of a target (sequential_target.h's TargetKeyName): the ranges are
+//! checked by check_precision / check_threshold, as for a sweep file, and named as flags here.
+std::string target_flag(const std::string& key) {
+  if (key == "confidence") return "--target-confidence";
+  std::string flag = key;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return "--" + flag;
+}
+
 //! --target-confidence and --max-samples into a target's confidence and cap (left when absent).
 void sequential_flags(const RunFlags& f, double& confidence, std::int64_t& max_samples) {
   if (const std::string* c = f.value("target-confidence"))
     confidence = parse_number_flag("target-confidence", *c);
   if (const std::string* n = f.value("max-samples"))
     max_samples = parse_integer_flag("max-samples", *n, 1, kMaxSamples);
-  if (!(confidence > 0 && confidence < 1))
-    flag_error("target-confidence", *f.value("target-confidence"), "a confidence in (0, 1)");
 }
 
 }  // namespace
@@ -51,15 +59,8 @@ std::optional<PrecisionSpec> precision_flags(const RunFlags& f) {
   if (const std::string* m = f.value("precision-metric"))
     p.metric = static_cast<PrecisionMetric>(
         parse_choice_flag("precision-metric", *m, precision_metric_names()));
-  if (p.relative && !(p.halfwidth > 0 && p.halfwidth < 1))
-    flag_error(h_name, *h, "a relative half-width in (0, 1), a fraction of the estimate");
-  if (!p.relative &&
-      !(p.halfwidth > 0 && (p.metric != PrecisionMetric::p_collision || p.halfwidth < 0.5)))
-    flag_error("halfwidth", *h,
-               p.metric == PrecisionMetric::p_collision
-                   ? "a half-width of P in (0, 0.5)"
-                   : "a half-width > 0 in the metric's unit (collisions, m/s)");
   sequential_flags(f, p.confidence, p.max_samples);
+  check_precision(p, kCommandLine, target_flag);
   if (f.given("samples"))
     flag_error("samples", *f.value("samples"),
                fmt::format("--samples and --{} both set n: with --{} n is chosen per D0; cap "
@@ -91,8 +92,8 @@ std::optional<ThresholdSpec> threshold_flags(const RunFlags& f) {
   ThresholdSpec t;
   t.side = most ? ThresholdSide::at_most : ThresholdSide::at_least;
   t.p0 = parse_number_flag(name, text);
-  if (!(t.p0 > 0 && t.p0 < 1)) flag_error(name, text, "a threshold of P in (0, 1)");
   sequential_flags(f, t.confidence, t.max_samples);
+  check_threshold(t, kCommandLine, target_flag);
   return t;
 }
 

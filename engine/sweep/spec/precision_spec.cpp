@@ -19,9 +19,7 @@ const std::string& precision_metric_name(PrecisionMetric m) {
   return precision_metric_names().at(static_cast<std::size_t>(m));
 }
 
-void check_precision(const PrecisionSpec& p, const std::string& where,
-                     const std::string& field_prefix) {
-  const auto field = [&](const char* k) { return field_prefix + k; };
+void check_precision(const PrecisionSpec& p, const std::string& where, const TargetKeyName& field) {
   if (p.relative) {
     if (!(p.halfwidth > 0 && p.halfwidth < 1))
       throw FieldError(field("relative_halfwidth"), where,
@@ -39,7 +37,7 @@ void check_precision(const PrecisionSpec& p, const std::string& where,
                      fmt::format("{} = {} is not allowed: a half-width of P must be below 0.5 "
                                  "(P lies in [0, 1])",
                                  field("halfwidth"), p.halfwidth));
-  check_sequential_keys(p.confidence, p.max_samples, where, field_prefix);
+  check_sequential_keys(p.confidence, p.max_samples, where, field);
 }
 
 PrecisionSpec precision_from_json(const nlohmann::json& j, const std::string& where) {
@@ -60,7 +58,7 @@ PrecisionSpec precision_from_json(const nlohmann::json& j, const std::string& wh
   const char* key = p.relative ? "relative_halfwidth" : "halfwidth";
   p.halfwidth = json_number(in.at(key), where, in.field(key));
   read_sequential_keys(in, p.confidence, p.max_samples);
-  check_precision(p, where, "precision.");
+  check_precision(p, where, prefixed_target_keys("precision."));
   return p;
 }
 

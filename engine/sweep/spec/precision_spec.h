@@ -10,6 +10,7 @@
 //! that fraction of the estimate (a half-width of 10% of P), the target for rare events.
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -38,10 +39,11 @@ const std::string& precision_metric_name(PrecisionMetric m);
 
 //! Checks a target (halfwidth > 0 and finite, below 0.5 for p_collision; a relative one in
 //! (0, 1), naming relative_halfwidth; confidence in (0, 1);
-//! max_samples in 1..2^40); throws FieldError naming `field_prefix` + ".halfwidth" etc. and
-//! `where`.
+//! max_samples in 1..2^40); throws FieldError naming name("halfwidth") etc. (name: how the keys
+//! were spelled, sequential_target.h's TargetKeyName) and `where`. The one check of a target,
+//! whether a sweep file or run's flags give it.
 void check_precision(const PrecisionSpec& p, const std::string& where,
-                     const std::string& field_prefix);
+                     const std::function<std::string(const std::string&)>& name);
 
 //! Reads a sweep's "precision" object (keys metric, halfwidth or relative_halfwidth (exactly one),
 //! confidence, max_samples); throws FieldError naming "precision.<key>" and `where`.

@@ -102,29 +102,33 @@ std::vector<SearchSpec> searches_from_json(const nlohmann::json& j, const std::s
 }
 
 void check_search_field(const SearchSpec& s, const nlohmann::json& base, const std::string& where) {
-  const std::string key = s.origin + ".field";
-  if (s.field == "D0" || s.field == "samples" || s.field == "seed")
+  check_search_field(s.field, base, where, s.origin + ".field");
+}
+
+void check_search_field(const std::string& field, const nlohmann::json& base,
+                        const std::string& where, const std::string& key) {
+  if (field == "D0" || field == "samples" || field == "seed")
     throw FieldError(key, where,
                      fmt::format("{} = \"{}\" cannot be searched: a search runs at every D0 of "
                                  "the sweep, with the sweep's seed, n chosen by its threshold",
-                                 key, s.field));
-  const nlohmann::json* v = find_path(base, s.field);
-  if (!v && find_field(s.field))
+                                 key, field));
+  const nlohmann::json* v = find_path(base, field);
+  if (!v && find_field(field))
     throw FieldError(key, where,
                      fmt::format("{} = \"{}\" is not part of the base experiment as it stands "
                                  "(a field of another mode: pmf.sigma, say, needs pmf.shape = "
                                  "\"normal\"); set that mode in base",
-                                 key, text_excerpt(s.field)));
+                                 key, text_excerpt(field)));
   if (!v)
     throw FieldError(key, where,
                      fmt::format("{} = \"{}\" is not a field of the experiment; fields are "
                                  "dotted paths such as d, hw, ka, comms.beacon",
-                                 key, text_excerpt(s.field)));
+                                 key, text_excerpt(field)));
   if (!v->is_number())
     throw FieldError(key, where,
                      fmt::format("{} = \"{}\" is not a number of the experiment (it is {}): a "
                                  "search bisects a numeric grid",
-                                 key, text_excerpt(s.field), json_excerpt(*v)));
+                                 key, text_excerpt(field), json_excerpt(*v)));
 }
 
 nlohmann::json search_to_json(const SearchSpec& s) {

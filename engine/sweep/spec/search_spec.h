@@ -47,6 +47,10 @@ std::vector<SearchSpec> searches_from_json(const nlohmann::json& j, const std::s
 //! Checks a search's field against the canonical base experiment `base`: a number there, not D0,
 //! not "samples" or "seed". Throws FieldError naming search[k].field.
 void check_search_field(const SearchSpec& s, const nlohmann::json& base, const std::string& where);
+//! The same check of a field given as `key` (a sweep's "search[k].field", run's "--search"), so
+//! that both spellings of a search accept the same fields.
+void check_search_field(const std::string& field, const nlohmann::json& base,
+                        const std::string& where, const std::string& key);
 
 //! The search as JSON: name, field, grid, want, threshold.
 nlohmann::json search_to_json(const SearchSpec& s);

@@ -14,15 +14,14 @@ const char* threshold_side_name(ThresholdSide s) {
   return s == ThresholdSide::at_most ? "at_most" : "at_least";
 }
 
-void check_threshold(const ThresholdSpec& t, const std::string& where,
-                     const std::string& field_prefix) {
-  const std::string side = field_prefix + threshold_side_name(t.side);
+void check_threshold(const ThresholdSpec& t, const std::string& where, const TargetKeyName& name) {
+  const std::string side = name(threshold_side_name(t.side));
   if (!(t.p0 > 0 && t.p0 < 1))
     throw FieldError(side, where,
                      fmt::format("{} = {} is not allowed: a threshold of P must lie in (0, 1) (P = "
                                  "0 or 1 can never be excluded by a sequence that contains it)",
                                  side, t.p0));
-  check_sequential_keys(t.confidence, t.max_samples, where, field_prefix);
+  check_sequential_keys(t.confidence, t.max_samples, where, name);
 }
 
 ThresholdSpec threshold_from_json(const nlohmann::json& j, const std::string& where) {
@@ -40,7 +39,7 @@ ThresholdSpec threshold_from_json(const nlohmann::json& j, const std::string& wh
   const char* key = threshold_side_name(t.side);
   t.p0 = json_number(in.at(key), where, in.field(key));
   read_sequential_keys(in, t.confidence, t.max_samples);
-  check_threshold(t, where, "threshold.");
+  check_threshold(t, where, prefixed_target_keys("threshold."));
   return t;
 }
 

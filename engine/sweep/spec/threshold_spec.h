@@ -9,6 +9,7 @@
 //! the verdict is below), at_least "is P >= p0?" (met when above).
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,9 +29,11 @@ struct ThresholdSpec {
 };
 
 //! Checks a target (p0 in (0, 1), confidence in (0, 1), max_samples in 1..2^40); throws
-//! FieldError naming `field_prefix` + "at_most" (or the key at fault) and `where`.
+//! FieldError naming name("at_most") (or the key at fault; name: how the keys were spelled,
+//! sequential_target.h's TargetKeyName) and `where`. The one check of a threshold target,
+//! whether a sweep file or run's flags give it.
 void check_threshold(const ThresholdSpec& t, const std::string& where,
-                     const std::string& field_prefix);
+                     const std::function<std::string(const std::string&)>& name);
 
 //! Reads a sweep's "threshold" object (exactly one of at_most / at_least; confidence and
 //! max_samples optional); throws FieldError naming "threshold.<key>" and `where`.
