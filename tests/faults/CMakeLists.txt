@@ -6,7 +6,8 @@ set(platoon_fault_cases kill9_resume sigint sigterm sigint_in_job sigint_long_sa
     damaged_blocks odd_cache_entries tmp_leftovers stale_job_files failing_job sweep_stdin
     same_name readonly_cache sigterm_figures deep_json unwritable_output full_disk
     readonly_mid_sweep many_jobs_flat_memory
-    signals_every_phase sigint_figures huge_platoon out_of_memory mpi_signals_and_errors)
+    signals_every_phase sigint_figures huge_platoon out_of_memory mpi_signals_and_errors
+    dry_run_huge)
 foreach(case ${platoon_fault_cases})
   add_test(NAME faults/${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_tests.sh $<TARGET_FILE:platoon> ${case})

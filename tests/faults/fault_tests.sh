@@ -5,7 +5,7 @@
 #        odd_cache_entries tmp_leftovers stale_job_files failing_job sweep_stdin same_name
 #        readonly_cache sigterm_figures deep_json unwritable_output full_disk readonly_mid_sweep
 #        many_jobs_flat_memory signals_every_phase sigint_figures huge_platoon out_of_memory
-#        mpi_signals_and_errors
+#        mpi_signals_and_errors dry_run_huge
 # Exit 0 = pass, 77 = skipped (ctest SKIP_RETURN_CODE), anything else = fail.
 # Environment: FAULT_STOP_LIMIT_S (default 2): how soon a signalled run must exit;
 #              FAULT_MANY_JOBS (default 2000): jobs of the flat-memory sweep (10000 for the full check).
@@ -632,6 +632,37 @@ EOF
     stop_within "merge of 100000 jobs" $sig $want 0.5 "$BIN" merge empty_shard --into res/many \
       --sweep many.json --no-figures
   done
+  ;;
+
+dry_run_huge)
+  # Issue 36: `sweep --dry-run` of a sweep of 2^40 samples per (job, D0) answers a signal within
+  # the bound, and when let be, says what is left at once: it took each task of the 2.2e9 per
+  # (job, D0) off the work list to count them (about 19 s of CPU each), deaf to signals. 3 jobs x
+  # 11 D0 values: about 10 minutes of CPU before.
+  cat >huge.json <<'EOF2'
+{"name": "huge", "base": {"coordination": "cacc", "followers": 4, "T": 5, "h": 0.01},
+ "axes": [{"field": "d", "values": [4, 6, 8]}], "samples": 1099511627776, "seed": 1}
+EOF2
+  for sig in INT TERM; do
+    if [ $sig = INT ]; then want=130; else want=143; fi
+    "$BIN" sweep huge.json --results res --dry-run >dry.log 2>&1 &
+    pid=$!
+    sleep 0.5
+    signal_and_wait "$pid" $sig
+    note "dry run of 2^40 x 33 points: SIG$sig after 0.5 s -> exit status $SIG_RC after ${SIG_MS} ms"
+    # Done before the signal (0) is a right answer too; anything else must be the signal's.
+    [ "$SIG_RC" -eq "$want" ] || [ "$SIG_RC" -eq 0 ] || fail "exit status $SIG_RC after SIG$sig, expected $want or 0"
+    [ "$SIG_MS" -le $(( STOP_LIMIT_S * 1000 )) ] || fail "took ${SIG_MS} ms to stop after SIG$sig (limit ${STOP_LIMIT_S} s)"
+  done
+  # Let be, it answers: every block still to compute, counted without listing them.
+  "$BIN" sweep huge.json --results res --dry-run >dry.log 2>&1 &
+  pid=$!
+  for _ in $(seq 1 $(( STOP_LIMIT_S * 50 ))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.02; done
+  if kill -0 "$pid" 2>/dev/null; then kill -KILL "$pid"; fail "the dry run took over ${STOP_LIMIT_S} s"; fi
+  wait "$pid" || fail "the dry run failed: $(tail -3 dry.log)"
+  # 33 points x 2^40 samples = 36283883716608, in 33 x 2199023256 blocks.
+  grep -q "72567767448 to compute, 0 to extend: 36283883716608 samples left" dry.log ||
+    fail "the dry run does not count 33 x 2^40 samples left: $(grep 'after the cache' dry.log)"
   ;;
 
 sigint_figures)

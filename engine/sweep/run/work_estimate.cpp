@@ -107,6 +107,7 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
   const BlockStore store = BlockStore::of_results(results_dir);
   const std::unique_ptr<SamplePolicy> policy = sample_policy_for(plan.spec);
   WorkList work(plan, selected, store, *policy, force, nullptr);
+  work.set_cancel(cancel);  // a sweep of 100000 jobs lists 100000 cache folders
   const std::size_t tasks = work.plan_round();
   const WorkList::Queued q = work.queued();
   w.blocks_reused = static_cast<std::size_t>(work.counts().reused);
@@ -115,7 +116,13 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
   w.samples_left = q.samples;
   w.samples_cached = work.merged_samples();
   const ProposalStore proposals = ProposalStore::of_results(results_dir);
-  for (const WorkList::QueuedPoint& qp : work.queued_points()) {
+  // What is left per job, from the queued ranges: taking the tasks one by one cost about 19 s
+  // of CPU per (job, D0) at 2^40 samples (2.2e9 tasks), deaf to signals (issue 36).
+  std::map<std::size_t, std::int64_t> left;  // plan index -> samples
+  const std::vector<WorkList::QueuedPoint> queued_points = work.queued_points();
+  for (const WorkList::QueuedPoint& qp : queued_points) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+    left[qp.job] += qp.samples;
     const SweepJob& job = plan.jobs.at(qp.job);
     const Scenario& s = job.experiment.scenario;
     if (!s.sampling.tunes_proposal()) continue;
@@ -126,12 +133,11 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
     ++w.proposals_to_tune;
     w.pilot_platoons_at_most += s.sampling.pilot_samples * s.sampling.pilot_rounds;
   }
-  std::map<std::size_t, std::int64_t> left;  // plan index -> samples
-  while (const std::optional<BlockTask> t = work.take()) left[t->job] += t->samples();
 
   // Rates: the cache's, else a calibration within the budget, else scaled by sample_cost.
   std::map<std::string, std::vector<double>> seconds_per_cost;  // kernel kind -> measured
   for (const auto& [index, samples] : left) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
     const SweepJob& job = plan.jobs.at(index);
     JobWork jw{index, samples, 0, RateSource::none};
     if (!force) jw.samples_per_s = cached_rate(store, job);
@@ -170,14 +176,12 @@ WorkEstimate estimate_work(const SweepPlan& plan, const std::vector<std::size_t>
   }
   if (w.precision_target) {
     // Every point to the cap, at each job's rate (jobs without work now cannot grow later).
-    for (const std::size_t i : selected) {
-      const SweepJob& job = plan.jobs.at(i);
-      const auto it = std::find_if(w.jobs.begin(), w.jobs.end(),
-                                   [&](const JobWork& jw) { return jw.job == i; });
-      if (it == w.jobs.end() || !(it->samples_per_s > 0)) continue;
+    for (const JobWork& jw : w.jobs) {
+      if (!(jw.samples_per_s > 0)) continue;
+      const SweepJob& job = plan.jobs.at(jw.job);
       one_thread_at_most +=
           static_cast<double>(cap * static_cast<std::int64_t>(job.experiment.D0_mps2.size())) /
-          it->samples_per_s;
+          jw.samples_per_s;
     }
   } else {
     one_thread_at_most = one_thread;

@@ -279,10 +279,14 @@ WorkList::Queued WorkList::queued() const {
 
 std::vector<WorkList::QueuedPoint> WorkList::queued_points() const {
   std::lock_guard lk(m_);
-  std::map<std::pair<std::size_t, std::size_t>, std::int64_t> per;
-  for (const Pending& r : queue_) per[{r.job, r.point}] += r.end - r.next;
+  std::map<std::pair<std::size_t, std::size_t>, std::pair<std::int64_t, std::int64_t>> per;
+  for (const Pending& r : queue_) {
+    auto& [tasks, samples] = per[{r.job, r.point}];
+    tasks += r.end - r.next;
+    samples += std::min(block_first(r.end), r.target) - block_first(r.next) - r.have;
+  }
   std::vector<QueuedPoint> out;
-  for (const auto& [key, tasks] : per) out.push_back({key.first, key.second, tasks});
+  for (const auto& [key, n] : per) out.push_back({key.first, key.second, n.first, n.second});
   return out;
 }
 

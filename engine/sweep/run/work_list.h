@@ -82,10 +82,12 @@ class WorkList {
     std::int64_t samples = 0;
   };
   Queued queued() const;
-  //! Tasks queued per (job, D0), in plan order: what is still to compute, without taking it.
+  //! Tasks queued per (job, D0), in plan order: what is still to compute, without taking it
+  //! (O(queued ranges), not O(tasks): 2^40 samples are 2.2e9 tasks per D0).
   struct QueuedPoint {
     std::size_t job = 0, point = 0;  //!< plan index, index into its D0 list
     std::int64_t tasks = 0;
+    std::int64_t samples = 0;  //!< the samples those tasks compute
   };
   std::vector<QueuedPoint> queued_points() const;
   //! Taken and neither completed nor failed.

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "kernel/simulate.h"
@@ -209,6 +210,8 @@ TEST_CASE("planning 2^40 samples costs O(jobs): blocks stay implicit", "[sweep][
   const std::vector<WorkList::QueuedPoint> points = work.queued_points();
   REQUIRE(points.size() == 4);
   for (const auto& p : points) CHECK(p.tasks == blocks);
+  // Issue 36: what is left per point, without taking 2.2e9 tasks (the dry run's count).
+  for (const auto& p : points) CHECK(p.samples == std::int64_t{1} << 40);
   const std::optional<BlockTask> t = work.take();
   REQUIRE(t.has_value());
   CHECK(t->block == 0);
@@ -225,6 +228,22 @@ TEST_CASE("blocks stored between absent ones are reused, the gaps computed",
   for (const auto& e : fs::recursive_directory_iterator(blocks_dir)) {
     const std::string name = e.path().filename().string();
     if (e.is_regular_file() && name != "1.json" && name != "3.json") fs::remove(e.path());
+  }
+  {
+    // What each point has left is what its tasks compute: blocks 0, 2 and 4 (500 + 500 + 300).
+    const SweepPlan plan = plan_sweep(sweep_from_json(small, "blocks.json"));
+    const BlockStore store = BlockStore::of_results(tmp.path() / "whole");
+    const FixedSamples policy;
+    WorkList work(plan, selected_jobs(plan, {}), store, policy, false, nullptr);
+    REQUIRE(work.plan_round() == 6);
+    const std::vector<WorkList::QueuedPoint> points = work.queued_points();
+    REQUIRE(points.size() == 2);
+    std::map<std::size_t, std::int64_t> taken;
+    while (const std::optional<BlockTask> t = work.take()) taken[t->job] += t->samples();
+    for (const auto& p : points) {
+      CHECK(p.samples == 1300);
+      CHECK(taken[p.job] == p.samples);
+    }
   }
   const SweepRunSummary again = run(small, tmp.path() / "whole");
   CHECK(again.blocks.reused == 2 * 2);    // 2 jobs x blocks 1 and 3
