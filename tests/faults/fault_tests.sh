@@ -355,11 +355,23 @@ tmp_leftovers)
               "res/faults/jobs/0123456789abcdef.json.tmp.$host.$dead.Q1w2E3")
   live_file="$block.tmp.$host.$$.LiVe00"
   old_file="$(dirname "$block")/3.json.tmp.Ab12Cd"  # the naming of earlier versions, 2 hours old
-  for f in "${dead_files[@]}" "$live_file" "$old_file"; do echo partial >"$f"; done
+  # What a killed writer leaves: the start of a JSON document (blocks, job files) or of a table.
+  for f in "${dead_files[@]}" "$live_file" "$old_file"; do echo '{"partial' >"$f"; done
+  # Issue 36: names of that form that this tool did not write are left: binary content, a link
+  # (and what it points to), a file with a second hard link.
+  printf '\0\1\2binary' >"$block.tmp.$host.$dead.NotOur"
+  echo '{"theirs": 1}' >theirs.json
+  ln -s "$WORK/theirs.json" "$block.tmp.$host.$dead.LiNk00"
+  ln theirs.json "res/faults/table.csv.tmp.$host.$dead.HaRd00"
   touch -d '2 hours ago' "$old_file"
   "$BIN" sweep faults.json --results res --no-figures >run2.log 2>&1 || fail "rerun failed"
   for f in "${dead_files[@]}" "$old_file"; do [ ! -e "$f" ] || fail "$f was left"; done
   [ -e "$live_file" ] || fail "the temporary of a live writer (this shell, pid $$) was removed"
+  for f in "$block.tmp.$host.$dead.NotOur" "$block.tmp.$host.$dead.LiNk00" \
+           "res/faults/table.csv.tmp.$host.$dead.HaRd00"; do
+    [ -e "$f" ] || [ -L "$f" ] || fail "$f, not written by platoon, was removed"
+  done
+  [ "$(cat theirs.json)" = '{"theirs": 1}' ] || fail "the file a temporary name links to was changed"
   grep -q "nothing to compute" run2.log || fail "the rerun computed something"
   ;;
 

@@ -273,16 +273,16 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   out.table_csv = dir / "table.csv";
   out.table_dictionary = dir / kTableDictionaryFile;
   out.table_provenance = dir / kTableProvenanceFile;
-  write_file_atomically(out.table_csv.string(), table.to_string());
+  layout.write(out.table_csv, table.to_string());
   std::vector<ColumnDoc> docs;
   for (const auto& c : table.columns())
     docs.push_back(
         sweep_column_doc(c, plan.spec.precision.has_value() || plan.spec.threshold.has_value()));
-  write_file_atomically(
-      out.table_dictionary.string(),
+  layout.write(
+      out.table_dictionary,
       column_dictionary_json("table.csv", kTableProvenanceFile, docs, dropped).dump(1) + "\n");
-  write_file_atomically(out.table_provenance.string(),
-                        table_provenance_json(plan, options, info, records).dump(1) + "\n");
+  layout.write(out.table_provenance,
+               table_provenance_json(plan, options, info, records).dump(1) + "\n");
 
   nlohmann::json table_entry = table_json(table, "table.csv");
   table_entry["dictionary"] = kTableDictionaryFile;
@@ -298,8 +298,8 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
       sweep_log().warn("table1_comparison skipped: {}", why);
     } else {
       const CsvTable ct = comparison_table(*out.table1);
-      write_file_atomically((dir / "comparison.csv").string(), ct.to_string());
-      write_file_atomically((dir / "comparison.md").string(), comparison_markdown(*out.table1));
+      layout.write(dir / "comparison.csv", ct.to_string());
+      layout.write(dir / "comparison.md", comparison_markdown(*out.table1));
       nlohmann::json cj = comparison_to_json(*out.table1);
       cj["file"] = "comparison.csv";
       tables["table1_comparison"] = cj;
@@ -378,7 +378,7 @@ AggregateResult write_sweep_outputs(const SweepPlan& plan, const std::vector<Job
   if (plan.spec.threshold)
     summary["threshold"] = threshold;  // absent otherwise: summaries unchanged
   out.summary_json = dir / "summary.json";
-  write_file_atomically(out.summary_json.string(), summary.dump(1) + "\n");
+  layout.write(out.summary_json, summary.dump(1) + "\n");
   return out;
 }
 

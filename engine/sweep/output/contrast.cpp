@@ -430,7 +430,7 @@ ContrastOutput write_contrasts(const SweepPlan& plan, const std::vector<JobRecor
     if (done[k]) add_contrast_rows(table, plan, contrasts[k], rows[k], family_size[k]);
   if (written > 0) {
     out.csv = layout.sweep_dir() / "contrasts.csv";
-    write_file_atomically(out.csv->string(), table.to_string());
+    layout.write(*out.csv, table.to_string());
   }
   return out;
 }

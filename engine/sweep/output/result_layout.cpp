@@ -27,9 +27,32 @@ std::string sweep_owner_name(const std::string& sweep_file) {
   return ec ? fs::absolute(sweep_file).lexically_normal().string() : p.string();
 }
 
+namespace {
+
+//! The part of `dir` below `anchor` that exists must be folders, none of them a link (issue 36):
+//! ValidationError naming the first that is not. Nothing is created.
+void check_no_links_below(const fs::path& anchor, const fs::path& dir) {
+  existing_beneath(anchor, dir);  // throws on a link or a file in the way; a missing part is fine
+}
+
+}  // namespace
+
 void ResultLayout::check_writable(bool sweep_outputs) const {
+  check_no_links_below(results_dir, blocks_dir());
   ensure_directory_can_be_made(blocks_dir());
-  if (sweep_outputs) ensure_directory_can_be_made(jobs_dir());
+  if (sweep_outputs) {
+    check_no_links_below(results_dir, jobs_dir());
+    ensure_directory_can_be_made(jobs_dir());
+  }
+}
+
+Folder ResultLayout::folder(const fs::path& dir, bool create) const {
+  return Folder::beneath(results_dir, dir, create);
+}
+
+void ResultLayout::write(const fs::path& file, const std::string& content,
+                         Durability durability) const {
+  write_file_atomically(folder(file.parent_path()), file.filename().string(), content, durability);
 }
 
 void ResultLayout::check_owner(const std::string& owner, bool take_over) const {
@@ -66,19 +89,22 @@ void ResultLayout::prepare(bool sweep_outputs, const std::string& owner, bool ta
   std::vector<fs::path> dirs = {blocks_dir()};
   if (sweep_outputs) dirs.push_back(jobs_dir());
   for (const fs::path& dir : dirs) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec)
-      throw ValidationError(
-          fmt::format("{}: cannot create the results folder: {}", dir.string(), ec.message()));
+    try {
+      folder(dir, true);
+    } catch (const std::runtime_error& e) {
+      throw ValidationError(fmt::format("cannot create the results folder: {}", e.what()));
+    }
     ensure_writable_directory(dir.string());
   }
   // What killed writers left where this run writes (the cache's own folders are cleaned as the
-  // work list lists them).
-  for (const fs::path& dir : {blocks_dir(), sweep_dir(), jobs_dir()}) remove_stale_temporaries(dir);
+  // work list lists them): text files of this tool only.
+  std::vector<fs::path> cleaned = {blocks_dir()};
+  if (sweep_outputs) cleaned.insert(cleaned.end(), {sweep_dir(), jobs_dir()});
+  for (const fs::path& dir : cleaned)
+    remove_stale_temporaries(folder(dir, false), looks_like_own_text);
   if (sweep_outputs && !owner.empty()) {
     const nlohmann::json j = {{"sweep_file", owner}, {"name", sweep}};
-    write_file_atomically(owner_file().string(), j.dump(1) + "\n");
+    write(owner_file(), j.dump(1) + "\n");
   }
 }
 

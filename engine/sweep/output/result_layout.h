@@ -7,9 +7,17 @@
 //!
 //! A sweep folder belongs to the sweep file that first wrote it (by absolute path): another file
 //! with the same "name" would overwrite its table, so it is refused unless --force takes it over.
+//!
+//! The results folder is the user's (it may be a link); below it the tool follows no link
+//! (issue 36): every folder it writes in is opened beneath the results folder (io/folder.h), a
+//! link planted at <sweep>, <sweep>/jobs, .cache or any folder under it is refused (exit status 2,
+//! naming it) before any work, and a link at a file's name is replaced, never written through.
 
 #include <filesystem>
 #include <string>
+
+#include "io/atomic_file.h"
+#include "io/folder.h"
 
 namespace platoon {
 
@@ -43,6 +51,13 @@ struct ResultLayout {
   //! owner and removes the temporaries of writers that are gone from them. Nothing is written
   //! when a check fails.
   void prepare(bool sweep_outputs, const std::string& owner = "", bool take_over = false) const;
+
+  //! The folder `dir` (results_dir or below it) opened beneath results_dir, made when `create`
+  //! (Folder::beneath: a link below results_dir is refused).
+  Folder folder(const std::filesystem::path& dir, bool create = true) const;
+  //! Writes `file` (below results_dir) atomically in its folder opened as folder() opens it.
+  void write(const std::filesystem::path& file, const std::string& content,
+             Durability durability = Durability::flushed) const;
 };
 
 }  // namespace platoon

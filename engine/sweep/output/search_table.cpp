@@ -97,14 +97,15 @@ std::int64_t probe_samples(const SearchResult& r) {
 
 //! Writes `table` (its empty columns left out) and its dictionary as <stem>.csv and
 //! <stem>.columns.json.
-void write_table(const std::filesystem::path& dir, const std::string& stem, const CsvTable& table) {
+void write_table(const ResultLayout& layout, const std::string& stem, const CsvTable& table) {
+  const std::filesystem::path dir = layout.sweep_dir();
   std::vector<std::string> dropped;
   const CsvTable t = table.without_empty_columns(&dropped);
   std::vector<ColumnDoc> docs;
   for (const std::string& c : t.columns()) docs.push_back(search_column_doc(c));
-  write_file_atomically((dir / (stem + ".csv")).string(), t.to_string());
-  write_file_atomically(
-      (dir / (stem + ".columns.json")).string(),
+  layout.write(dir / (stem + ".csv"), t.to_string());
+  layout.write(
+      dir / (stem + ".columns.json"),
       column_dictionary_json(stem + ".csv", kTableProvenanceFile, docs, dropped).dump(1) + "\n");
 }
 
@@ -302,8 +303,8 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
                           const ResultLayout& layout, const std::string& sweep_file,
                           const RunInfo& info) {
   const std::filesystem::path dir = layout.sweep_dir();
-  write_table(dir, "table", search_answer_table(plan, run));
-  write_table(dir, "probes", search_probe_table(plan, run));
+  write_table(layout, "table", search_answer_table(plan, run));
+  write_table(layout, "probes", search_probe_table(plan, run));
   nlohmann::json search = search_json(plan, run);
   nlohmann::json searches = nlohmann::json::array();
   std::int64_t cap = 0;
@@ -324,8 +325,8 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
   p["jobs"] = plan.jobs.size();
   p["probe_jobs"] = run.probe_jobs;
   p["complete"] = true;
-  write_file_atomically((dir / kTableProvenanceFile).string(), p.dump(1) + "\n");
-  write_file_atomically((dir / "search.json").string(), search.dump(1) + "\n");
+  layout.write(dir / kTableProvenanceFile, p.dump(1) + "\n");
+  layout.write(dir / "search.json", search.dump(1) + "\n");
   nlohmann::json counts = nlohmann::json::array();
   for (const auto& s : search["searches"])
     counts.push_back({{"name", s["name"]}, {"counts", s["counts"]}});
@@ -350,7 +351,7 @@ void write_search_outputs(const SweepPlan& plan, const SearchSweepRun& run,
         {"probe_jobs", run.probe_jobs},
         {"samples_used", run.samples_used},
         {"samples_computed", run.blocks.samples_computed}}}};
-  write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
+  layout.write(dir / "summary.json", summary.dump(1) + "\n");
 }
 
 }  // namespace platoon

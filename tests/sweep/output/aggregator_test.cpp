@@ -190,7 +190,13 @@ TEST_CASE("write_sweep_outputs writes the table, the summary and the comparison"
   CHECK(job.at("job_id") == plan.jobs[0].id);
   CHECK(job.at("results").size() == 2);
   CHECK(job.at("blocks").at("block_samples") == 500);
-  sweep_test::write_file(layout.job_file("00000000deadbeef"), "{}");
+  // A job file of ours for a job the plan no longer has (its id in its name and its content),
+  // and one named like a job file whose content is not one (issue 36: deleted by name alone).
+  std::string stale = sweep_test::read_file(layout.job_file(plan.jobs[0].id));
+  const std::string own_id = "\"job_id\": \"" + plan.jobs[0].id + "\"";
+  stale.replace(stale.find(own_id), own_id.size(), "\"job_id\": \"00000000deadbeef\"");
+  sweep_test::write_file(layout.job_file("00000000deadbeef"), stale);
+  sweep_test::write_file(layout.job_file("00000000feedface"), "{}");
   sweep_test::write_file(layout.jobs_dir() / "notes.txt", "mine");
 
   // Without a reference the comparison is skipped, the rest still written.
@@ -201,6 +207,7 @@ TEST_CASE("write_sweep_outputs writes the table, the summary and the comparison"
   CHECK_FALSE(fs::exists(layout.job_file("00000000deadbeef")));
   CHECK_FALSE(fs::exists(layout.job_file(plan.jobs[0].id)));  // the job failed this time
   CHECK(fs::exists(layout.jobs_dir() / "notes.txt"));         // not ours: left alone
+  CHECK(fs::exists(layout.job_file("00000000feedface")));     // named as ours, but not ours
   const json again = json::parse(sweep_test::read_file(skipped.summary_json));
   CHECK(again.at("complete") == false);
   REQUIRE(again.at("failed").size() == 1);
