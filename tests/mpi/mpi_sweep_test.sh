@@ -6,7 +6,8 @@
 #           alone, and the sweep exits 1 with the other jobs in the table
 #   shards: --shard i/3 into three folders, then `platoon merge`; a missing shard is an error
 #   interrupt: SIGTERM to mpirun -np 2 once a block is stored, then resumed by mpirun -np 3
-#   importance: a cross-entropy sweep under mpirun -np 1 and 2, two threads per rank
+#   importance: a cross-entropy sweep under mpirun -np 1, 2 and 3, two threads per rank, each
+#           proposal tuned once over the ranks
 # Usage: mpi_sweep_test.sh ranks|shards|interrupt|importance PLATOON SOURCE_DIR [MPIRUN]
 set -euo pipefail
 
@@ -136,14 +137,19 @@ interrupt)
   same_table "$work/cut" "resumed by mpirun -np 3"
   ;;
 importance)
-  # Each rank tunes the cross-entropy proposals its blocks need, the pilot on the rank's two
-  # threads (RunControl::pilot_threads): the same proposals, so the same table, as one process.
+  # Rank 0 tunes each cross-entropy proposal once, the pilot on its two threads, and sends it to
+  # the ranks with their first block of that (job, D0): one tuning per (job, D0) whatever the
+  # number of ranks (issue 36: every rank tuned the same proposal again), the same table as one
+  # process.
   [[ $(wc -l <"$work/plain/$name/table.csv") -eq 3 ]] || fail "expected 2 jobs x 1 D0 rows"
-  for k in 1 2; do
+  for k in 1 2 3; do
     sweep_mpi "$k" "$work/np$k" --threads 2
     same_table "$work/np$k" "importance sampling, mpirun -np $k, 2 threads per rank"
     [[ $(find "$work/np$k/.cache" -name proposal.json | wc -l) -eq 2 ]] ||
       fail "mpirun -np $k: expected 2 tuned proposals in the cache"
+    tunings=$(grep -c "proposal tuned" "$work/log" || true)
+    [[ $tunings -eq 2 ]] || fail "mpirun -np $k: $tunings tunings logged over the ranks, expected 2 (one per job and D0)"
+    echo "ok: mpirun -np $k tuned each proposal once ($tunings tunings)"
   done
   ;;
 *) fail "unknown mode $mode" ;;

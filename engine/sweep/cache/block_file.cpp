@@ -70,6 +70,7 @@ std::string block_to_text(const Block& b) {
       {"tally", tally_to_json(b.tally)},
       {"records", {{"encoding", kEncoding}, {"data", encode_sample_records(b.records)}}},
       {"provenance", b.provenance}};
+  if (!b.proposal.empty()) doc["proposal"] = b.proposal;  // every other block's text unchanged
   doc["checksum"] = document_checksum(doc);
   return compact(doc) + "\n";
 }
@@ -141,6 +142,11 @@ std::optional<Block> block_from_text(const std::string& text, const std::string&
   if (const std::string d = records_disagree(b.records, b.tally); !d.empty())
     return fail("holds records that disagree with its tally: " + d);
   if (const auto p = doc.find("provenance"); p != doc.end()) b.provenance = *p;
+  if (const auto p = doc.find("proposal"); p != doc.end()) {
+    if (!p->is_string() || p->get<std::string>().empty())
+      return fail("has a proposal that is not a fingerprint");
+    b.proposal = p->get<std::string>();
+  }
   return b;
 }
 

@@ -8,6 +8,8 @@
 //!    "tally" (io/tally_json.h, histograms included),
 //!    "records": {"encoding": "varint-zigzag-base64", "data"} (record_codec.h),
 //!    "provenance" (who computed it, when, how long: for people, not checked),
+//!    "proposal" (only for a tuned cross-entropy proposal: the fingerprint of the one its samples
+//!      were drawn from, proposal_store.h),
 //!    "checksum": "fnv1a64:<16 hex digits>"}
 //! The checksum is FNV-1a 64 of the compact text of the document without "checksum", so a
 //! flipped digit or an edit anywhere (even a consistent one) is seen; it guards against damage,
@@ -40,6 +42,9 @@ struct Block {
   Tally tally;             //!< of those samples
   std::vector<SampleRecord> records;                     //!< one per sample, in sample order
   nlohmann::json provenance = nlohmann::json::object();  //!< who computed it (not checked)
+  //! The fingerprint of the tuned proposal that drew its samples (proposal_fingerprint); empty
+  //! where the experiment draws from no tuned proposal (the proposal is then part of the unit).
+  std::string proposal;
 
   std::int64_t first() const { return block_first(index); }
 };

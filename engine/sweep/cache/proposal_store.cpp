@@ -10,10 +10,12 @@
 #include "core/pmf.h"
 #include "core/version.h"
 #include "io/atomic_file.h"
+#include "io/json_text.h"
 #include "sweep/cache/block_file.h"
 #include "sweep/cache/block_store.h"
 #include "sweep/cache/cache_layout.h"
 #include "sweep/cache/regular_file.h"
+#include "sweep/plan/job_id.h"
 #include "sweep/run/stopwatch.h"
 #include "sweep/sweep_log.h"
 
@@ -31,6 +33,20 @@ bool uses_cross_entropy(const Scenario& s) {
 }
 
 }  // namespace
+
+std::string proposal_fingerprint(const std::vector<double>& table) {
+  return "fnv1a64:" + hex64(fnv1a_64(json(table).dump()));
+}
+
+std::string expected_proposal(const ProposalStore& store, const std::string& unit_id,
+                              const Scenario& s, double D0_mps2) {
+  if (!uses_cross_entropy(s)) return "";
+  std::string why;
+  const std::optional<CrossEntropyResult> r = store.find(
+      unit_id, D0_mps2, s.followers, static_cast<int>(Pmf(s.decel).values().size()), &why);
+  if (!r) return fmt::format("no usable proposal.json ({})", why);
+  return proposal_fingerprint(r->table);
+}
 
 std::string proposal_to_text(const std::string& unit_id, double D0_mps2, int followers,
                              int pmf_count, const CrossEntropyResult& r) {
@@ -57,7 +73,14 @@ std::optional<CrossEntropyResult> proposal_from_text(const std::string& text,
     if (why) *why = std::move(reason);
     return std::nullopt;
   };
-  const json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // The bounded parser of every document (io/json_text.h), as for block files: a deeply nested
+  // file is refused before any tree is built (it crashed the sweep with SIGSEGV, issue 36).
+  json doc;
+  try {
+    doc = parse_json_text(text, "proposal.json");
+  } catch (const std::exception& e) {
+    return fail(fmt::format("does not parse as JSON (truncated or damaged): {}", e.what()));
+  }
   if (!doc.is_object()) return fail("not a JSON object (damaged)");
   if (doc.value("format", json()) != kProposalFormat) return fail("not a proposal file (format)");
   if (doc.value("checksum", json()) != document_checksum(doc))
@@ -106,7 +129,7 @@ std::optional<CrossEntropyResult> proposal_from_text(const std::string& text,
 }
 
 ProposalStore ProposalStore::of_results(const fs::path& results_dir) {
-  return ProposalStore(BlockStore::of_results(results_dir).root());
+  return ProposalStore(BlockStore::of_results(results_dir).root(), results_dir);
 }
 
 fs::path ProposalStore::file(const std::string& unit_id, double D0_mps2) const {
@@ -115,13 +138,11 @@ fs::path ProposalStore::file(const std::string& unit_id, double D0_mps2) const {
 
 void ProposalStore::store(const std::string& unit_id, double D0_mps2, int followers, int pmf_count,
                           const CrossEntropyResult& r) const {
-  const fs::path target = file(unit_id, D0_mps2);
-  std::error_code ec;
-  fs::create_directories(target.parent_path(), ec);
-  if (ec)
-    throw std::runtime_error(fmt::format("cannot create the cache folder {}: {}",
-                                         target.parent_path().string(), ec.message()));
-  write_file_atomically(target.string(),
+  // Beside the blocks, in their folder opened beneath the anchor (no link followed); a folder
+  // where the file belongs is moved aside as one where a block belongs is.
+  const Folder dir = BlockStore(root_, anchor_).point_folder(unit_id, D0_mps2);
+  make_room_for_file(dir, "proposal.json", "proposal");
+  write_file_atomically(dir, "proposal.json",
                         proposal_to_text(unit_id, D0_mps2, followers, pmf_count, r),
                         Durability::unflushed);
 }
@@ -154,7 +175,12 @@ Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, dou
     const int followers = s.followers;
     const int count = static_cast<int>(Pmf(s.decel).values().size());
     std::string why;
-    std::optional<CrossEntropyResult> r = find(unit_id, D0_mps2, followers, count, &why);
+    std::optional<CrossEntropyResult> r;
+    {
+      std::lock_guard<std::mutex> lock(state_->mutex);
+      r = entry->given;  // rank 0's, adopted
+    }
+    if (!r) r = find(unit_id, D0_mps2, followers, count, &why);
     if (!r) {
       if (why != "missing")
         sweep_log().warn("{} cannot be used ({}): the proposal is tuned again and written over it",
@@ -172,8 +198,28 @@ Scenario ProposalStore::tuned(const std::string& unit_id, const Scenario& s, dou
       store(unit_id, D0_mps2, followers, count, *r);
     }
     entry->scenario = with_tuned_table(s, *r);
+    entry->result = *r;
   });
   return entry->scenario;
+}
+
+void ProposalStore::adopt(const std::string& unit_id, double D0_mps2, CrossEntropyResult r) {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  auto& slot = state_->entries[{unit_id, D0_mps2}];
+  if (!slot) slot = std::make_shared<Entry>();
+  slot->given = std::move(r);
+}
+
+std::optional<CrossEntropyResult> ProposalStore::result(const std::string& unit_id,
+                                                        double D0_mps2) const {
+  std::shared_ptr<Entry> entry;
+  {
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    const auto it = state_->entries.find({unit_id, D0_mps2});
+    if (it == state_->entries.end()) return std::nullopt;
+    entry = it->second;
+  }
+  return entry->result;
 }
 
 std::int64_t ProposalStore::tunings() const {

@@ -33,6 +33,18 @@
 
 namespace platoon {
 
+//! The fingerprint of a proposal table g: "fnv1a64:<16 hex digits>" of its compact JSON. What a
+//! block of a tuned job records (block_file.h's "proposal"): the weights of its samples depend
+//! on g alone, so blocks are merged only with blocks of the same g (issue 36).
+std::string proposal_fingerprint(const std::vector<double>& table);
+
+//! What a block of `s` at D0 must record as its proposal to be trusted (BlockStore::find's
+//! `proposal`): "" where the scenario tunes no proposal; else the fingerprint of the proposal
+//! `store` holds for (unit, D0), or, when it holds none usable, "no usable proposal.json (why)",
+//! which no block records: blocks drawn from a proposal that is gone are computed again.
+std::string expected_proposal(const class ProposalStore& store, const std::string& unit_id,
+                              const Scenario& s, double D0_mps2);
+
 //! Most bytes a proposal file may have: 100000 followers x 100 values of text is far less.
 inline constexpr std::size_t kMaxProposalFileBytes = std::size_t{64} << 20;
 
@@ -52,9 +64,11 @@ std::optional<CrossEntropyResult> proposal_from_text(const std::string& text,
 //! the one that reads or tunes it.
 class ProposalStore {
  public:
-  //! A store rooted at `root` (the block store's root: <results>/.cache/blocks).
-  explicit ProposalStore(std::filesystem::path root) : root_(std::move(root)) {}
-  //! The store of a results folder: <results_dir>/.cache/blocks.
+  //! A store rooted at `root` (the block store's root: <results>/.cache/blocks); no link below
+  //! `anchor` (root when not given) is followed where it writes (io/folder.h).
+  explicit ProposalStore(std::filesystem::path root, std::filesystem::path anchor = {})
+      : root_(std::move(root)), anchor_(anchor.empty() ? root_ : std::move(anchor)) {}
+  //! The store of a results folder: <results_dir>/.cache/blocks, anchored at results_dir.
   static ProposalStore of_results(const std::filesystem::path& results_dir);
 
   //! <root>/<unit id>/D0=<D0>/proposal.json.
@@ -79,17 +93,27 @@ class ProposalStore {
   //! Pilots this store ran (tunings, not files read): 0 when every proposal came from the cache.
   std::int64_t tunings() const;
 
+  //! A proposal tuned elsewhere (MPI rank 0, which sends it to every rank: one tuning per
+  //! (job, D0) whatever the number of ranks), used by tuned() as if read from the cache, not
+  //! written. Ignored once (unit, D0) was read or tuned here.
+  void adopt(const std::string& unit_id, double D0_mps2, CrossEntropyResult r);
+
+  //! The proposal tuned() read, tuned or adopted for (unit, D0); nullopt before.
+  std::optional<CrossEntropyResult> result(const std::string& unit_id, double D0_mps2) const;
+
  private:
   struct Entry {
     std::once_flag once;
     Scenario scenario;
+    std::optional<CrossEntropyResult> given;   //!< adopt()ed, under State::mutex
+    std::optional<CrossEntropyResult> result;  //!< set once, inside `once`
   };
   struct State {  //!< behind a pointer, so that a store can be moved
     std::mutex mutex;
     std::map<std::pair<std::string, double>, std::shared_ptr<Entry>> entries;
     std::int64_t tunings = 0;
   };
-  std::filesystem::path root_;
+  std::filesystem::path root_, anchor_;
   std::unique_ptr<State> state_ = std::make_unique<State>();
 };
 

@@ -42,12 +42,16 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
   for (const fs::path& d : dirs) shards.push_back(shard_block_store(d));
   std::vector<ProposalStore> shard_proposals;  // a tuned proposal travels with its blocks
   for (const BlockStore& s : shards) shard_proposals.emplace_back(s.root());
-  const ProposalStore proposals_into(into.root());
+  const ProposalStore proposals_into(into.root(), into.anchor());
   ShardMergeResult out;
   for (const SweepJob& job : plan.jobs) {
     const std::int64_t n = job.experiment.samples;
     for (const double D0 : job.experiment.D0_mps2) {
       import_proposal(proposals_into, shard_proposals, job.id, job.experiment.scenario, D0);
+      // Blocks are taken only with the proposal kept: one drawn from another is left out (and
+      // then computed again by the sweep), never mixed in (issue 36).
+      const std::string proposal =
+          expected_proposal(proposals_into, job.id, job.experiment.scenario, D0);
       // Only the blocks some folder lists are looked at (O(files), not O(blocks of n)).
       std::vector<std::int64_t> listed = into.present(job.id, D0);
       for (const BlockStore& s : shards) {
@@ -61,7 +65,7 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         const std::int64_t need = block_count_within(b, n);
         std::string why;
-        std::optional<Block> kept = into.find(job.id, job.unit, D0, b, &why);
+        std::optional<Block> kept = into.find(job.id, job.unit, D0, b, &why, proposal);
         fs::path kept_file = into.file(job.id, D0, b);
         bool from_shard = false;
         for (const BlockStore& s : shards) {
@@ -69,7 +73,7 @@ ShardMergeResult merge_shard_outputs(const SweepPlan& plan, const std::vector<fs
           std::error_code ec;
           if (!fs::exists(f, ec) || (fs::exists(kept_file, ec) && fs::equivalent(f, kept_file, ec)))
             continue;
-          std::optional<Block> other = s.find(job.id, job.unit, D0, b, &why);
+          std::optional<Block> other = s.find(job.id, job.unit, D0, b, &why, proposal);
           if (!other) {
             sweep_log().warn("{} {}: ignored", f.string(), why);
             continue;

@@ -11,13 +11,16 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <thread>
 #include <vector>
 
 #include "core/parallel.h"
+#include "core/pmf.h"
 #include "io/json_text.h"
 #include "io/provenance.h"
 #include "sweep/cache/block_store.h"
+#include "sweep/cache/proposal_store.h"
 #include "sweep/mpi/mpi_sweep.h"
 #include "sweep/mpi/mpi_transport.h"
 #include "sweep/mpi/task_pool.h"
@@ -55,6 +58,9 @@ class Coordinator {
                                 distributed_.root_computes ? "" : " (rank 0 coordinates only)"));
       if (options_.progress) options_.progress->begin(tasks, work_.queued().samples);
       finished_ = tasks == 0;
+      tune_queued_proposals();
+    } catch (const Cancelled&) {
+      throw;
     } catch (...) {
       fail(std::current_exception());
     }
@@ -64,7 +70,7 @@ class Coordinator {
       control_.pilot_threads = threads;  // a pilot's other threads wait for its proposal
       control_.cancel = options_.cancel;
       const BlockCompute compute =
-          options_.compute ? options_.compute : cached_block_compute(options_.results_dir);
+          options_.compute ? options_.compute : cached_block_compute(proposals_);
       local_.emplace(threads,
                      [this, compute](const BlockTask& t) { return compute(plan_, t, control_); });
       threads_total_ += threads;
@@ -72,6 +78,7 @@ class Coordinator {
     serve();
     local_.reset();
     if (error_) std::rethrow_exception(error_);
+    sends_.wait_all(options_.cancel);
     if (options_.progress) options_.progress->end();
     finish_run(info);
     info.threads = threads_total_;
@@ -102,6 +109,7 @@ class Coordinator {
         throw Cancelled();
       }
       bool busy = false;
+      sends_.poll();
       if (local_)
         while (std::optional<TaskResult> r = local_->collect()) {
           busy = true;
@@ -185,6 +193,9 @@ class Coordinator {
         const std::size_t tasks = work_.plan_round();
         finished_ = tasks == 0;
         if (tasks > 0 && options_.progress) options_.progress->more(tasks, work_.queued().samples);
+        tune_queued_proposals();
+      } catch (const Cancelled&) {
+        throw;
       } catch (...) {
         fail(std::current_exception());
       }
@@ -197,6 +208,7 @@ class Coordinator {
         if (!t) break;
         in_flight_[t->id] = {*t, static_cast<int>(r)};
         ++rank.outstanding;
+        send_proposal(*t, r);  // before the task: a worker takes messages in the order sent
         mpi::send_task(task_message(*t), mpi::kTagWork, static_cast<int>(r), comm_);
       }
       if (rank.outstanding == 0 && (finished_ || error_)) {
@@ -211,6 +223,46 @@ class Coordinator {
         in_flight_[t->id] = {*t, 0};
         local_->give(*t);
       }
+  }
+
+  //! Reads or tunes, here and once, every cross-entropy proposal the queued tasks need (the
+  //! pilot on all of this rank's threads), as the local runner does, and keeps each as the text
+  //! a worker adopts (ProposalStore::adopt): one tuning per (job, D0) whatever the number of
+  //! ranks, instead of one per rank. A tuning that fails is left to the job's blocks, whose
+  //! failure then fails that job only.
+  void tune_queued_proposals() {
+    if (options_.compute) return;  // a test's own compute: it brings its proposals
+    const int threads = options_.threads > 0 ? options_.threads : hardware_threads();
+    for (const WorkList::QueuedPoint& q : work_.queued_points()) {
+      const SweepJob& job = plan_.jobs.at(q.job);
+      const Experiment& e = job.experiment;
+      if (!e.scenario.sampling.tunes_proposal() || proposal_texts_.count({q.job, q.point}))
+        continue;
+      const double D0 = e.D0_mps2.at(q.point);
+      try {
+        proposals_->tuned(job.id, e.scenario, D0, e.seed, threads, options_.cancel);
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception&) {
+        continue;
+      }
+      const std::optional<CrossEntropyResult> r = proposals_->result(job.id, D0);
+      if (!r) continue;
+      const int count = static_cast<int>(Pmf(e.scenario.decel).values().size());
+      proposal_texts_[{q.job, q.point}] =
+          nlohmann::json(
+              {{"job", q.job},
+               {"point", q.point},
+               {"proposal", proposal_to_text(job.id, D0, e.scenario.followers, count, *r)}})
+              .dump();
+    }
+  }
+
+  //! The proposal of task t's (job, D0), to rank r unless it has it already.
+  void send_proposal(const BlockTask& t, std::size_t r) {
+    const auto it = proposal_texts_.find({t.job, t.point});
+    if (it == proposal_texts_.end() || !sent_proposals_[r].insert(it->first).second) return;
+    sends_.post(it->second, mpi::kTagProposal, static_cast<int>(r), comm_);
   }
 
   void fail(std::exception_ptr e) {
@@ -230,6 +282,12 @@ class Coordinator {
   WorkList work_;
   std::vector<Rank> ranks_;  //!< by rank; [0] is this one (its pool is local_)
   RunControl control_;
+  //! The proposals of this run: tuned here, used by the local pool, sent to the workers.
+  std::shared_ptr<ProposalStore> proposals_ =
+      std::make_shared<ProposalStore>(ProposalStore::of_results(options_.results_dir));
+  std::map<std::pair<std::size_t, std::size_t>, std::string> proposal_texts_;  //!< (job, point)
+  std::map<std::size_t, std::set<std::pair<std::size_t, std::size_t>>> sent_proposals_;  //!< rank
+  mpi::PendingSends sends_;
   std::optional<TaskPool> local_;
   std::map<std::size_t, std::pair<BlockTask, int>> in_flight_;  //!< task id -> (task, rank)
   int threads_total_ = 0;

@@ -44,7 +44,8 @@ std::string computed_to_text(std::size_t task_id, const ComputedBlock& c) {
   const nlohmann::json j = {{"task", task_id},
                             {"tally", tally_to_json(c.outcome.tally)},
                             {"records", encode_sample_records(c.outcome.samples)},
-                            {"provenance", c.provenance}};
+                            {"provenance", c.provenance},
+                            {"proposal", c.proposal}};
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -58,6 +59,7 @@ std::pair<std::size_t, ComputedBlock> computed_from_text(const std::string& text
     c.outcome.samples = decode_sample_records(j.at("records").get<std::string>(),
                                               static_cast<std::size_t>(c.outcome.tally.samples));
     c.provenance = j.at("provenance");
+    c.proposal = j.at("proposal").get<std::string>();
     return {id, std::move(c)};
   } catch (const ValidationError&) {
     throw;
@@ -93,6 +95,36 @@ void send_text(const std::string& text, int tag, int dest, MPI_Comm comm,
   check(MPI_Isend(text.data(), static_cast<int>(text.size()), MPI_CHAR, dest, tag, comm, &request),
         "MPI_Isend");
   wait_polling(request, nullptr, cancel);
+}
+
+void PendingSends::post(std::string text, int tag, int dest, MPI_Comm comm) {
+  Send& s = sends_.emplace_back();
+  s.text = std::move(text);
+  check(MPI_Isend(s.text.data(), static_cast<int>(s.text.size()), MPI_CHAR, dest, tag, comm,
+                  &s.request),
+        "MPI_Isend");
+}
+
+void PendingSends::poll() {
+  for (auto it = sends_.begin(); it != sends_.end();) {
+    int done = 0;
+    check(MPI_Test(&it->request, &done, MPI_STATUS_IGNORE), "MPI_Test");
+    it = done ? sends_.erase(it) : std::next(it);
+  }
+}
+
+void PendingSends::wait_all(const std::atomic<bool>* cancel) {
+  for (Send& s : sends_) wait_polling(s.request, nullptr, cancel);
+  sends_.clear();
+}
+
+PendingSends::~PendingSends() {
+  if (sends_.empty()) return;
+  // Left on an error or a signal, with the run ending: a send still out may yet read its text,
+  // so the texts are kept (leaked) rather than freed under it, and the requests let go.
+  auto* kept = new std::list<Send>(std::move(sends_));
+  for (Send& s : *kept)
+    if (s.request != MPI_REQUEST_NULL) MPI_Request_free(&s.request);
 }
 
 void send_task(const std::array<std::int64_t, 6>& m, int tag, int dest, MPI_Comm comm) {

@@ -3,7 +3,11 @@
 //!
 //!   worker -> rank 0   kTagHello   {"fingerprint", "threads", "host"} (JSON text), once
 //!   rank 0 -> worker   kTagWork    a task: 6 int64 {id, job, point, block, have, count}
-//!   worker -> rank 0   kTagResult  computed_to_text: {"task", "tally", "records", "provenance"}
+//!   rank 0 -> worker   kTagProposal {"job", "point", "proposal": proposal_to_text(...)}: a
+//!                                 cross-entropy proposal rank 0 tuned, sent before the first task
+//!                                 of that (job, D0) the worker gets, so that it never tunes it
+//!   worker -> rank 0   kTagResult  computed_to_text: {"task", "tally", "records", "provenance",
+//!                                 "proposal"}
 //!   worker -> rank 0   kTagError   {"task", "error"}: the task failed (its job fails, not the run)
 //!   rank 0 -> worker   kTagStop    6 int64, ignored: no more work
 //!
@@ -45,9 +49,18 @@ std::pair<std::size_t, ComputedBlock> computed_from_text(const std::string& text
 
 #include <mpi.h>
 
+#include <list>
+
 namespace platoon::mpi {
 
-enum Tag : int { kTagHello = 1, kTagResult = 2, kTagError = 3, kTagWork = 4, kTagStop = 5 };
+enum Tag : int {
+  kTagHello = 1,
+  kTagResult = 2,
+  kTagError = 3,
+  kTagWork = 4,
+  kTagStop = 5,
+  kTagProposal = 6
+};
 
 //! How long a waiting rank sleeps between polls: short against a block (tens of milliseconds),
 //! long enough that a waiting rank uses no measurable CPU.
@@ -62,6 +75,26 @@ void send_text(const std::string& text, int tag, int dest, MPI_Comm comm,
                const std::atomic<bool>* cancel);
 //! Sends a 6-int64 message (a task or a stop).
 void send_task(const std::array<std::int64_t, 6>& m, int tag, int dest, MPI_Comm comm);
+//! Texts sent without waiting for their receiver (MPI_Isend), each kept alive until it is out:
+//! rank 0's proposals, which a worker busy sending its own result could not take at once (two
+//! ranks each waiting on the other's send would hang).
+class PendingSends {
+ public:
+  void post(std::string text, int tag, int dest, MPI_Comm comm);
+  //! Drops the sends that are done.
+  void poll();
+  //! Waits (polling) until every send is done; throws Cancelled when `cancel` is set.
+  void wait_all(const std::atomic<bool>* cancel);
+  ~PendingSends();
+
+ private:
+  struct Send {
+    std::string text;
+    MPI_Request request = MPI_REQUEST_NULL;
+  };
+  std::list<Send> sends_;
+};
+
 //! Receives the text message that `probed` (from MPI_Iprobe) announced.
 std::string receive_text(const MPI_Status& probed, MPI_Comm comm);
 //! A barrier without spinning (MPI_Ibarrier, polled), so finished ranks leave their cores to the

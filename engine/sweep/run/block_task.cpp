@@ -35,6 +35,7 @@ ComputedBlock compute_block_task(const SweepPlan& plan, const BlockTask& task,
   const Scenario s = proposals ? proposals->tuned(job.id, e.scenario, D0, e.seed,
                                                   control.pilot_threads, control.cancel)
                                : tuned_scenario_cached(job.id, e.scenario, D0, e.seed);
+  if (e.scenario.sampling.tunes_proposal()) out.proposal = proposal_fingerprint(s.sampling.table);
   out.outcome =
       simulate_block(s, D0, e.seed, task.begin(), task.samples(), control, /*keep_samples=*/true);
   finish_run(info);

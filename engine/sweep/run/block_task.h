@@ -36,6 +36,9 @@ struct BlockTask {
 struct ComputedBlock {
   BlockOutcome outcome;
   nlohmann::json provenance = nlohmann::json::object();
+  //! The tuned proposal its samples were drawn from (proposal_fingerprint); empty where the job
+  //! tunes none. Recorded in the block (block_file.h).
+  std::string proposal;
 };
 
 //! Relative cost of one sample of a job at one D0: followers x steps x (terms per follower + 1).

@@ -7,6 +7,7 @@
 
 #include "io/provenance.h"
 #include "sweep/cache/cache_layout.h"
+#include "sweep/cache/proposal_store.h"
 #include "sweep/plan/job_stability.h"
 #include "sweep/run/stopwatch.h"
 #include "sweep/sweep_log.h"
@@ -48,6 +49,9 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
   if (pt.target > pt.assembly.done()) return;  // blocks asked for before are not all in yet
   std::vector<std::int64_t> present;
   bool listed = false;
+  // What its blocks must record as their proposal: a tuned job's only with the proposal the
+  // cache holds (issue 36: an edited proposal.json is never mixed with blocks of the original).
+  std::optional<std::string> proposal;
   for (;;) {
     const std::int64_t done = pt.assembly.done();
     const std::int64_t want = policy_.samples_wanted(sj, p, pt.assembly);
@@ -56,7 +60,12 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
       return;
     }
     pt.target = want;
-    if (!listed && !force_) present = store_.present(sj.id, D0);
+    if (!listed && !force_) {
+      present = store_.present(sj.id, D0);
+      if (!present.empty())
+        proposal = expected_proposal(ProposalStore(store_.root(), store_.anchor()), sj.id,
+                                     sj.experiment.scenario, D0);
+    }
     listed = true;
     const std::int64_t first_block = done / kBlockSamples;
     const std::int64_t merged_in_first = done - block_first(first_block);
@@ -88,7 +97,7 @@ void WorkList::plan_point(Job& job, std::size_t p, std::vector<Pending>& out) {
       std::optional<Block> found;
       if (is_present) {
         std::string why;
-        found = store_.find(sj.id, sj.unit, D0, b, &why);
+        found = store_.find(sj.id, sj.unit, D0, b, &why, proposal);
         if (!found && why != "missing")
           sweep_log().warn("{} {}: computed again", store_.file(sj.id, D0, b).string(), why);
       }
@@ -193,6 +202,12 @@ void WorkList::complete(const BlockTask& task, ComputedBlock&& computed) {
         if (node.empty()) throw std::logic_error("an extension task without its stored block");
         b = std::move(node.mapped());
       }
+      if (b.proposal != computed.proposal)  // the cache's proposal changed under the run
+        throw std::runtime_error(fmt::format(
+            "block {} of job {} at D0 = {} was drawn from the proposal {}, its new samples from "
+            "{}: proposal.json changed while the sweep ran",
+            task.block, sj.id, D0, b.proposal.empty() ? "(none)" : b.proposal,
+            computed.proposal.empty() ? "(none)" : computed.proposal));
       b.tally.merge(o.tally);
       b.records.insert(b.records.end(), o.samples.begin(), o.samples.end());
       nlohmann::json parts = b.provenance.contains("parts") ? b.provenance["parts"]
@@ -207,6 +222,7 @@ void WorkList::complete(const BlockTask& task, ComputedBlock&& computed) {
       b.tally = o.tally;
       b.records = o.samples;
       b.provenance = computed.provenance;
+      b.proposal = computed.proposal;
     }
     b.count = task.count;
     try {

@@ -4,11 +4,16 @@
 
 #include "sweep/cache/proposal_store.h"
 
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/pmf.h"
 #include "kernel/cross_entropy.h"
+#include "support/hostile_json.h"
+#include "sweep/cache/block_file.h"
+#include "sweep/cache/block_store.h"
 #include "sweep/cache/shard_merge.h"
 #include "sweep/plan/sweep_plan.h"
 #include "sweep/run/sweep_runner.h"
@@ -146,7 +151,10 @@ TEST_CASE(
     const SweepRunSummary more = run(1200, ext);
     for (std::size_t k = 0; k < 2; ++k) CHECK(more.records[k].tallies == one.records[k].tallies);
   }
-  SECTION("the extension reads the stored proposal: another stored one changes the new blocks") {
+  SECTION("another stored proposal is never mixed with blocks drawn from the first") {
+    // Issue 36: a proposal.json edited with its checksum recomputed passes every check of the
+    // file; the blocks drawn from the original record its fingerprint, so they are computed
+    // again under the stored one: the tallies of a run from scratch with it, never a mixture.
     const fs::path ext = dir.path() / "swapped";
     run(500, ext);
     const SweepJob& j = plan.jobs.at(0);
@@ -157,12 +165,25 @@ TEST_CASE(
     const ProposalStore store = ProposalStore::of_results(ext);
     store.store(j.id, 8.25, s.followers, pmf_count(s), other);
     const SweepRunSummary more = run(1200, ext);
-    CHECK_FALSE(more.records[0].tallies == one.records[0].tallies);  // blocks 1, 2 used `other`
+    const fs::path fresh = dir.path() / "fresh";
+    ProposalStore::of_results(fresh).store(j.id, 8.25, s.followers, pmf_count(s), other);
+    const SweepRunSummary scratch = run(1200, fresh);
+    CHECK(more.records[0].tallies == scratch.records[0].tallies);
+    CHECK_FALSE(more.records[0].tallies == one.records[0].tallies);
+    CHECK(more.records[0].blocks.reused == 0);  // block 0 was drawn from the first: again
     CHECK(more.records[1].tallies == one.records[1].tallies);
+    CHECK(more.records[1].blocks.reused == 1);  // job 1's proposal did not change
     std::string why;
     const auto kept = store.find(j.id, 8.25, s.followers, pmf_count(s), &why);
     REQUIRE(kept);
     CHECK(kept->table == other.table);  // not tuned again over it
+    // Every block of job 0 now records the stored proposal.
+    const BlockStore blocks = BlockStore::of_results(ext);
+    for (std::int64_t b = 0; b < 3; ++b) {
+      const auto block = blocks.find(j.id, j.unit, 8.25, b, &why);
+      REQUIRE(block);
+      CHECK(block->proposal == proposal_fingerprint(other.table));
+    }
   }
   SECTION("a stored proposal edited by hand is refused and tuned again: the same tallies") {
     const fs::path ext = dir.path() / "edited";
@@ -191,4 +212,62 @@ TEST_CASE(
       CHECK(sweep_test::read_file(merged_store.file(j.id, 8.25)) ==
             sweep_test::read_file(whole_store.file(j.id, 8.25)));
   }
+}
+
+TEST_CASE(
+    "a hostile proposal.json, a folder or a FIFO in its place is refused as a damaged block "
+    "is, and tuned again over it",
+    "[sweep][cache][proposal][robust]") {
+  // Issue 36: the proposal store parsed without the bound every other reader has (a deeply
+  // nested file crashed the sweep, SIGSEGV), and a folder where the file belongs made every
+  // rerun fail (the write could not land).
+  sweep_test::TempDir dir("proposal-hostile");
+  const SweepPlan plan = plan_of(100);
+  const SweepJob& job = plan.jobs.at(0);
+  const Scenario& s = job.experiment.scenario;
+  ProposalStore first = ProposalStore::of_results(dir.path());
+  first.tuned(job.id, s, 8.25, job.experiment.seed);
+  const fs::path f = first.file(job.id, 8.25);
+  const std::string good = sweep_test::read_file(f);
+  const std::vector<std::string> hostile = {
+      test::deep_array_json(200000), test::deep_object_json(200000),
+      test::duplicate_key_json("table"), test::nul_byte_json(), test::invalid_utf8_json()};
+  for (const std::string& text : hostile) {
+    INFO(text.substr(0, 40));
+    std::string why, block_why;
+    CHECK_FALSE(proposal_from_text(text, job.id, 8.25, s.followers, pmf_count(s), &why));
+    CHECK_FALSE(block_from_text(text, "b.json", &block_why));  // refused alike
+    CHECK_FALSE(why.empty());
+    sweep_test::write_file(f, text);
+    ProposalStore again = ProposalStore::of_results(dir.path());
+    again.tuned(job.id, s, 8.25, job.experiment.seed);
+    CHECK(again.tunings() == 1);
+    CHECK(sweep_test::read_file(f) == good);
+  }
+  // Not a regular file where proposal.json belongs: a folder (moved aside, as one where a block
+  // belongs is), a FIFO (replaced); each rerun then reads the file written over it.
+  for (const std::string kind : {"folder", "fifo"}) {
+    INFO(kind);
+    fs::remove(f);
+    if (kind == "folder") {
+      fs::create_directory(f);
+      sweep_test::write_file(f / "inside.txt", "kept");
+    } else {
+      REQUIRE(::mkfifo(f.c_str(), 0644) == 0);
+    }
+    ProposalStore again = ProposalStore::of_results(dir.path());
+    CHECK(again.tuned(job.id, s, 8.25, job.experiment.seed).sampling.table ==
+          first.tuned(job.id, s, 8.25, job.experiment.seed).sampling.table);
+    CHECK(again.tunings() == 1);
+    CHECK(fs::is_regular_file(f));
+    CHECK(sweep_test::read_file(f) == good);
+    ProposalStore later = ProposalStore::of_results(dir.path());
+    later.tuned(job.id, s, 8.25, job.experiment.seed);
+    CHECK(later.tunings() == 0);
+  }
+  bool aside = false;
+  for (const auto& e : fs::directory_iterator(f.parent_path()))
+    if (e.path().filename().string().rfind("proposal.json.not-a-proposal-", 0) == 0)
+      aside = fs::exists(e.path() / "inside.txt");
+  CHECK(aside);
 }
