@@ -9,11 +9,19 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(platoon_fuzz_sanitizers address,undefined)
-set(platoon_fuzz_common -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+set(platoon_fuzz_common -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
 foreach(lib platoon_core platoon_io platoon_sweep)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,${platoon_fuzz_sanitizers}
                          ${platoon_fuzz_common})
 endforeach()
+# No fuzzer reaches the kernel's per-ISA files (they parse, check and plan; no sample is drawn),
+# and instrumented they were about 80 % of this build: informed_kernel_avx2.cpp alone took 399 s
+# of CPU with coverage, ASan and UBSan at -O2, 56 s plain at -O1 (issue 36, CI within 45
+# minutes). They are compiled plain at -O0; every other file keeps the instrumentation.
+file(GLOB platoon_fuzz_isa_sources ${PROJECT_SOURCE_DIR}/engine/kernel/*_sse2.cpp
+     ${PROJECT_SOURCE_DIR}/engine/kernel/*_avx2.cpp ${PROJECT_SOURCE_DIR}/engine/kernel/*_avx512.cpp)
+set_property(SOURCE ${platoon_fuzz_isa_sources} TARGET_DIRECTORY platoon_core APPEND
+             PROPERTY COMPILE_OPTIONS "-fno-sanitize=all;-O0")
 # The command links the instrumented libraries, so it needs the sanitizer runtimes too.
 target_link_options(platoon PRIVATE -fsanitize=${platoon_fuzz_sanitizers})
 

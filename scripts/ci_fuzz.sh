@@ -12,8 +12,10 @@ FUZZ_SECONDS=${FUZZ_SECONDS:-30}
 export CC=${CC:-clang-14} CXX=${CXX:-clang++-14}
 
 start=$(date +%s)
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLATOON_FUZZ=ON -DPLATOON_TESTS=OFF \
-      -DPLATOON_MPI=OFF >/dev/null
+# -O1 with line tables (enough for the reports' stack traces), as the sanitize stage builds: -O2 -g
+# cost a third more compile time for a few more executions a second (issue 36).
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+      -DPLATOON_FUZZ=ON -DPLATOON_TESTS=OFF -DPLATOON_MPI=OFF >/dev/null
 cmake --build "$BUILD" -j"$JOBS" --target fuzz_experiment fuzz_sweep fuzz_result
 built=$(date +%s)
 

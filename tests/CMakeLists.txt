@@ -4,6 +4,7 @@
 # platoon_test_folder() itself.
 add_library(platoon_test_main STATIC test_main.cpp)
 target_link_libraries(platoon_test_main PUBLIC Catch2::Catch2)
+target_compile_options(platoon_test_main PRIVATE $<$<CONFIG:Release>:-O1>)  # see below
 
 # Each folder links the lowest layer it tests: the core tests must build without JSON.
 set(platoon_test_lib_core platoon::core)
@@ -25,6 +26,10 @@ function(platoon_test_folder dir)
     add_executable(test_${dir} ${srcs})
     target_link_libraries(test_${dir} PRIVATE platoon_test_main ${lib} platoon_warnings)
     target_include_directories(test_${dir} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    # The suites' own code is not hot (the kernel and the sample loops are in the libraries, built
+    # as they ship): -O1 instead of Release's -O3 compiles a test file with about 27 % less CPU
+    # (six files: 35.8 s -> 26.2 s), a minute of CI's test stage (issue 36).
+    target_compile_options(test_${dir} PRIVATE $<$<CONFIG:Release>:-O1>)
     target_compile_definitions(test_${dir} PRIVATE
       PLATOON_BINARY="$<TARGET_FILE:platoon>"
       PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

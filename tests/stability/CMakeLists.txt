@@ -4,6 +4,7 @@ function(platoon_stability_test name lib)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE platoon_test_main ${lib} platoon_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)  # as tests/CMakeLists.txt
   target_compile_definitions(${name} PRIVATE
     PLATOON_BINARY="$<TARGET_FILE:platoon>"
     PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
