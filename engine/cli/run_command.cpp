@@ -71,6 +71,7 @@ PreparedRun prepare_run(const RunFlags& f) {
   if (p.threshold) p.e.samples = p.threshold->max_samples;
   p.search = search_flags(f, p.threshold.has_value());
   validate_with_origins(p.e, where, config_text, origins, pmf_text);
+  if (p.search) check_search(p.e, *p.search);
   if ((p.target || p.threshold) && p.e.scenario.sampling.exact())
     throw FieldError("sampling.method", kCommandLine, kExactTargetRefusal);
   if (p.target && p.e.scenario.sampling.draws_proposal())

@@ -16,22 +16,21 @@ const char* threshold_side_name(ThresholdSide s) {
   return s == ThresholdSide::at_most ? "at_most" : "at_least";
 }
 
-void check_threshold(const ThresholdSpec& t, const std::string& where,
-                     const std::string& field_prefix) {
-  const std::string side = field_prefix + threshold_side_name(t.side);
+void check_threshold(const ThresholdSpec& t, const std::string& where, const TargetKeyName& name) {
+  const std::string side = name(threshold_side_name(t.side));
   if (!(t.p0 > 0 && t.p0 < 1))
     throw FieldError(side, where,
                      fmt::format("{} = {} is not allowed: a threshold of P must lie in (0, 1) (P = "
                                  "0 or 1 can never be excluded by a sequence that contains it)",
                                  side, t.p0));
-  check_sequential_keys(t.confidence, t.max_samples, where, field_prefix);
+  check_sequential_keys(t.confidence, t.max_samples, where, name);
   if (!(t.zone >= 0 && t.zone < std::min(t.p0, 1 - t.p0)))
     throw FieldError(
-        field_prefix + "zone", where,
-        fmt::format("{}zone = {} is not allowed: the indifference zone is the half-width "
+        name("zone"), where,
+        fmt::format("{} = {} is not allowed: the indifference zone is the half-width "
                     "of [p0 - zone, p0 + zone] around p0 = {}, in [0, {}) (inside (0, "
                     "1); 0: none)",
-                    field_prefix, t.zone, t.p0, std::min(t.p0, 1 - t.p0)));
+                    name("zone"), t.zone, t.p0, std::min(t.p0, 1 - t.p0)));
 }
 
 std::int64_t no_event_samples(const ThresholdSpec& t, std::int64_t block) {
@@ -63,7 +62,7 @@ ThresholdSpec threshold_from_json(const nlohmann::json& j, const std::string& wh
   t.p0 = json_number(in.at(key), where, in.field(key));
   read_sequential_keys(in, t.confidence, t.max_samples);
   if (in.has("zone")) t.zone = json_number(in.at("zone"), where, in.field("zone"));
-  check_threshold(t, where, "threshold.");
+  check_threshold(t, where, prefixed_target_keys("threshold."));
   return t;
 }
 
