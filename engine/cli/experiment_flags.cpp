@@ -126,18 +126,13 @@ void apply_field_flags(const RunFlags& flags, Experiment& e, Origins& origins) {
     for (const auto& k : f.also_sets) origins[k] = origin;
   }
   // A flag of another mode (--pmf-sigma with shape table) is refused, naming what the mode takes.
+  // The text is the config's (io/experiment_json.h), after the flag and its value.
   for (const auto& f : fields) {
     if (f.flag.empty() || !flags.given(f.flag) || f.is_present(e)) continue;
-    std::string takes;
-    for (const auto& g : fields)
-      if (g.present_mode == f.present_mode && g.is_present(e) && !g.flag.empty())
-        takes += (takes.empty() ? "--" : ", --") + g.flag;
-    const FieldSpec* mode = find_field(f.present_mode);
-    std::string words = f.present_mode;
-    std::replace(words.begin(), words.end(), '.', ' ');
+    const std::string* given = flags.value(f.flag);
     throw FieldError(f.flag, kCommandLine,
-                     fmt::format("--{} is not used by {} {}: it takes {}", f.flag, words,
-                                 mode->get(e).dump(), takes));
+                     fmt::format("--{} = {}: {}", f.flag, given ? text_excerpt(*given) : "",
+                                 unused_field_detail(f, e)));
   }
 }
 

@@ -46,6 +46,33 @@ std::vector<std::string> child_groups(const std::string& group) {
 //! Reads the registry's fields of one object ("" the top level, else a group) into `e`.
 }  // namespace
 
+std::string unused_field_detail(const FieldSpec& f, const Experiment& e) {
+  const FieldSpec* mode = find_field(f.present_mode);
+  // The field that decides may itself be absent (the trucks' pmf shape without trucks): name
+  // the one that leaves it out.
+  while (mode && !mode->is_present(e) && !mode->present_mode.empty())
+    mode = find_field(mode->present_mode);
+  if (!mode) return fmt::format("{} is not used by this experiment", f.key);
+  std::string words = mode->key;
+  std::replace(words.begin(), words.end(), '.', ' ');
+  // The mode's values under which the field is used, and the fields this one uses instead.
+  std::vector<std::string> uses, takes;
+  if (mode->kind == FieldKind::choice)
+    for (const std::string& c : mode->choices) {
+      Experiment x = e;
+      mode->set(x, nlohmann::json(c));
+      if (f.is_present(x)) uses.push_back(c);
+    }
+  for (const FieldSpec& g : experiment_fields())
+    if (g.is_input() && g.present_mode == f.present_mode && g.key != f.key && g.is_present(e))
+      takes.push_back(g.key);
+  std::string out = fmt::format("{} is not used by {} {}", f.key, words, mode->get(e).dump());
+  if (!uses.empty()) out += fmt::format(": it is used with {} = {}", mode->key, fmt::join(uses, " or "));
+  if (!takes.empty()) out += fmt::format("; {} {} takes {}", words, mode->get(e).dump(),
+                                         fmt::join(takes, ", "));
+  return out;
+}
+
 void read_field_group(const json& j, const std::string& where, const std::string& group,
                       const std::string& path, Experiment& e) {
   JsonObjectReader in(j, where, path);
@@ -82,23 +109,9 @@ void read_field_group(const json& j, const std::string& where, const std::string
     f->set(e, check_field_value(*f, in.at(leaf_of(sp->key)), where, sp->key));
   }
   // A field of another mode (pmf.sigma with shape "table") is refused, naming what the mode takes.
-  for (const FieldSpec* f : fields) {
-    if (!in.has(leaf_of(f->key)) || f->is_present(e)) continue;
-    std::string takes;
-    for (const FieldSpec* g : fields)
-      if (g->is_present(e)) takes += (takes.empty() ? "" : ", ") + leaf_of(g->key);
-    const FieldSpec* mode = find_field(f->present_mode);
-    // The field that decides may itself be absent (the trucks' pmf shape without trucks): name
-    // the one that leaves it out.
-    while (mode && !mode->is_present(e) && !mode->present_mode.empty())
-      mode = find_field(mode->present_mode);
-    const std::string mode_key = mode ? mode->key : f->present_mode;
-    std::string mode_words = mode_key, noun = leaf_of(mode_key);
-    std::replace(mode_words.begin(), mode_words.end(), '.', ' ');
-    throw FieldError(f->key, where,
-                     fmt::format("{} is not used by {} {}: that {} takes {}", f->key, mode_words,
-                                 mode ? mode->get(e).dump() : "?", noun, takes));
-  }
+  for (const FieldSpec* f : fields)
+    if (in.has(leaf_of(f->key)) && !f->is_present(e))
+      throw FieldError(f->key, where, unused_field_detail(*f, e));
   for (const auto& g : children)
     if (in.has(g))
       read_field_group(in.at(g), where, group.empty() ? g : group + "." + g,

@@ -23,6 +23,8 @@
 
 namespace platoon {
 
+struct FieldSpec;
+
 //! Reads an experiment from a JSON object; `where` names its origin (a file name) in errors.
 Experiment experiment_from_json(const nlohmann::json& j, const std::string& where);
 
@@ -39,6 +41,12 @@ void read_field_group(const nlohmann::json& j, const std::string& where, const s
 //! fixed (sorted) order, D0 always a list, so `experiment_to_json(e).dump()` can be hashed as an
 //! id.
 nlohmann::json experiment_to_json(const Experiment& e);
+
+//! Why field f, absent from `e` (FieldSpec::is_present false: pmf.sigma with shape "table", a
+//! truck's lag without trucks), is refused wherever it is given: "pmf.sigma is not used by pmf
+//! shape "table": it is used with pmf.shape = normal; pmf shape "table" takes pmf.values, ...".
+//! One text for a config, a flag, a sweep's base and an axis (issue 36: one check per field).
+std::string unused_field_detail(const FieldSpec& f, const Experiment& e);
 
 //! The same fields with the values the experiment holds, the ones it does not use included (ka
 //! under coordination none, a beacon of one step): not a canonical form. A sweep's base is kept

@@ -25,7 +25,7 @@ const std::vector<std::string> kSweepKeys = {
 
 //! Checks a field path against the experiment's paths, suggesting the nearest one.
 void check_field(const std::string& path, const std::vector<std::string>& known,
-                 const std::string& where, const std::string& origin) {
+                 const std::string& where, const std::string& origin, const Experiment& base) {
   if (path == "samples")
     throw FieldError(
         origin, where,
@@ -34,11 +34,31 @@ void check_field(const std::string& path, const std::vector<std::string>& known,
                     "another n: only the new samples are computed",
                     origin));
   if (std::find(known.begin(), known.end(), path) != known.end()) return;
+  // A field the base leaves out by its mode (pmf.sigma under a table pmf, the trucks' lag without
+  // trucks): refused once the values are read (refuse_unused_axes), as a config refuses it.
+  if (const FieldSpec* f = find_field(path);
+      f && f->is_input() && !f->present_mode.empty() && !f->is_present(base))
+    return;
   throw FieldError(
       origin, where,
       fmt::format("{} = \"{}\" is not a field of the experiment (did you mean \"{}\"?); fields "
                   "are dotted paths such as d, r, kv, pmf.sigma, options.integrator",
                   origin, text_excerpt(path), nearest_key(path, known)));
+}
+
+//! An axis or group over a field the base leaves out by its mode: each value checked as the field
+//! (its range first, as a config checks it), then the field refused as a config refuses it.
+void refuse_unused_axes(const std::vector<SweepAxis>& axes, const Experiment& base,
+                        const std::string& where) {
+  for (const SweepAxis& axis : axes)
+    for (std::size_t k = 0; k < axis.fields.size(); ++k) {
+      const FieldSpec* f = find_field(axis.fields[k]);
+      if (!f || !f->is_input() || f->present_mode.empty() || f->is_present(base)) continue;
+      for (const auto& values : axis.values) check_field_value(*f, values.at(k), where, f->key);
+      throw FieldError(axis.origin, where,
+                       fmt::format("{} varies \"{}\": {}", axis.origin, f->key,
+                                   unused_field_detail(*f, base)));
+    }
 }
 
 const nlohmann::json& require_array(const JsonObjectReader& in, const std::string& key,
@@ -216,7 +236,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
       if (!ax.has("values"))
         throw FieldError(ax.field("values"), where, fmt::format("{}.values is missing", origin));
       const std::string given = read_field_name(ax, "field");
-      check_field(given, known, where, ax.field("field"));
+      check_field(given, known, where, ax.field("field"), base);
       const std::string field = written_key(given);  // "arithmetic" varies "precision"
       claim(field, origin);
       const auto& values = require_array(ax, "values", true);
@@ -256,7 +276,7 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
                            fmt::format("{} = {} has the wrong type ({}): expected a field name", fo,
                                        json_excerpt(fields[f]), json_type_phrase(fields[f])));
         const std::string given = fields[f].get<std::string>();
-        check_field(given, known, where, fo);
+        check_field(given, known, where, fo, base);
         const std::string field = written_key(given);
         if (field == "D0")
           throw FieldError(
@@ -280,6 +300,8 @@ SweepSpec sweep_from_json(const nlohmann::json& j, const std::string& where) {
       spec.axes.push_back(std::move(axis));
     }
   }
+
+  refuse_unused_axes(spec.axes, base, where);
 
   if (in.has("contrasts")) spec.contrasts = contrasts_from_json(in.at("contrasts"), where, known);
 
