@@ -32,7 +32,13 @@ namespace {
 //! The part of `dir` below `anchor` that exists must be folders, none of them a link (issue 36):
 //! ValidationError naming the first that is not. Nothing is created.
 void check_no_links_below(const fs::path& anchor, const fs::path& dir) {
-  existing_beneath(anchor, dir);  // throws on a link or a file in the way; a missing part is fine
+  try {
+    existing_beneath(anchor, dir);  // throws on a link or a file in the way; a missing part is fine
+  } catch (const ValidationError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // the results folder itself (a name too long, say)
+    throw ValidationError(fmt::format("cannot use the results folder: {}", e.what()));
+  }
 }
 
 }  // namespace
