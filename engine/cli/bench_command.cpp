@@ -3,6 +3,8 @@
 //! r = 1, 2, 3 at the paper's scenario (d = 6 m, D0 = 7.25 m/s^2); the median of --repeats runs.
 //! `--informed`: the informed path's modes (loss, latency, noise, lags, connectivity) against the
 //! ideal channel instead, and the floor of the noisy modes: their draws alone (bench_informed).
+//! `--brakes`: how vehicles brake (leader profile, dead time, AEB, trucks) against the ideal
+//! platoon with and without its early exit (the braking stages turn it off).
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -11,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <iterator>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -39,6 +42,7 @@ struct BenchFlags {
   int threads = 0;
   std::uint64_t seed = 1;
   bool informed = false;  //!< the informed-path table instead (bench_informed)
+  bool brakes = false;    //!< the braking modes' table instead (bench_modes)
 };
 
 double median(std::vector<double> v) {
@@ -83,6 +87,7 @@ std::vector<double> interleaved_rates(const Scenario& s, std::int64_t samples, i
   return out;
 }
 int bench_informed(const BenchFlags& f);
+int bench_brakes(const BenchFlags& f);
 
 int bench(const BenchFlags& f) {
   const auto bad = [](const std::string& flag, auto value, const std::string& allowed) {
@@ -96,7 +101,10 @@ int bench(const BenchFlags& f) {
   if (f.repeats < 1 || f.repeats > 1000) bad("repeats", f.repeats, "repeats must be in 1..1000");
   if (f.threads < 0 || f.threads > 4096)
     bad("threads", f.threads, "threads must be in 1..4096 (0: all cores)");
+  if (f.informed && f.brakes)
+    bad("brakes", "true", "--informed and --brakes each choose a table: give one of them");
   if (f.informed) return bench_informed(f);
+  if (f.brakes) return bench_brakes(f);
   const int all = f.threads > 0 ? f.threads : hardware_threads();
   const double D0 = 7.25;
 
@@ -180,10 +188,12 @@ int bench(const BenchFlags& f) {
 
 // ---- The informed path (issue 12): imperfect information against the ideal fast path. --------
 
-//! One row of the informed table: a name and what it turns on.
+//! One row of the informed or the braking table: a name and what it turns on; full_horizon: run
+//! without the early exit (force_full_horizon).
 struct InformedMode {
   const char* name;
   void (*set)(Scenario&);
+  bool full_horizon = false;
 };
 
 const InformedMode kInformedModes[] = {
@@ -215,7 +225,7 @@ const InformedMode kInformedModes[] = {
        s.vehicles.tau_min_s = 0.2;
        s.vehicles.tau_max_s = 0.5;
      }},
-    {"tau uniform, stop at rest",  // the generic row (kernel/informed_steps.inc)
+    {"tau uniform, stop at rest",
      [](Scenario& s) {
        s.vehicles.lag = LagModel::uniform;
        s.vehicles.tau_min_s = 0.2;
@@ -250,58 +260,120 @@ const InformedMode& informed_mode(std::string_view name) {
 //! channel's (the fast path), all measured in this run; beside it the kernel in precision single
 //! (the informed loop's float twin; on the ideal channel the fast path's float loop), measured in
 //! turn with double (interleaved_rates), and its rate over double's.
-int bench_informed(const BenchFlags& f) {
+//! The rows of a table of modes at one r (bench_informed, bench_brakes), printed as they are
+//! measured; `ideal` (0 on entry) becomes the first mode's kernel rate.
+void bench_modes(const BenchFlags& f, const InformedMode* modes, std::size_t count, int r,
+                 double& ideal) {
   const double D0 = 7.25;
+  for (std::size_t i = 0; i < count; ++i) {
+    const InformedMode& m = modes[i];
+    Scenario s;
+    s.d_m = 6.0;
+    s.r = r;
+    m.set(s);
+    Experiment e;
+    e.scenario = s;
+    e.D0_mps2 = {D0};
+    e.samples = f.samples;
+    e.seed = f.seed;
+    validate(e, "bench");
+    Experiment e_single = e;
+    e_single.scenario.precision = Precision::single_precision;
+    validate(e_single, "bench");
+    const Pmf pmf(s.decel);
+    volatile double sink = 0;
+    const double ref = rate(s, f.reference_samples, f.repeats, [&] {
+      double acc = 0;
+      for (std::int64_t j = 0; j < f.reference_samples; ++j)
+        acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(j)).rv_sum();
+      sink = sink + acc;
+    });
+    RunControl one;
+    one.threads = 1;
+    one.cancel = &interrupt_flag();
+    const bool full = m.full_horizon;
+    const auto run = [&](const Experiment& x) {
+      return [&x, &one, &sink, full] {
+        if (full) force_full_horizon(true);
+        sink = sink + simulate(x, one)[0].severity.value();
+        if (full) force_full_horizon(false);
+      };
+    };
+    const std::vector<double> k =
+        interleaved_rates(s, f.samples, f.repeats, {run(e), run(e_single)});
+    const double k1 = k[0], s1 = k[1];
+    if (ideal == 0) ideal = k1;
+    std::cout << fmt::format(
+                     "{:>2}  {:<30}  {:>12.3e}  {:>12.3e}  {:>8.2f}x  {:>9.1f}x  {:>12.3e}  "
+                     "{:>7.2f}x\n",
+                     r, m.name, ref, k1, k1 / ideal, k1 / ref, s1, s1 / k1)
+              << std::flush;
+  }
+}
+
+//! The header of a table of modes.
+void modes_header(const char* flag, const BenchFlags& f) {
   std::cout << fmt::format(
-      "# platoon bench --informed: kernel ISA {}, 1 thread, d = 6 m, D0 = {} m/s^2, kernel {} "
+      "# platoon bench {}: kernel ISA {}, 1 thread, d = 6 m, D0 = 7.25 m/s^2, kernel {} "
       "samples, reference {} samples, median of {} repeats\n",
-      kernel_isa(), D0, f.samples, f.reference_samples, f.repeats);
-  std::cout << "# rates in vehicle-steps per second; 'of ideal' = kernel rate / the ideal kernel's "
+      flag, kernel_isa(), f.samples, f.reference_samples, f.repeats);
+  std::cout << "# rates in vehicle-steps per second; 'of ideal' = kernel rate / the first row's "
                "(same r); single: precision single, validated statistically against double; "
                "sgl/dbl: its rate over the double kernel's (measured in turn)\n";
-  std::cout << fmt::format("{:>2}  {:<24}  {:>12}  {:>12}  {:>9}  {:>10}  {:>12}  {:>8}\n", "r",
+  std::cout << fmt::format("{:>2}  {:<30}  {:>12}  {:>12}  {:>9}  {:>10}  {:>12}  {:>8}\n", "r",
                            "mode", "reference", "kernel 1T", "of ideal", "kernel/ref", "single 1T",
                            "sgl/dbl");
+}
+
+//! How vehicles brake (issue 33), against the ideal platoon: its fast path (the early exit) and
+//! its full horizon, since every braking stage turns the early exit off (kernel/horizon_bound.h).
+const InformedMode kBrakingModes[] = {
+    {"ideal (fast path)", [](Scenario&) {}},
+    {"ideal, full horizon", [](Scenario&) {}, true},
+    {"leader jerk 10", [](Scenario& s) { s.leader.jerk_mps3 = 10; }},
+    {"leader staged 3 for 0.5 s",
+     [](Scenario& s) {
+       s.leader.stage_decel_mps2 = 3;
+       s.leader.stage_time_s = 0.5;
+     }},
+    {"dead time 0.2 s", [](Scenario& s) { s.brakes.dead_time_s = 0.2; }},
+    {"AEB 1.5 s", [](Scenario& s) { s.brakes.aeb_ttc_s = 1.5; }},
+    {"trucks share 0.3",
+     [](Scenario& s) {
+       s.trucks.members = TruckMembers::share;
+       s.trucks.share = 0.3;
+       s.trucks.tau_s = 0.7;
+       s.trucks.dead_time_s = 0.3;
+     }},
+    {"all four",
+     [](Scenario& s) {
+       s.leader.jerk_mps3 = 10;
+       s.brakes.dead_time_s = 0.2;
+       s.brakes.aeb_ttc_s = 1.5;
+       s.trucks.members = TruckMembers::share;
+       s.trucks.share = 0.3;
+       s.trucks.tau_s = 0.7;
+       s.trucks.dead_time_s = 0.3;
+     }},
+};
+
+int bench_brakes(const BenchFlags& f) {
+  modes_header("--brakes", f);
   for (int r = 1; r <= 3; ++r) {
     double ideal = 0;
-    for (const InformedMode& m : kInformedModes) {
-      Scenario s;
-      s.d_m = 6.0;
-      s.r = r;
-      m.set(s);
-      Experiment e;
-      e.scenario = s;
-      e.D0_mps2 = {D0};
-      e.samples = f.samples;
-      e.seed = f.seed;
-      validate(e, "bench");
-      Experiment e_single = e;
-      e_single.scenario.precision = Precision::single_precision;
-      validate(e_single, "bench");
-      const Pmf pmf(s.decel);
-      volatile double sink = 0;
-      const double ref = rate(s, f.reference_samples, f.repeats, [&] {
-        double acc = 0;
-        for (std::int64_t i = 0; i < f.reference_samples; ++i)
-          acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(i)).rv_sum();
-        sink = sink + acc;
-      });
-      RunControl one;
-      one.threads = 1;
-      one.cancel = &interrupt_flag();
-      const auto run = [&](const Experiment& x) {
-        return [&x, &one, &sink] { sink = sink + simulate(x, one)[0].severity.value(); };
-      };
-      const std::vector<double> k =
-          interleaved_rates(s, f.samples, f.repeats, {run(e), run(e_single)});
-      const double k1 = k[0], s1 = k[1];
-      if (ideal == 0) ideal = k1;
-      std::cout << fmt::format(
-                       "{:>2}  {:<24}  {:>12.3e}  {:>12.3e}  {:>8.2f}x  {:>9.1f}x  {:>12.3e}  "
-                       "{:>7.2f}x\n",
-                       r, m.name, ref, k1, k1 / ideal, k1 / ref, s1, s1 / k1)
-                << std::flush;
-    }
+    bench_modes(f, kBrakingModes, std::size(kBrakingModes), r, ideal);
+  }
+  std::cout << "# the braking stages turn the early exit off: compare them with the full-horizon "
+               "row\n";
+  return 0;
+}
+
+int bench_informed(const BenchFlags& f) {
+  const double D0 = 7.25;
+  modes_header("--informed", f);
+  for (int r = 1; r <= 3; ++r) {
+    double ideal = 0;
+    bench_modes(f, kInformedModes, std::size(kInformedModes), r, ideal);
     // The floor under every mode with noise: the kernel's radar-noise draws alone (one Philox
     // draw per two followers and step, as MODEL.md asks), without the dynamics. No informed run
     // with noise on can be faster than the second row.
@@ -325,7 +397,7 @@ int bench_informed(const BenchFlags& f) {
         }
         sink = sink + acc;
       });
-      std::cout << fmt::format("{:>2}  {:<24}  {:>12}  {:>12.3e}  {:>8.2f}x  {:>10}\n", r, name,
+      std::cout << fmt::format("{:>2}  {:<30}  {:>12}  {:>12.3e}  {:>8.2f}x  {:>10}\n", r, name,
                                "-", k1, k1 / ideal, "-")
                 << std::flush;
     }
@@ -356,6 +428,11 @@ RegisterCommand register_bench{
                                "the informed path instead: loss, latency, noise, lags, "
                                "connectivity against the ideal channel, and the noise draws "
                                "alone (the floor under any run with noise)");
+      auto* brakes = cmd->add_flag("--brakes")
+                         ->description(
+                             "how vehicles brake instead: the leader's profile, dead time, AEB "
+                             "and trucks against the ideal platoon with and without its early "
+                             "exit");
       return [=] {
         constexpr std::int64_t kMaxSamples = std::int64_t{1} << 30;
         if (const std::string* v = single_flag_value(samples, "samples"))
@@ -369,6 +446,7 @@ RegisterCommand register_bench{
         if (const std::string* v = single_flag_value(seed, "seed"))
           f->seed = parse_unsigned_flag("seed", *v, 0, UINT64_MAX);
         f->informed = switch_given(informed, "informed");
+        f->brakes = switch_given(brakes, "brakes");
         return bench(*f);
       };
     }};
