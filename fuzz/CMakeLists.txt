@@ -15,9 +15,10 @@ foreach(lib platoon_core platoon_io platoon_sweep)
                          ${platoon_fuzz_common})
 endforeach()
 # No fuzzer reaches the kernel's per-ISA files (they parse, check and plan; no sample is drawn),
-# and instrumented they were about 80 % of this build: informed_kernel_avx2.cpp alone took 399 s
-# of CPU with coverage, ASan and UBSan at -O2, 56 s plain at -O1 (issue 36, CI within 45
-# minutes). They are compiled plain at -O0; every other file keeps the instrumentation.
+# and instrumented they were about 80 % of this build: the largest per-ISA file (then
+# informed_kernel_avx2.cpp) alone took 399 s of CPU with coverage, ASan and UBSan at -O2, 56 s
+# plain at -O1 (issue 36, CI within 45 minutes). They are compiled plain at -O0; every other file
+# keeps the instrumentation.
 file(GLOB platoon_fuzz_isa_sources ${PROJECT_SOURCE_DIR}/engine/kernel/*_sse2.cpp
      ${PROJECT_SOURCE_DIR}/engine/kernel/*_avx2.cpp ${PROJECT_SOURCE_DIR}/engine/kernel/*_avx512.cpp)
 set_property(SOURCE ${platoon_fuzz_isa_sources} TARGET_DIRECTORY platoon_core APPEND

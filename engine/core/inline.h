@@ -4,5 +4,6 @@
 //! another instruction set (the linker keeps one copy of an inline function, whichever it sees first).
 #define PLATOON_INLINE inline __attribute__((always_inline))
 //! A function GCC must keep out of line: a hot lane loop whose register allocation suffers when it
-//! is inlined into a larger caller (kernel/informed_steps.inc, informed_row).
+//! is inlined into a larger caller. (No kernel file uses it at present; kernel/step_body.inc's
+//! rare-path record_hits spells out the attribute itself.)
 #define PLATOON_NOINLINE __attribute__((noinline))

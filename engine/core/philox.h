@@ -1,7 +1,7 @@
 #pragma once
 //! Philox4x32-10 (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3", SC 2011) written
 //! out on plain 32/64-bit integer arithmetic, branch-free and inline: the rounds and constants
-//! that the kernel's explicit-vector copy (kernel/philox_rows.inc) runs on whole rows of lanes,
+//! that the kernel's explicit-vector copy (kernel/philox_lanes.inc) runs on whole rows of lanes,
 //! and it vectorises in a `#pragma omp simd` loop too (one generator per lane). Its output equals
 //! Random123's r123::Philox4x32 (10 rounds) bit for bit (tests/core/philox_test.cpp); core/rng.h
 //! keeps using Random123 itself, so the kernel's draws are checked against an independent copy.
@@ -26,7 +26,7 @@ inline constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
 //! doubles every value has the lanes' width: with AVX-512DQ GCC then multiplies with one vpmullq
 //! per lane group instead of unpacking 32-bit lanes into even and odd halves (about twice as fast;
 //! the bits are the same either way). Without DQ it builds the 64-bit product from shifts and
-//! adds, which is why the kernel's rows use kernel/philox_rows.inc instead.
+//! adds, which is why the kernel's rows use kernel/philox_lanes.inc instead.
 PLATOON_INLINE PhiloxWords philox4x32_10(PhiloxWords c, std::uint32_t k0, std::uint32_t k1) {
   constexpr std::uint64_t kLow = 0xffffffffULL;
   std::uint64_t w0 = c.w0, w1 = c.w1, w2 = c.w2, w3 = c.w3, key0 = k0, key1 = k1;

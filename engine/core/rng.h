@@ -51,8 +51,8 @@ inline constexpr std::uint64_t kMaxRngIndex = (std::uint64_t{1} << 48) - 1;
 inline constexpr int kLossMessageBits = 31;
 
 //! Word 1 of a counter from the sample's bits 32..39 (sample_hi8) and the index: the kernel
-//! builds counters a row of lanes at a time from these (kernel/philox_rows.inc), rng_counter from
-//! the same functions.
+//! builds counters a row of lanes at a time from these (kernel/message_lanes.inc, drawn by
+//! kernel/philox_lanes.inc), rng_counter from the same functions.
 PLATOON_INLINE constexpr std::uint32_t rng_counter_word1(std::uint32_t sample_hi8,
                                                          std::uint64_t index) {
   return (sample_hi8 & 0xffu) | static_cast<std::uint32_t>(((index >> 24) & 0xffffffu) << 8);

@@ -1,18 +1,17 @@
 #pragma once
-//! The per-lane physics of the kernel's step loops, written once and templated on the value type:
-//! double or float (one lane, in an `omp simd` loop: kernel/informed_steps.inc) or a GCC vector
-//! of them (kernel/lane_vector.inc: batch_steps.inc, batch_steps_single.inc). Comparisons give a
-//! bool or a lane mask, and `mask ? a : b` selects lane by lane, so each function does per lane
-//! exactly the operations of the scalar formulas of model/vehicle_dynamics.h and
-//! model/control_law.h, in the same order, whatever V is: every loop and ISA gets the same bits
-//! from them (-ffp-contract=off). The scalar reference (kernel/reference.cpp) does not use them:
-//! it is the oracle they are tested against.
+//! The per-lane physics of the kernel's step body, written once and templated on the value type:
+//! double or float, or a GCC vector of them (kernel/lane_vector.inc), the lanes the one step body
+//! moves (kernel/step_body.inc, kernel/law_lanes.inc). Comparisons give a bool or a lane mask, and
+//! `mask ? a : b` selects lane by lane, so each function does per lane exactly the operations of
+//! the scalar formulas of model/vehicle_dynamics.h and model/control_law.h, in the same order,
+//! whatever V is: every Plan and ISA gets the same bits from them (-ffp-contract=off). The scalar
+//! reference (kernel/reference.cpp) does not use them: it is the oracle they are tested against.
 //!
-//! Position: the double loops move absolute positions, x_new = x + v h + ...; the single loop
-//! moves gaps and needs only the displacement, v h + ... (Absolute = false, x unused), so that
-//! both get their own formula's exact operations.
+//! Position: double moves absolute positions, x_new = x + v h + ...; float (the gap form) moves
+//! gaps and needs only the displacement, v h + ... (Absolute = false, x unused), so that both get
+//! their own formula's exact operations.
 //! Constants (h, gains, D0) are S: the scalar of V (the same for every lane) or V itself (a
-//! lane's own, e.g. the informed path's per-vehicle lag gains).
+//! lane's own, e.g. the measured feeds' per-vehicle lag gains).
 
 #include <type_traits>
 
@@ -22,8 +21,9 @@
 namespace platoon {
 namespace lane {
 
-//! A gate that is always open (see stop_follower): the fast loops' followers_stop_at_rest is a
-//! template parameter, the informed loop's a flag the same in every lane.
+//! A gate that is always open (see stop_follower): on the ideal feed followers_stop_at_rest is a
+//! template parameter (Plan::stop), on a measured feed a mask the same in every lane
+//! (Consts::stop).
 struct Open {};
 
 template <class G, class M>
@@ -81,7 +81,7 @@ PLATOON_INLINE V law_term(S ka, S kv, S kp, S dq, S qhw, V x, V v, V x_p, V v_p,
   return ka * a_p - kv * (v - v_p) - kp * (x - x_p + dq + qhw * v);
 }
 
-//! The law with M predecessor terms regrouped (the fast loops, M <= 3):
+//! The law with M predecessor terms regrouped (the ideal feed, kernel/law_lanes.inc):
 //!   ka sum a_p + kv sum v_p + kp sum (x_p - x) - v_gain v - offset,
 //! with v_gain = M kv + kp sum q hw and offset = kp sum d q: the term-by-term sum in another order
 //! (a few ulps from it), fewer operations.

@@ -1,12 +1,12 @@
-// One native SIMD vector of lanes, for the step loops (batch_steps.inc, batch_steps_single.inc;
-// informed_steps.inc tests its hit flags with any_lane). Included inside the <kernel>_<isa>.cpp
-// files, which define PLATOON_KERNEL_NS and PLATOON_KERNEL_VECTOR_BYTES (16 for SSE2, 32 for
-// AVX2, 64 for AVX-512).
+// One native SIMD vector of lanes, for the kernel's step body (kernel/step_body.inc, its law in
+// law_lanes.inc, its drivers in block_driver.inc, which test its hit masks with any_lane).
+// Included inside the per-ISA kernel_*.cpp files, which define PLATOON_KERNEL_NS and
+// PLATOON_KERNEL_VECTOR_BYTES (16 for SSE2, 32 for AVX2, 64 for AVX-512).
 //
 // The vectors are GCC/Clang vector extensions: +, -, *, comparisons and `mask ? a : b` act lane by
 // lane with the scalar IEEE semantics, so a step loop written with them does per lane exactly the
 // operations of its scalar formula, whatever the width: every ISA gives the same bits (with
-// -ffp-contract=off), and `u > w ? u : w` compiles to one maxpd. Writing the loop over explicit
+// -ffp-contract=off), and `u > w ? u : w` compiles to one maxpd. Writing the body over explicit
 // vectors (rather than `omp simd` over a row) lets one iteration move every vehicle of a block of
 // lanes, with the values it shares with its neighbours kept in registers.
 #pragma once

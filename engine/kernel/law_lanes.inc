@@ -84,7 +84,7 @@ PLATOON_INLINE LawOut<typename P::V> ideal_law(const Consts<typename P::T>& c,
       }
     }
   } else {
-    // x_{i-q} - x_i = g_i + ... + g_{i-q+1}: the law from the gaps, as batch_steps_single's.
+    // x_{i-q} - x_i = g_i + ... + g_{i-q+1}: the law from the gaps (the gap form, step_body.inc).
     o.radar_gap = gap;
     const int terms = Mx > 0 ? Mx : m;
     V sum_a = get(pred, Field::a), sum_v = get(pred, Field::v);

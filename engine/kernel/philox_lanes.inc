@@ -1,5 +1,5 @@
 // Philox4x32-10 for a block of lanes on explicit vectors, for the step body's per-step draws
-// (kernel/step_body.inc: radar noise and message loss). Included inside the kernel_<isa>.cpp
+// (kernel/message_lanes.inc: radar noise and message loss). Included inside the kernel_<isa>.cpp
 // files, which define PLATOON_KERNEL_NS and PLATOON_KERNEL_VECTOR_BYTES (16, 32 or 64).
 //
 // Why not core/philox.h lane by lane: its 32 x 32 -> 64-bit
@@ -7,9 +7,10 @@
 // a constant into shifts and adds (about 14 instructions where one vpmuludq does), so AVX2 drew
 // at a fifth of AVX-512's rate per lane. Here the product is one _mm*_mul_epu32 (vpmuludq) per
 // vector on every ISA, the words' high halves are never cleared (nothing reads them), and several
-// rows of draws go through the rounds together, so that the rounds of independent vectors overlap. Same words as
-// core/philox.h bit for bit (integer arithmetic; tests/kernel/informed_kernel_test.cpp compares
-// every ISA's draws with the reference's).
+// rows of draws go through the rounds together, so that the rounds of independent vectors
+// overlap. Same words as core/philox.h bit for bit (integer arithmetic;
+// tests/kernel/informed_kernel_test.cpp checks the noisy and lossy modes against the reference
+// sample by sample, across sample 2^32 too, and every ISA's bits against the others').
 #pragma once
 
 #include <immintrin.h>
@@ -63,7 +64,7 @@ struct DrawCounter {
 
 //! The words of draws for a block of Lanes lanes, one row of draws per counter: for row n < rows,
 //! out[(n * 4 + w) * Lanes + j] = word w of philox4x32_10({lo[j], hi[j] | c1, c2, c3}, k0, k1).
-//! Up to Group rows go through the rounds together (their vectors overlap), as philox_block's.
+//! Up to Group rows go through the rounds together (their vectors overlap).
 template <int Lanes, int Group = 4>
 PLATOON_INLINE void philox_block_rows(const std::uint32_t* lo, const std::uint32_t* hi,
                                       const DrawCounter* counters, int rows, std::uint32_t k0,
@@ -88,7 +89,7 @@ PLATOON_INLINE void philox_block_rows(const std::uint32_t* lo, const std::uint32
 #pragma GCC unroll 10
     for (int round = 0; round < 10; ++round) {
 #pragma GCC unroll 16
-      for (int g = 0; g < G; ++g) {  // core/philox.h's round, as philox_block's
+      for (int g = 0; g < G; ++g) {  // core/philox.h's round
         const PhiloxLanes p0 = mul_low32(w0[g], m0), p1 = mul_low32(w2[g], m1);
         const PhiloxLanes n0 = (p1 >> 32) ^ w1[g] ^ key0;
         const PhiloxLanes n2 = (p0 >> 32) ^ w3[g] ^ key1;

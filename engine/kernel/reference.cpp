@@ -1,7 +1,8 @@
 // The scalar reference: Algorithm 1's inner loop for one sample, written to be read beside it.
 // Deliberately plain (vectors, if/else, a Jacobi update into fresh arrays, a channel object that
 // keeps every message); the batch kernel must agree with it (identical collisions, impact speeds
-// to rounding), which tests/kernel/batch_kernel_test.cpp and informed_kernel_test.cpp check.
+// to rounding), which tests/kernel/batch_kernel_test.cpp, informed_kernel_test.cpp and
+// braking_kernel_test.cpp check.
 #include "kernel/reference.h"
 
 #include <algorithm>

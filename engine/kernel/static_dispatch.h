@@ -1,7 +1,7 @@
 #pragma once
-//! Runtime choices turned into template arguments, once per batch: the step loops fix their
-//! controller, integrator, options and number of terms at compile time (kernel/batch_steps.inc,
-//! batch_steps_single.inc, informed_steps.inc), and one call here picks the instantiation:
+//! Runtime choices turned into template arguments, once per batch: the step body fixes its Plan
+//! (controller, integrator, feed, options and number of terms; kernel/step_plan.inc) at compile
+//! time, and one call here (run_batch, kernel/block_driver.inc) picks the instantiation:
 //!
 //!   dispatch(f, OneOf<Integrator, Integrator::paper, Integrator::exact>{i}, flag(b));
 //!
@@ -30,7 +30,7 @@ inline OneOf<Coordination, Coordination::none, Coordination::cacc> coordination_
     Coordination c) {
   return {c};
 }
-//! The law's terms as the step loops unroll them: 0 without coordination, else r = 1..3, or -1
+//! The law's terms as the step body unrolls them: 0 without coordination, else r = 1..3, or -1
 //! for every other r (summed term by term).
 template <class Config>
 OneOf<int, 0, 1, 2, 3, -1> terms_choice(const Config& k) {

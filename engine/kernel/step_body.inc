@@ -15,8 +15,8 @@
 // and stopping as selects; every choice of the Plan is a template parameter fixed before the
 // loops start.
 //
-// Positions: double moves absolute positions. Float (precision single) moves gaps, as
-// batch_steps_single's error analysis requires (docs/ARCHITECTURE.md): follower i keeps its gap
+// Positions: double moves absolute positions. Float (precision single) moves gaps, the gap form
+// (docs/ARCHITECTURE.md, "Which kernel runs, and why"): follower i keeps its gap
 // g_i = x_{i-1} - x_i, updated by the difference of the two displacements over the step, which the
 // radar reads and the collision check tests (g <= 0); travels since t = 0 are kept only where a
 // message carries a position (Plan::travel), and a V2V term's gap is then

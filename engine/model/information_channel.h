@@ -2,7 +2,7 @@
 //! The scalar reference's channel (docs/MODEL.md, "what a follower knows"): the V2V messages in
 //! flight and held, the radar, and the measured state they give each follower. Plain containers
 //! and branches, to be read beside docs/MODEL.md; the batch kernel implements the same rules in its
-//! own rows (kernel/informed_steps.inc) and is tested against this.
+//! own lanes (kernel/law_lanes.inc, kernel/message_lanes.inc) and is tested against this.
 //!
 //! Choices where docs/MODEL.md is silent:
 //!  - Beacon phase: message m of every connected vehicle is sent at step m B (B = beacon_steps),

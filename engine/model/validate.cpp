@@ -501,8 +501,8 @@ void validate(const Experiment& e, const std::string& where) {
   validate_braking(s, where);
   validate_vehicles(s, where);
   validate_sampling(s, where);
-  // precision single runs every mode: the fast path's float loop on the ideal channel, the
-  // informed loop's float twin otherwise (kernel/informed_steps.inc).
+  // precision single runs every mode: the kernel's one step body in float, on every feed
+  // (kernel/step_body.inc, in gap form).
   validate_derived(e, where);
 }
 

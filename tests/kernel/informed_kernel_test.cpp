@@ -241,7 +241,7 @@ TEST_CASE("informed kernel matches the reference sample by sample in every mode"
 
 TEST_CASE("informed kernel matches the reference across sample 2^32", "[kernel][informed]") {
   // The per-step draws put the sample's bits 32..39 in a counter word of their own
-  // (kernel/philox_rows.inc reads them from a row): a batch that straddles 2^32 must still draw
+  // (kernel/philox_lanes.inc reads them from a row): a batch that straddles 2^32 must still draw
   // what the reference draws for each sample.
   const std::uint64_t first = (std::uint64_t{1} << 32) - 20;
   const int lanes = 48;

@@ -1,7 +1,7 @@
-// Statistical validation of `precision: single` on the informed path (the float twin of
-// kernel/informed_steps.inc, in gap form) against the double informed kernel, with a fixed seed,
-// as tests/regression/single_precision_test.cpp does for the fast path. Every informed mode the
-// float loop runs (loss, bursty loss, beacons, latency, degrade and compensation, radar noise, a
+// Statistical validation of `precision: single` on the measured feeds (the step body,
+// kernel/step_body.inc, in float and gap form) against the double kernel, with a fixed seed,
+// as tests/regression/single_precision_test.cpp does for the ideal feed. Every informed mode the
+// float body runs (loss, bursty loss, beacons, latency, degrade and compensation, radar noise, a
 // radar period, mixed platoons by penetration and by list, a range of lags, the exact integrator,
 // the options, everything at once), r = 1, 2, 3, two leader decelerations, n = 1500 samples each,
 // d = 4 m, T = 15 s (the collisions happen well before). At every point:

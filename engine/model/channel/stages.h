@@ -8,11 +8,12 @@
 //!    JSON and CSV of them, model/validate.cpp checks their ranges and modes),
 //!  - its constants for one batch (`Params`, made once from the Scenario) and its own answer to
 //!    "am I the identity?" (`Params::identity()`),
-//!  - its reference code (model/information_channel.h calls it) and its lane code (the kernel's
-//!    informed step loop, kernel/informed_steps.inc, calls it in its `omp simd` loops).
-//! The fast path is simply every stage at identity (ChannelStages::identity()); the translations
-//! of the Scenario (kernel/informed_config.h, kernel/horizon_bound.h, the reference's channel)
-//! read the stages' Params instead of deriving the predicates again.
+//!  - its reference code (model/information_channel.h calls it) and its lane code, which the
+//!    kernel's vector code (kernel/law_lanes.inc, kernel/message_lanes.inc) follows operation for
+//!    operation, each piece named after the stage function it mirrors.
+//! The kernel's ideal feed is every stage at identity (ChannelStages::identity()) with one lag;
+//! the translations of the Scenario (kernel/kernel_config.h, kernel/horizon_bound.h, the
+//! reference's channel) read the stages' Params instead of deriving the predicates again.
 //!
 //! How to add a stage or a field of one: docs/ARCHITECTURE.md, "How to add a model feature".
 
