@@ -194,8 +194,13 @@ typename P::M lockstep_step(const Consts<typename P::T>& c, Block<typename P::T>
       }
     }
   }
-  if constexpr (P::brakes)
-    blk.buf.slots = DelaySlots::at(k, c.dead_car, c.dead_truck, c.delay_slots);
+  // The lockstep driver (the only one with brakes) runs k = 0, 1, ... in order for each block.
+  if constexpr (P::brakes) {
+    if (k == 0)
+      blk.buf.slots = DelaySlots::at(0, c.dead_car, c.dead_truck, c.delay_slots);
+    else
+      blk.buf.slots.advance(c.delay_slots);
+  }
   // A stale delayed message (degrade) leaves every follower one term, the same for the step.
   const bool one_term = P::F == Feed::delayed && !st.fresh;
   const auto vehicles = [&]<RadarRead RR>() {

@@ -75,6 +75,14 @@ struct DelaySlots {
     };
     return {mod(k), mod(k - car_steps), mod(k - truck_steps)};
   }
+  //! The slots of the next step: each one on, modulo `slots` by a compare (the step's three
+  //! divisions cost as much as the rest of a block's braking stages).
+  void advance(std::int64_t slots) {
+    const auto n = static_cast<std::size_t>(slots);
+    now = now + 1 == n ? 0 : now + 1;
+    car = car + 1 == n ? 0 : car + 1;
+    truck = truck + 1 == n ? 0 : truck + 1;
+  }
 };
 
 //! The block's buffers the body reads beside the records.
@@ -136,15 +144,18 @@ PLATOON_INLINE void move_follower(const Consts<typename P::T>& c, const StepView
         put(own, Field::triggered, ones_where<V>(triggered));
       }
       ub = AebStage::command(triggered, ub, get(own, Field::D));
-      const std::size_t N1 = static_cast<std::size_t>(c.N + 1);
-      T* now = buf.delay + (buf.slots.now * N1 + static_cast<std::size_t>(i)) * W;
-      store(now, ub);
-      const V car = load(buf.delay + (buf.slots.car * N1 + static_cast<std::size_t>(i)) * W);
-      if (c.dead_truck != c.dead_car) {
-        const V truck = load(buf.delay + (buf.slots.truck * N1 + static_cast<std::size_t>(i)) * W);
-        ub = get(own, Field::truck) != zero ? truck : car;
-      } else {
-        ub = car;
+      if (c.delay_slots > 1) {  // some dead time: through the ring (none: the command as it is)
+        const std::size_t N1 = static_cast<std::size_t>(c.N + 1);
+        T* now = buf.delay + (buf.slots.now * N1 + static_cast<std::size_t>(i)) * W;
+        store(now, ub);
+        const V car = load(buf.delay + (buf.slots.car * N1 + static_cast<std::size_t>(i)) * W);
+        if (c.dead_truck != c.dead_car) {
+          const V truck =
+              load(buf.delay + (buf.slots.truck * N1 + static_cast<std::size_t>(i)) * W);
+          ub = get(own, Field::truck) != zero ? truck : car;
+        } else {
+          ub = car;
+        }
       }
     }
     const V a = get(own, Field::a);
