@@ -140,3 +140,54 @@ TEST_CASE("the published rare_events table is reproduced: an importance row and 
     }
   }
 }
+
+TEST_CASE("the published real_brakes table is reproduced: a row with every braking stage on",
+          "[kernel][published][braking]") {
+  // results/published/real_brakes (sweeps/real_brakes.json, issue 33): r = 2, d = 4, a 0.2 s dead
+  // time, AEB at 1 s, a leader jerk limit of 10 m/s^3 and 20 % trucks, D0 = 7.25, n = 2000,
+  // seed 1, recomputed by simulate() and compared to the last bit; and the row with every stage
+  // off, which is the paper's (paper_fig5-13: 0.2700).
+  const auto rows =
+      read_table(std::string(PLATOON_SOURCE_DIR) + "/results/published/real_brakes/table.csv");
+  REQUIRE(rows.size() == 2916);
+  const auto cell = [](const std::map<std::string, std::string>& row, const char* k) {
+    return row.at(k).empty() ? 0.0 : number(row.at(k));
+  };
+  for (const bool braking : {true, false}) {
+    const std::map<std::string, std::string>* found = nullptr;
+    for (const auto& row : rows)
+      if (number(row.at("r")) == 2 && number(row.at("d")) == 4 && number(row.at("D0")) == 7.25 &&
+          cell(row, "brakes_dead_time") == (braking ? 0.2 : 0) &&
+          cell(row, "brakes_aeb_ttc") == (braking ? 1 : 0) &&
+          cell(row, "leader_jerk") == (braking ? 10 : 0) &&
+          cell(row, "trucks_share") == (braking ? 0.2 : 0))
+        found = &row;
+    REQUIRE(found);
+    const auto& row = *found;
+    INFO((braking ? "every stage on" : "every stage off"));
+    Experiment e;
+    e.scenario.d_m = 4;
+    e.scenario.r = 2;
+    e.scenario.trucks.members = TruckMembers::share;
+    e.scenario.trucks.tau_s = 0.7;
+    e.scenario.trucks.dead_time_s = 0.3;
+    e.scenario.trucks.decel.lower_mps2 = 3.75;
+    e.scenario.trucks.decel.upper_mps2 = 8.75;
+    e.scenario.trucks.decel.mean_mps2 = 6;
+    if (braking) {
+      e.scenario.brakes.dead_time_s = 0.2;
+      e.scenario.brakes.aeb_ttc_s = 1;
+      e.scenario.leader.jerk_mps3 = 10;
+      e.scenario.trucks.share = 0.2;
+    }
+    e.samples = 2000;
+    e.seed = 1;
+    e.D0_mps2 = {7.25};
+    const Metrics m = summarize(simulate(e).at(0));
+    CHECK(m.p_collision.mean == number(row.at("p_collision")));
+    CHECK(m.expected_collisions.mean == number(row.at("expected_collisions")));
+    CHECK(m.severity.mean == number(row.at("severity")));
+    CHECK(m.colliding_samples == std::stoll(row.at("colliding_samples")));
+    if (!braking) CHECK(m.p_collision.mean == 0.27);
+  }
+}
