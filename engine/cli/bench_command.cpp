@@ -66,6 +66,32 @@ double rate(const Scenario& s, std::int64_t samples, int repeats, F&& body) {
   return median(rates);
 }
 
+//! The experiment a bench row runs: `s` at one D0, the flags' samples and seed, in `precision`.
+Experiment bench_experiment(const Scenario& s, const BenchFlags& f, double D0,
+                            Precision precision) {
+  Experiment e;
+  e.scenario = s;
+  e.scenario.precision = precision;
+  e.D0_mps2 = {D0};
+  e.samples = f.samples;
+  e.seed = f.seed;
+  validate(e, "bench");
+  return e;
+}
+
+//! The scalar reference's rate on `s` (--reference-samples samples, the median of --repeats).
+double reference_rate(const Scenario& s, const BenchFlags& f, double D0) {
+  const Pmf pmf(s.decel);
+  volatile double sink = 0;
+  const double r = rate(s, f.reference_samples, f.repeats, [&] {
+    double acc = 0;
+    for (std::int64_t i = 0; i < f.reference_samples; ++i)
+      acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(i)).rv_sum();
+    sink = sink + acc;
+  });
+  return r;
+}
+
 //! Medians over repeats of the rates of several bodies (each simulating `samples` samples), run in
 //! turn within each repeat: a change of load on a shared machine then hits them alike, and the
 //! ratios between them stay fair.
@@ -138,24 +164,10 @@ int bench(const BenchFlags& f) {
     s.d_m = 6.0;
     s.coordination = r == 0 ? Coordination::none : Coordination::cacc;
     s.r = std::max(r, 1);
-    Experiment e;
-    e.scenario = s;
-    e.D0_mps2 = {D0};
-    e.samples = f.samples;
-    e.seed = f.seed;
-    validate(e, "bench");
-    Experiment e_single = e;
-    e_single.scenario.precision = Precision::single_precision;
-    validate(e_single, "bench");
-    const Pmf pmf(s.decel);
-
+    const Experiment e = bench_experiment(s, f, D0, Precision::double_precision);
+    const Experiment e_single = bench_experiment(s, f, D0, Precision::single_precision);
     volatile double sink = 0;
-    const double ref = rate(s, f.reference_samples, f.repeats, [&] {
-      double acc = 0;
-      for (std::int64_t i = 0; i < f.reference_samples; ++i)
-        acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(i)).rv_sum();
-      sink = sink + acc;
-    });
+    const double ref = reference_rate(s, f, D0);
     RunControl one;
     one.threads = 1;
     one.cancel = &interrupt_flag();
@@ -271,23 +283,10 @@ void bench_modes(const BenchFlags& f, const InformedMode* modes, std::size_t cou
     s.d_m = 6.0;
     s.r = r;
     m.set(s);
-    Experiment e;
-    e.scenario = s;
-    e.D0_mps2 = {D0};
-    e.samples = f.samples;
-    e.seed = f.seed;
-    validate(e, "bench");
-    Experiment e_single = e;
-    e_single.scenario.precision = Precision::single_precision;
-    validate(e_single, "bench");
-    const Pmf pmf(s.decel);
+    const Experiment e = bench_experiment(s, f, D0, Precision::double_precision);
+    const Experiment e_single = bench_experiment(s, f, D0, Precision::single_precision);
     volatile double sink = 0;
-    const double ref = rate(s, f.reference_samples, f.repeats, [&] {
-      double acc = 0;
-      for (std::int64_t j = 0; j < f.reference_samples; ++j)
-        acc += reference_sample(s, pmf, D0, f.seed, static_cast<std::uint64_t>(j)).rv_sum();
-      sink = sink + acc;
-    });
+    const double ref = reference_rate(s, f, D0);
     RunControl one;
     one.threads = 1;
     one.cancel = &interrupt_flag();
@@ -326,7 +325,8 @@ void modes_header(const char* flag, const BenchFlags& f) {
 }
 
 //! How vehicles brake (issue 33), against the ideal platoon: its fast path (the early exit) and
-//! its full horizon, since every braking stage turns the early exit off (kernel/horizon_bound.h).
+//! its full horizon, since the dead time, AEB and trucks turn the early exit off
+//! (kernel/horizon_bound.h; the leader's profile keeps it).
 const InformedMode kBrakingModes[] = {
     {"ideal (fast path)", [](Scenario&) {}},
     {"ideal, full horizon", [](Scenario&) {}, true},
@@ -363,8 +363,8 @@ int bench_brakes(const BenchFlags& f) {
     double ideal = 0;
     bench_modes(f, kBrakingModes, std::size(kBrakingModes), r, ideal);
   }
-  std::cout << "# the braking stages turn the early exit off: compare them with the full-horizon "
-               "row\n";
+  std::cout << "# the dead time, AEB and trucks turn the early exit off (the leader's profile keeps "
+               "it): compare them with the full-horizon row\n";
   return 0;
 }
 

@@ -187,7 +187,20 @@ nlohmann::json without_defaults(const nlohmann::json& j, const nlohmann::json& d
 
 nlohmann::json experiment_identity_json(const Experiment& e) {
   static const nlohmann::json defaults = experiment_to_json(Experiment{});
-  return without_defaults(experiment_to_json(e), defaults);
+  nlohmann::json j = without_defaults(experiment_to_json(e), defaults);
+  static const Experiment plain{};
+  for (const FieldSpec& f : experiment_fields()) {
+    if (!f.identity_omits_default || !f.is_present(e) || f.get(e) != f.get(plain)) continue;
+    const auto dot = f.key.rfind('.');
+    nlohmann::json* at = &j;
+    if (dot != std::string::npos) {
+      const auto group = j.find(f.key.substr(0, dot));  // one level (sampling.modes)
+      if (group == j.end() || !group->is_object()) continue;
+      at = &*group;
+    }
+    at->erase(f.key.substr(dot == std::string::npos ? 0 : dot + 1));
+  }
+  return j;
 }
 
 nlohmann::json unit_identity_json(const Experiment& e) {

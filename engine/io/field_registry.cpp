@@ -348,6 +348,7 @@ void add_sampling_fields(std::vector<FieldSpec>& v) {
           {"single", "links"}, [](E & e) -> auto& { return e.scenario.sampling.modes; }),
       ProposalKind::cross_entropy, "cross_entropy");
   modes.blank_at_default = true;  // empty at single: tables from before keep their columns
+  modes.identity_omits_default = true;  // and their jobs their ids
   v.push_back(std::move(modes));
   v.push_back(integer(
       "event.at_or_behind", "at-or-behind", "",

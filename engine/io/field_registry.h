@@ -71,6 +71,10 @@ struct FieldSpec {
   //! Its CSV cell is empty where it has its default, so that tables that never set a field added
   //! later keep their columns (and their bits).
   bool blank_at_default = false;
+  //! Added after job ids were published under its mode: at its default it is left out of the
+  //! experiment's identity (experiment_identity_json) even where its mode writes it, so that
+  //! those jobs keep their ids (sampling.modes, in every cross-entropy job's sampling).
+  bool identity_omits_default = false;
 
   bool is_input() const { return !key.empty(); }
   //! The value the experiment holds, whether it uses it or not (`held`, else `get`).

@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -128,4 +131,32 @@ TEST_CASE("a field's second spelling gives the same job ids, in the base and on 
   CHECK(on_axis[1] == ids("precision", false)[0]);
   // double, the default, stays out of the id: the base experiment's own id.
   CHECK(on_axis[0] == ids("", false)[0]);
+}
+
+TEST_CASE("every published table's job ids are the ids its sweep file plans", "[sweep][ids]") {
+  // results/published/<name>/table.csv against sweeps/<name>.json: a field added since (its
+  // default written or not, in whatever mode) must leave them all as published. The class of
+  // the pinned list above, over every published study (a search's table names combinations, not
+  // jobs, and a stability sweep has no job ids: those are skipped by their missing column).
+  namespace fs = std::filesystem;
+  int tables = 0;
+  for (const auto& entry :
+       fs::directory_iterator(std::string(PLATOON_SOURCE_DIR) + "/results/published")) {
+    const std::string name = entry.path().filename().string();
+    const fs::path sweep = fs::path(PLATOON_SOURCE_DIR) / "sweeps" / (name + ".json");
+    std::ifstream table(entry.path() / "table.csv");
+    if (!table || !fs::exists(sweep)) continue;
+    std::string header, line;
+    std::getline(table, header);
+    if (header.rfind("job_id,", 0) != 0) continue;
+    std::set<std::string> published;
+    while (std::getline(table, line)) published.insert(line.substr(0, line.find(',')));
+    const SweepPlan plan = plan_sweep(load_sweep_file(sweep.string()));
+    std::set<std::string> planned;
+    for (const auto& job : plan.jobs) planned.insert(job.id);
+    INFO(name << ": " << published.size() << " published ids, " << planned.size() << " planned");
+    CHECK(planned == published);
+    ++tables;
+  }
+  CHECK(tables >= 12);
 }
