@@ -1,7 +1,7 @@
 // The drivers of the kernel's step body (kernel/step_body.inc): how a batch's samples go through
 // blocks of lanes, and the entry points that pick a Plan once per batch. Included inside the
-// kernel_<isa>.cpp files, which define PLATOON_KERNEL_NS, PLATOON_KERNEL_VECTOR_BYTES and, for
-// each entry they compile, PLATOON_ENTRY_<name> (below).
+// kernel_<isa>.cpp files, which define PLATOON_KERNEL_NS, PLATOON_KERNEL_VECTOR_BYTES,
+// PLATOON_KERNEL_ISA and PLATOON_KERNEL_PART (the entries they compile: kernel_entries.inc).
 //
 // Two drivers, one body:
 //  - lockstep: a block of W samples runs every step together, then the next W. Every lane is at

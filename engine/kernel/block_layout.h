@@ -7,8 +7,8 @@
 //! vehicle and of its predecessors as constant offsets from one pointer. Rows 0..N are the
 //! vehicles, row N + 1 a sentinel behind the last follower that never collides. Beside the records:
 //! the commands the brakes' dead time keeps, the messages in flight and held, the radar's noise,
-//! the Philox words of a step and the block's outcomes. A field or buffer a batch does not use is
-//! allocated and never touched.
+//! the Philox words of a step and the block's outcomes. A record field a batch does not use is
+//! allocated and never touched; a buffer it does not use has size 0 (BlockMemory::resize).
 
 #include <cstddef>
 #include <cstdint>

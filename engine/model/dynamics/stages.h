@@ -11,7 +11,7 @@
 //!  - its reference code (kernel/reference.cpp) and its lane code (the kernel's step body,
 //!    kernel/step_body.inc), one templated function for both wherever the arithmetic allows.
 //! The paper's platoon is every stage at identity, and the kernel's fast instantiation of its one
-//! step body is exactly that (kernel/step_plan.h).
+//! step body is exactly that (kernel/step_plan.inc).
 //!
 //! How to add a stage or a field of one: docs/ARCHITECTURE.md, "How to add a model feature".
 
