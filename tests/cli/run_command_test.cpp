@@ -235,6 +235,24 @@ TEST_CASE("platoon bench --informed prints every mode and the noise floor for r 
   CHECK_THAT(out, Catch::Contains("of ideal"));
 }
 
+TEST_CASE("platoon bench --brakes prints every braking mode against the ideal for r = 1..3",
+          "[cli][braking]") {
+  TempDir dir;
+  std::string out, err;
+  REQUIRE(run_platoon(dir.path, "bench --brakes --samples 16 --reference-samples 1 --repeats 1",
+                      out, err) == 0);
+  for (const char* r : {" 1  ", " 2  ", " 3  "})
+    for (const char* mode : {"ideal (fast path)", "ideal, full horizon", "leader jerk 10",
+                             "dead time 0.2 s", "AEB 1.5 s", "trucks share 0.3", "all four"}) {
+      INFO("r row '" << r << "' mode " << mode);
+      CHECK_THAT(out, Catch::Contains(std::string("\n") + r + mode));
+    }
+  CHECK_THAT(out, Catch::Contains("turn the early exit off"));
+  // One table at a time.
+  CHECK(run_platoon(dir.path, "bench --brakes --informed --samples 16", out, err) == 2);
+  CHECK_THAT(err, Catch::Contains("--informed and --brakes"));
+}
+
 TEST_CASE("platoon run --arithmetic is --precision spelled otherwise: the same run and files",
           "[cli]") {
   TempDir dir;
