@@ -22,7 +22,13 @@ JOBS=${JOBS:-2}
 #    r = 1..4 against the scalar reference, 21 s in Release) is left out for the same reason;
 #    the informed kernel still runs under ASan in its hand cases and the simulate tests.
 #    Run them with SANITIZE_EXCLUDE=faults/many_jobs_flat_memory.
-SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|faults/out_of_memory|kernel/kernel matches the reference sample by sample|kernel/informed kernel matches the reference sample by sample}
+#  - the two walks of every field and flag through the real binary (field_spellings_test: 352
+#    cases of four processes each; flags: partial, hex, signed values for every numeric flag):
+#    584 s and 161 s under ASan on 2 cores (14 s and 4 s in Release), most of the stage's tests.
+#    They check messages, which the sanitizers do not; the parsers they reach run under ASan in
+#    the other CLI tests (input rules, bad inputs, every value cut to an excerpt) and under the
+#    fuzzers of the next stage (issue 36, CI within 45 minutes).
+SANITIZE_EXCLUDE=${SANITIZE_EXCLUDE:-faults/many_jobs_flat_memory|faults/out_of_memory|kernel/kernel matches the reference sample by sample|kernel/informed kernel matches the reference sample by sample|cli/every field refuses the same values in every spelling|cli/flags: partial, hex, signed-with-space values are refused for every numeric flag}
 
 start=$(date +%s)
 reports="$root/$BUILD/sanitizer-reports"

@@ -92,7 +92,7 @@ TEST_CASE("json_integer refuses every form of a value outside its range, at both
   int checked = 0;
   for (const Range& r : ranges) {
     std::vector<std::int64_t> inside = {r.lo, r.hi};
-    if (r.hi > r.lo) inside.push_back(r.lo + (r.hi - r.lo) / 2);
+    if (r.hi > r.lo) inside.push_back(r.lo / 2 + r.hi / 2);  // the midpoint, without overflow
     for (const std::int64_t x : inside)
       for (const json& v : forms(x)) {
         INFO("range " << r.lo << ".." << r.hi << ", value " << v.dump());

@@ -44,7 +44,7 @@ done
 # The Python package, when this build has it (PLATOON_PYTHON; off in a sanitizer build).
 package=0
 ls "$build"/python/platoon/_platoon*.so >/dev/null 2>&1 && package=1
-site=$(ls -d "$tmp"/prefix/lib/python3*/*-packages 2>/dev/null | head -1)
+site=$(ls -d "$tmp"/prefix/lib/python3*/*-packages 2>/dev/null | head -1 || true)  # none: no package
 if [ $package = 1 ]; then
   [ -n "$site" ] && [ -f "$site/platoon/__init__.py" ] && ls "$site"/platoon/_platoon*.so >/dev/null \
     || { cat "$tmp/install.log"; fail "no Python package under $tmp/prefix/lib/python3*/"; }
