@@ -71,21 +71,15 @@ PilotDraws draw_round(const ClassProposals& qs, std::uint64_t seed, int round, s
         const int k =
             q.components() == 1 ? 0 : q.component(uniform01(seed, sample, 0, Stream::pilot, index));
         int* j = d.index.data() + static_cast<std::size_t>(i * N);
-        if (qs.trucks) {  // one component (a mixture is refused with trucks, model/validate.cpp)
-          double w = 1;
-          for (int l = 1; l <= N; ++l) {
-            const Proposal& ql = qs.classes->draw(sample, l).truck ? *qs.trucks : q;
-            j[l - 1] = ql.index(
-                0, l, uniform01(seed, sample, static_cast<std::uint32_t>(l), Stream::pilot, index));
-            w *= ql.ratio(l, j[l - 1]);
-          }
-          d.weight[static_cast<std::size_t>(i)] = w;
-          return;
-        }
-        for (int l = 1; l <= N; ++l)
-          j[l - 1] = q.index(
+        double w = 1;  // with trucks: each follower's ratio over its class's proposal
+        for (int l = 1; l <= N; ++l) {
+          // One component with trucks (a mixture is refused with them, model/validate.cpp).
+          const Proposal& ql = qs.trucks && qs.classes->draw(sample, l).truck ? *qs.trucks : q;
+          j[l - 1] = ql.index(
               k, l, uniform01(seed, sample, static_cast<std::uint32_t>(l), Stream::pilot, index));
-        d.weight[static_cast<std::size_t>(i)] = q.platoon_weight(j);
+          if (qs.trucks) w *= ql.ratio(l, j[l - 1]);
+        }
+        d.weight[static_cast<std::size_t>(i)] = qs.trucks ? w : q.platoon_weight(j);
       },
       cancel);
   if (cancel && cancel->load()) throw Cancelled();

@@ -144,18 +144,15 @@ PLATOON_INLINE void move_follower(const Consts<typename P::T>& c, const StepView
         put(own, Field::triggered, ones_where<V>(triggered));
       }
       ub = AebStage::command(triggered, ub, get(own, Field::D));
-      if (c.delay_slots > 1) {  // some dead time: through the ring (none: the command as it is)
-        const std::size_t N1 = static_cast<std::size_t>(c.N + 1);
-        T* now = buf.delay + (buf.slots.now * N1 + static_cast<std::size_t>(i)) * W;
-        store(now, ub);
-        const V car = load(buf.delay + (buf.slots.car * N1 + static_cast<std::size_t>(i)) * W);
-        if (c.dead_truck != c.dead_car) {
-          const V truck =
-              load(buf.delay + (buf.slots.truck * N1 + static_cast<std::size_t>(i)) * W);
-          ub = get(own, Field::truck) != zero ? truck : car;
-        } else {
-          ub = car;
-        }
+      const std::size_t N1 = static_cast<std::size_t>(c.N + 1);
+      T* now = buf.delay + (buf.slots.now * N1 + static_cast<std::size_t>(i)) * W;
+      store(now, ub);
+      const V car = load(buf.delay + (buf.slots.car * N1 + static_cast<std::size_t>(i)) * W);
+      if (c.dead_truck != c.dead_car) {
+        const V truck = load(buf.delay + (buf.slots.truck * N1 + static_cast<std::size_t>(i)) * W);
+        ub = get(own, Field::truck) != zero ? truck : car;
+      } else {
+        ub = car;
       }
     }
     const V a = get(own, Field::a);
